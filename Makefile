@@ -1,0 +1,38 @@
+# Every user-facing target sets up .venv, installs the project and builds the
+# FMUs first, so each works on a fresh clone with only the system Python.
+PYTHON ?= python3
+VENV   := .venv
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.installed
+FMUS   := build/fmus/HydraulicServoAxis.fmu build/fmus/PositionController.fmu build/fmus/FaultManager.fmu
+FMU_SOURCES := $(shell find plant_models fmu_src modelDescription -type f -not -name '*.pyc' 2>/dev/null) build_fmu.py $(wildcard harness/fmubuild/*.py)
+
+.PHONY: all venv fmus demo test bench clean
+
+all: fmus
+
+$(STAMP): pyproject.toml
+	test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet -e '.[test]'
+	touch $(STAMP)
+
+venv: $(STAMP)
+
+build/fmus/.stamp: $(STAMP) $(FMU_SOURCES)
+	$(PY) build_fmu.py --out build/fmus
+	touch $@
+
+fmus: build/fmus/.stamp
+
+demo: fmus
+	$(VENV)/bin/servoaxis demo --out out/demo
+
+test: fmus
+	$(PY) -m pytest -q
+
+bench: fmus
+	$(VENV)/bin/servoaxis bench --out out/bench
+
+clean:
+	rm -rf build out

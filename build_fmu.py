@@ -1,0 +1,26 @@
+#!/usr/bin/env python3
+"""Build every FMU of the project into build/fmus/ (or --out DIR).
+
+Native FMUs (the plant, the controller) are compiled from plant_models/ with
+fmpy's source-FMU build; the FaultManager is packaged from fmu_src/ on
+pythonfmu's runtime. The modelDescription of each comes from modelDescription/.
+"""
+import argparse
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from harness.fmubuild import build_all  # noqa: E402
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", default="build/fmus", help="output folder (default build/fmus)")
+    args = parser.parse_args(argv)
+    for path in build_all(Path(args.out)):
+        print(path)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,1 @@
+"""servoaxis harness: builds the FMUs, runs them in closed loop, measures the fault management."""

@@ -1,0 +1,330 @@
+"""Co-simulation master: plant -> FaultManager -> controller -> plant at T_0.
+
+The loop of one sample k (time t_k = k T_0):
+
+1. read the plant's measured outputs at t_k;
+2. the FaultManager (FMU, or the core called directly) takes them and does its
+   step, giving y_C(t_k);
+3. the controller takes y_ref(t_k) and y_C(t_k) and gives u(t_k);
+4. the plant holds u over [t_k, t_k + T_0) and integrates to t_{k+1}.
+
+So u acts one sample after the measurement it is computed from, as on a
+digital controller with zero-order hold. Without a FaultManager, y_C = y.
+
+Variables are wired by name: the plant's outputs p_S ... y are the
+FaultManager's inputs of the same names. Every output of every FMU is
+recorded; :func:`simulate` returns a numpy structured array (field ``time``
+first) that ``fmpy.util.write_csv`` writes as CSV.
+
+The per-step calls go straight to the FMU's C functions with preallocated
+ctypes buffers: fmpy's convenience methods build new arrays on every call,
+which would cost more than the plant's physics.
+"""
+import ctypes
+import math
+import os
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+
+from . import trajectories
+
+FMU_DIR = Path(os.environ.get("SERVOAXIS_FMU_DIR", Path(__file__).resolve().parents[1] / "build" / "fmus"))
+
+SENSORS = ("p_S", "p_P", "p_A", "p_B", "T_P", "y_V", "y")
+
+_extracted = {}
+
+
+def _unzip(path):
+    """Extract an FMU once per process (campaign workers run many simulations)."""
+    path = Path(path).resolve()
+    key = (str(path), path.stat().st_mtime_ns)
+    if key not in _extracted:
+        _extracted[key] = (extract(str(path), tempfile.mkdtemp(prefix=path.stem + "_")),
+                           read_model_description(str(path)))
+    return _extracted[key]
+
+
+class _Port:
+    """A fixed list of variables of one FMI type with preallocated buffers."""
+
+    def __init__(self, slave, variables, ctype, getter, setter):
+        self.names = [v.name for v in variables]
+        n = len(variables)
+        self.n = n
+        self.vr = (ctypes.c_uint * n)(*[v.valueReference for v in variables])
+        self.values = (ctype * n)()
+        self._get = slave._functions[getter]
+        self._set = slave._functions[setter]
+        self._c = slave.component
+
+    def get(self):
+        status = self._get(self._c, self.vr, self.n, self.values)
+        if status > 1:
+            raise RuntimeError(f"{self._get.__name__} failed with status {status}")
+        return self.values
+
+    def set(self, values):
+        self.values[:] = values
+        status = self._set(self._c, self.vr, self.n, self.values)
+        if status > 1:
+            raise RuntimeError(f"{self._set.__name__} failed with status {status}")
+
+
+_TYPES = {
+    "Real": (ctypes.c_double, "fmi2GetReal", "fmi2SetReal"),
+    "Integer": (ctypes.c_int, "fmi2GetInteger", "fmi2SetInteger"),
+    "Boolean": (ctypes.c_int, "fmi2GetBoolean", "fmi2SetBoolean"),
+    "Enumeration": (ctypes.c_int, "fmi2GetInteger", "fmi2SetInteger"),
+}
+
+
+class Slave:
+    """One instantiated co-simulation FMU with fast access to its inputs and outputs."""
+
+    def __init__(self, path, instance_name=None, parameters=None, logging_on=False):
+        unzipdir, md = _unzip(path)
+        self.model_description = md
+        self.variables = {v.name: v for v in md.modelVariables}
+        self.name = instance_name or md.coSimulation.modelIdentifier
+        self.fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir,
+                             modelIdentifier=md.coSimulation.modelIdentifier,
+                             instanceName=self.name)
+        self.fmu.instantiate(loggingOn=logging_on)
+        self.fmu.setupExperiment(startTime=0.0)
+        self.fmu.enterInitializationMode()
+        for name, value in (parameters or {}).items():
+            self.set_value(name, value)
+        self.fmu.exitInitializationMode()
+        self._do_step = self.fmu._functions["fmi2DoStep"]
+        self._component = self.fmu.component
+
+    def set_value(self, name, value):
+        try:
+            v = self.variables[name]
+        except KeyError:
+            raise KeyError(f"{self.name} has no variable {name!r}") from None
+        if v.type == "Real":
+            self.fmu.setReal([v.valueReference], [float(value)])
+        elif v.type in ("Integer", "Enumeration"):
+            self.fmu.setInteger([v.valueReference], [int(value)])
+        elif v.type == "Boolean":
+            self.fmu.setBoolean([v.valueReference], [bool(value)])
+        else:
+            self.fmu.setString([v.valueReference], [str(value)])
+
+    def ports(self, names):
+        """Group ``names`` by FMI type: list of (_Port, positions of its names in ``names``)."""
+        groups = {}
+        for i, name in enumerate(names):
+            groups.setdefault(self.variables[name].type, []).append(i)
+        result = []
+        for typ, idx in groups.items():
+            ctype, getter, setter = _TYPES[typ]
+            port = _Port(self.fmu, [self.variables[names[i]] for i in idx], ctype, getter, setter)
+            result.append((port, idx))
+        return result
+
+    def outputs(self):
+        return [v.name for v in self.model_description.modelVariables if v.causality == "output"]
+
+    def do_step(self, t, h):
+        status = self._do_step(self._component, t, h, 1)
+        if status > 1:
+            raise RuntimeError(f"{self.name}: fmi2DoStep at t = {t} failed with status {status}")
+
+    def free(self):
+        try:
+            self.fmu.terminate()
+        finally:
+            self.fmu.freeInstance()
+
+
+class _Reader:
+    """Reads a list of variables of mixed types into one float buffer."""
+
+    def __init__(self, slave, names):
+        self.names = list(names)
+        self.buffer = np.zeros(len(self.names))
+        self._ports = slave.ports(self.names)
+
+    def read(self):
+        buf = self.buffer
+        for port, idx in self._ports:
+            values = port.get()
+            for j, i in enumerate(idx):
+                buf[i] = values[j]
+        return buf
+
+
+class CoreFaultManager:
+    """The fault-management core behind the same calls as the FaultManager FMU.
+
+    Lets a scenario run with the core called directly (for speed, debugging,
+    and to show the FMU computes the same thing).
+    """
+
+    def __init__(self, parameters=None):
+        from faultmanager import Manager, Params
+        from faultmanager.classes import CLASSES
+
+        self.manager = Manager(Params(**_core_parameters(parameters or {})))
+        m = self.manager
+        self.names = (["y_C", "y_hat", "soft_sensor_active", "fault_detected", "fault_class"]
+                      + [f"r_{i}" for i in range(1, 6)] + [f"symptom_{i}" for i in range(1, 6)]
+                      + [f"degree_{name}" for _, name in CLASSES]
+                      + [f"theta_pos_{i}" for i in range(4)] + [f"theta_neg_{i}" for i in range(4)]
+                      + ["G_AB_hat", "kappa_A_hat"])
+        self.buffer = np.zeros(len(self.names))
+
+    def step(self, sensors):
+        m = self.manager
+        m.step(*sensors)
+        self.buffer[:] = ([m.y_C, m.y_hat, m.soft_sensor_active, m.fault_detected, m.fault_class]
+                          + list(m.r) + list(m.symptoms) + list(m.degrees)
+                          + list(m.theta_pos) + list(m.theta_neg) + [m.G_AB_hat, m.kappa_A_hat])
+        return self.buffer
+
+
+def _core_parameters(parameters):
+    """FMI parameter names to the core's Params fields (``lambda`` is a Python keyword)."""
+    return {("lambda_" if k == "lambda" else k): v for k, v in parameters.items()}
+
+
+@dataclass
+class Scenario:
+    """One closed-loop run: trajectory, plant faults and parameters, stop time."""
+
+    name: str = "scenario"
+    stop_time: float = 20.0
+    T_0: float = 1e-3
+    trajectory: dict = None
+    plant: dict = None
+    fault_manager: dict = None
+    controller: dict = None
+    use_fault_manager: str = "fmu"   # "fmu", "core" or "none"
+
+    @classmethod
+    def from_dict(cls, data):
+        known = {k: data[k] for k in cls.__dataclass_fields__ if k in data}
+        unknown = set(data) - set(cls.__dataclass_fields__)
+        if unknown:
+            raise ValueError(f"unknown scenario keys: {', '.join(sorted(unknown))}")
+        return cls(**known)
+
+    @classmethod
+    def from_toml(cls, path):
+        import tomllib
+
+        with open(path, "rb") as f:
+            data = tomllib.load(f)
+        data.setdefault("name", Path(path).stem)
+        return cls.from_dict(data)
+
+
+def simulate(scenario, fmu_dir=None, record=None):
+    """Run ``scenario`` in closed loop; returns the recorded structured array.
+
+    ``record``: names to keep (default: everything). ``fmu_dir``: where the
+    three FMUs are (default build/fmus, or $SERVOAXIS_FMU_DIR).
+    """
+    fmu_dir = Path(fmu_dir or FMU_DIR)
+    T_0 = float(scenario.T_0)
+    n = int(round(scenario.stop_time / T_0)) + 1
+    t = np.arange(n) * T_0
+    y_ref = trajectories.make(scenario.trajectory, t)
+
+    plant = Slave(fmu_dir / "HydraulicServoAxis.fmu", "plant", scenario.plant)
+    controller = Slave(fmu_dir / "PositionController.fmu", "controller", scenario.controller)
+    mode = scenario.use_fault_manager
+    fm = None
+    try:
+        if mode == "fmu":
+            fm_params = dict(scenario.fault_manager or {})
+            fm_params.setdefault("T_0", T_0)
+            fm = Slave(fmu_dir / "FaultManager.fmu", "fault_manager", fm_params)
+            fm_in = fm.ports(list(SENSORS))
+            fm_out = _Reader(fm, fm.outputs())
+            fm_names = fm_out.names
+        elif mode == "core":
+            fm = CoreFaultManager(dict(scenario.fault_manager or {}, T_0=T_0))
+            fm_names = fm.names
+        elif mode != "none":
+            raise ValueError(f"use_fault_manager must be 'fmu', 'core' or 'none', not {mode!r}")
+        else:
+            fm_names = []
+
+        plant_out = _Reader(plant, plant.outputs())
+        (plant_u, _), = plant.ports(["u"])
+        (ctrl_in, _), = controller.ports(["y_ref", "y_C"])
+        (ctrl_u, _), = controller.ports(["u"])
+        sensor_index = [plant_out.names.index(s) for s in SENSORS]
+        y_index = plant_out.names.index("y")
+        yc_index = fm_names.index("y_C") if fm_names else None
+
+        names = ["time", "y_ref", "u"] + plant_out.names + fm_names
+        data = np.empty((n, len(names)))
+        data[:, 0] = t
+        data[:, 1] = y_ref
+        n_plant = len(plant_out.names)
+        plant_cols = slice(3, 3 + n_plant)
+        fm_cols = slice(3 + n_plant, len(names))
+
+        for k in range(n):
+            tk = t[k]
+            measured = plant_out.read()
+            data[k, plant_cols] = measured
+            sensors = [measured[i] for i in sensor_index]
+            if mode == "fmu":
+                for port, idx in fm_in:
+                    port.set([sensors[i] for i in idx])
+                fm.do_step(tk, T_0)
+                out = fm_out.read()
+                y_C = out[yc_index]
+                data[k, fm_cols] = out
+            elif mode == "core":
+                out = fm.step(sensors)
+                y_C = out[yc_index]
+                data[k, fm_cols] = out
+            else:
+                y_C = measured[y_index]
+            # Without a FaultManager a lost sensor (NaN) makes u NaN: close
+            # the valve rather than hand NaN to the plant.
+            ctrl_in.set((y_ref[k], y_C))
+            controller.do_step(tk, T_0)
+            u = ctrl_u.get()[0]
+            if not math.isfinite(u):
+                u = 0.0
+            data[k, 2] = u
+            if k < n - 1:
+                plant_u.set((u,))
+                plant.do_step(tk, T_0)
+    finally:
+        plant.free()
+        controller.free()
+        if mode == "fmu" and fm is not None:
+            fm.free()
+
+    if record is not None:
+        keep = ["time"] + [name for name in names[1:] if name in set(record)]
+        idx = [names.index(name) for name in keep]
+        data, names = data[:, idx], keep
+    result = np.empty(n, dtype=[(name, "f8") for name in names])
+    for j, name in enumerate(names):
+        result[name] = data[:, j]
+    return result
+
+
+def write_result(path, result):
+    """Write a result as CSV (fmpy.util.read_csv reads it back)."""
+    from fmpy.util import write_csv
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    write_csv(str(path), result)
+    return path

@@ -1,0 +1,137 @@
+"""Figures of merit of one closed-loop run, from its recorded result.
+
+Definitions follow the FDI benchmarks (DAMADICS, Bartys et al. 2006):
+detection delay = first fault_detected after the onset minus the onset;
+a false alarm is fault_detected while no fault has been injected; isolation
+is the class diagnosed first after the onset. All times in seconds.
+"""
+import math
+
+import numpy as np
+
+#: the class each injected fault should be diagnosed as; (sensor, sign) -> name
+SENSOR_NAMES = {1: "p_S", 2: "p_P", 3: "p_A", 4: "p_B", 5: "T_P", 6: "y_V", 7: "y"}
+PROCESS_NAMES = {1: "supply_line_congestion", 2: "return_line_congestion", 3: "internal_leakage"}
+
+
+def onset(plant):
+    """Onset time of the injected fault of a scenario's plant parameters, or None."""
+    plant = plant or {}
+    if plant.get("fault_sensor", 0):
+        return float(plant.get("fault_time", 0.0))
+    if plant.get("process_fault", 0):
+        return float(plant.get("process_fault_time", 0.0))
+    return None
+
+
+def expected_class(plant):
+    """Name of the class the fault of ``plant`` parameters should be diagnosed as.
+
+    Sensor offsets map to the paper's Table 1 rows by sign; the other sensor
+    fault kinds of the position sensor count as position-sensor faults
+    (the soft sensor must take over), of any sign.
+    """
+    plant = plant or {}
+    sensor = plant.get("fault_sensor", 0)
+    if sensor:
+        name = SENSOR_NAMES[sensor]
+        kind = plant.get("fault_kind", 1)
+        magnitude = plant.get("fault_magnitude", 0.0)
+        if kind == 1:
+            return f"{name}_offset_{'pos' if magnitude > 0 else 'neg'}"
+        return f"{name}_fault"
+    process = plant.get("process_fault", 0)
+    if process:
+        return PROCESS_NAMES[process]
+    return "fault_free"
+
+
+def first_time(t, mask, after=-math.inf):
+    """First t where ``mask`` is true and t >= after, or None."""
+    idx = np.flatnonzero(mask & (t >= after))
+    return float(t[idx[0]]) if idx.size else None
+
+
+def run_metrics(result, plant=None, class_names=None):
+    """Dict of the run's metrics (plain floats / ints / strings; None where not applicable)."""
+    t = result["time"]
+    names = result.dtype.names
+    t_fault = onset(plant)
+    m = {"duration": float(t[-1] - t[0]), "onset": t_fault, "expected": expected_class(plant)}
+
+    if "y_ref" in names and "y_true" in names:
+        settle = t >= min(1.0, t[-1])
+        end = t < (t_fault if t_fault is not None else math.inf)
+        window = settle & end
+        if window.any():
+            err = result["y_true"][window] - result["y_ref"][window]
+            m["tracking_rms"] = float(np.sqrt(np.mean(err ** 2)))
+
+    if "fault_detected" not in names:
+        return m
+
+    detected = result["fault_detected"] > 0.5
+    before = t < (t_fault if t_fault is not None else math.inf)
+    m["false_alarm_time"] = float(np.count_nonzero(detected & before) * _dt(t))
+    m["false_alarms"] = int(np.count_nonzero(np.diff(detected[before].astype(int)) == 1)
+                            + (1 if before.any() and detected[before][0] else 0))
+    m["fault_free_time"] = float(np.count_nonzero(before) * _dt(t))
+
+    if t_fault is not None:
+        t_det = first_time(t, detected, after=t_fault)
+        m["detected"] = t_det is not None
+        m["detection_delay"] = None if t_det is None else t_det - t_fault
+        cls = result["fault_class"]
+        diagnosed = (cls > 0) & (cls != 99)
+        t_iso = first_time(t, diagnosed, after=t_fault)
+        m["isolation_delay"] = None if t_iso is None else t_iso - t_fault
+        if t_iso is not None:
+            code = int(cls[np.searchsorted(t, t_iso)])
+            m["diagnosed"] = class_names.get(code, str(code)) if class_names else code
+        else:
+            m["diagnosed"] = "unknown" if (detected & (t >= t_fault)).any() else "fault_free"
+
+    if "soft_sensor_active" in names:
+        active = result["soft_sensor_active"] > 0.5
+        t_sw = first_time(t, active)
+        m["switch_time"] = t_sw
+        if t_sw is not None and "y_true" in names:
+            err = result["y_C"] - result["y_true"]
+            for after in (1.0, 10.0, 50.0, 60.0):
+                k = np.searchsorted(t, t_sw + after)
+                m[f"y_C_error_{after:g}s"] = float(abs(err[k])) if k < len(t) else None
+            win = (t >= t_sw) & (t < t_sw + 10.0)
+            m["y_C_rms_10s"] = float(np.sqrt(np.mean(err[win] ** 2))) if t[-1] >= t_sw + 10.0 else None
+    return m
+
+
+def _dt(t):
+    return float(t[1] - t[0]) if len(t) > 1 else 0.0
+
+
+def class_names():
+    """code -> name of the FaultManager's classes."""
+    from faultmanager.classes import CLASSES
+
+    return dict(CLASSES)
+
+
+def format_metrics(m):
+    """A short human-readable summary, one figure a line."""
+    lines = []
+    for key, value in m.items():
+        if value is None:
+            text = "-"
+        elif isinstance(value, bool):
+            text = "yes" if value else "no"
+        elif isinstance(value, float):
+            if key.startswith("y_C_") or key == "tracking_rms":
+                text = f"{value * 1e3:.4g} mm"
+            elif key.endswith(("delay", "time", "duration", "onset")):
+                text = f"{value * 1e3:.4g} ms" if key.endswith("delay") else f"{value:.6g} s"
+            else:
+                text = f"{value:.6g}"
+        else:
+            text = str(value)
+        lines.append(f"  {key:<22} {text}")
+    return "\n".join(lines)
