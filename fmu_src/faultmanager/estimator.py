@@ -1,0 +1,187 @@
+"""On-line estimation of the valve and chamber A model, eqs. (10) and (11).
+
+Per spool branch one :class:`~faultmanager.dsfi.DSFI` estimates
+
+    A_A ydot = sum_j a_j y_V^j ssqrt(dp) - G_AB (p_A - p_B) - kappa_A (V_0A + A_A y) pdot_A
+
+with ``dp = p_S - p_A`` for ``y_V > 0`` (eq. 10, theta_pos = a_02 ... a_32) and
+``dp = p_A - p_T`` for ``y_V < 0`` (eq. 11, theta_neg = a_01 ... a_31), and
+G_AB and kappa_A in both. The derivatives come from a state-variable filter
+``F(s) = w0^2/(s + w0)^2`` (zero-order-hold discretisation, designed with
+scipy once at construction); every regressor and the output pass through the
+same filter, so the linear-in-parameters relation holds for the filtered
+signals too (kappa term: the filtered pdot_A times the filtered V_A, exact up
+to the slow variation of V_A within the filter's memory).
+
+The filter has memory: right after the spool changes sign its output still
+carries the other branch. A branch is updated only once ``y_V`` has kept its
+sign for ``settle = ceil(8 / (w0 T_0))`` samples (the filter's impulse
+response has decayed to < 0.3 %), and only while ``|y_V| > y_V_min``: a
+spool near null carries no information about the valve characteristic
+(freeze against wind-up).
+
+The data reach the estimator delayed by ``d`` samples (a shift register), so
+that a fault detected within ``d`` samples of its onset never enters the
+estimates; the manager stops the estimator once a fault is detected.
+
+Internally the columns are scaled to order one (flows by ``Q_ref``, the
+spool travel by ``y_V_max``...); :meth:`refresh` returns SI values.
+"""
+from math import ceil, pi, sqrt
+
+from .dsfi import DSFI
+from .model import ssqrt
+
+
+def svf_design(f0, T_0):
+    """ZOH discretisation of F(s) = w0^2/(s+w0)^2 as x(k+1) = Phi x(k) + Gamma u(k).
+
+    State x = (filtered u, its derivative). Returns (Phi (2x2 nested tuple), Gamma (2-tuple)).
+    """
+    import numpy as np
+    from scipy.signal import cont2discrete
+
+    w0 = 2.0 * pi * f0
+    A = np.array([[0.0, 1.0], [-w0 * w0, -2.0 * w0]])
+    B = np.array([[0.0], [w0 * w0]])
+    C = np.eye(2)
+    D = np.zeros((2, 1))
+    Ad, Bd, _, _, _ = cont2discrete((A, B, C, D), T_0, method="zoh")
+    return ((float(Ad[0, 0]), float(Ad[0, 1])), (float(Ad[1, 0]), float(Ad[1, 1]))), (float(Bd[0, 0]), float(Bd[1, 0]))
+
+
+N_CH = 11   # filter channels: 4 pos valve columns, 4 neg, leakage, p_A, y
+
+
+class ValveEstimator:
+    """Two-branch DSFI estimation of eqs. (10)/(11) on d-delayed, SVF-filtered data."""
+
+    def __init__(self, params):
+        p = params
+        self.A_A = p.A_A
+        self.V_0A = p.V_0A
+        self.p_T = p.p_T
+        self.d = int(p.d)
+        self.y_V_max = p.y_V_max
+        self.y_V_min = p.y_V_min
+        # scales
+        self.Q_ref = p.A_A * 0.1                      # 0.1 m/s piston speed
+        self.b_ref = 32.0 / 60000.0 / sqrt(10e5)      # 32 l/min at 10 bar, full opening
+        self.g_ref = 1.0                              # valve column: ssqrt(dp) * b_ref / Q_ref
+        self.G_ref = 1e-12
+        self.kappa_ref = 1.0 / 1.4e9
+        self.p_ref = p.p_S_nom
+        w0 = 2.0 * pi * p.f_svf
+        self.settle = int(ceil(8.0 / (w0 * p.T_0)))
+        (self._p11, self._p12), (self._p21, self._p22) = svf_design(p.f_svf, p.T_0)[0]
+        self._g1, self._g2 = svf_design(p.f_svf, p.T_0)[1]
+        self.pos = DSFI(6, p.lambda_, n_min=p.n_min)
+        self.neg = DSFI(6, p.lambda_, n_min=p.n_min)
+        self.x = [0.0] * (2 * N_CH)      # filter states, channel c at 2c, 2c+1
+        self.started = False
+        self.delay = [None] * max(self.d, 1)   # shift register of the last d raw samples
+        self.k = 0
+        self.run = 0                      # consecutive delayed samples with the same y_V sign (+ pos, - neg)
+        self.active = True
+        self.a_pos = [0.0] * 4
+        self.a_neg = [0.0] * 4
+        self.G_pos = self.G_neg = 0.0
+        self.kappa_pos = self.kappa_neg = 0.0
+        self.ready_pos = self.ready_neg = False
+        self.G_AB = self.kappa_A = 0.0
+
+    # -- shift register -------------------------------------------------
+    def push(self, p_S, p_A, p_B, y_V, y):
+        """Enter the current sample; process the one of d samples ago (if active)."""
+        if not self.active:
+            return
+        if self.d == 0:
+            self._process(p_S, p_A, p_B, y_V, y)
+            return
+        d = self.delay
+        i = self.k % self.d
+        old = d[i]                       # the sample of k - d
+        d[i] = (p_S, p_A, p_B, y_V, y)
+        self.k += 1
+        if old is not None:
+            self._process(*old)
+
+    def stop(self):
+        """Stop estimation for good (switch to the soft sensor, or a detected fault)."""
+        self.active = False
+
+    # -- one delayed sample ---------------------------------------------
+    def _process(self, p_S, p_A, p_B, y_V, y):
+        ym = self.y_V_max
+        x = 1.0 if y_V > ym else (-1.0 if y_V < -ym else y_V / ym)   # ports fully open beyond y_V_max
+        k = self.b_ref / self.Q_ref
+        u = [0.0] * N_CH
+        if y_V > 0.0:
+            g = ssqrt(p_S - p_A) * k
+            u[0] = g
+            g *= x
+            u[1] = g
+            g *= x
+            u[2] = g
+            u[3] = g * x
+            self.run = self.run + 1 if self.run > 0 else 1
+        elif y_V < 0.0:
+            g = ssqrt(p_A - self.p_T) * k
+            u[4] = g
+            g *= x
+            u[5] = g
+            g *= x
+            u[6] = g
+            u[7] = g * x
+            self.run = self.run - 1 if self.run < 0 else -1
+        else:
+            self.run = 0
+        u[8] = -(p_A - p_B) * self.G_ref / self.Q_ref
+        u[9] = p_A
+        u[10] = y
+        xs = self.x
+        if not self.started:
+            # start the filters in steady state (no derivative transient)
+            for c in range(N_CH):
+                xs[2 * c] = u[c]
+                xs[2 * c + 1] = 0.0
+            self.started = True
+            return
+        p11, p12, p21, p22, g1, g2 = self._p11, self._p12, self._p21, self._p22, self._g1, self._g2
+        for c in range(N_CH):
+            j = 2 * c
+            a = xs[j]
+            b = xs[j + 1]
+            uc = u[c]
+            xs[j] = p11 * a + p12 * b + g1 * uc
+            xs[j + 1] = p21 * a + p22 * b + g2 * uc
+        run = self.run
+        if run >= self.settle and y_V > self.y_V_min:
+            est, off = self.pos, 0
+        elif -run >= self.settle and y_V < -self.y_V_min:
+            est, off = self.neg, 8
+        else:
+            return
+        V_A = self.V_0A + self.A_A * xs[20]
+        psi = [xs[off], xs[off + 2], xs[off + 4], xs[off + 6], xs[16],
+               -V_A * xs[19] * self.kappa_ref / self.Q_ref]
+        est.update(psi, self.A_A * xs[21] / self.Q_ref)
+
+    # -- results -----------------------------------------------------------
+    def _unscale(self, th):
+        b = self.b_ref
+        ym = self.y_V_max
+        a = [th[0] * b, th[1] * b / ym, th[2] * b / (ym * ym), th[3] * b / (ym * ym * ym)]
+        return a, th[4] * self.G_ref, th[5] * self.kappa_ref
+
+    def refresh(self):
+        """Back substitution of both branches; updates a_pos, a_neg, G_*, kappa_*, ready_* and
+        G_AB, kappa_A (the mean over the ready branches), all SI."""
+        self.ready_pos = self.pos.ready
+        self.ready_neg = self.neg.ready
+        self.a_pos, self.G_pos, self.kappa_pos = self._unscale(self.pos.theta)
+        self.a_neg, self.G_neg, self.kappa_neg = self._unscale(self.neg.theta)
+        G = [g for g, r in ((self.G_pos, self.ready_pos), (self.G_neg, self.ready_neg)) if r]
+        K = [g for g, r in ((self.kappa_pos, self.ready_pos), (self.kappa_neg, self.ready_neg)) if r]
+        self.G_AB = sum(G) / len(G) if G else 0.0
+        self.kappa_A = sum(K) / len(K) if K else 0.0

@@ -1,0 +1,280 @@
+"""Fuzzy symptom evaluation and diagnosis (paper, section 3.2; Table 1).
+
+Each residual is normalised by its threshold, ``z_i = r_i / thr_i`` with the
+adaptive threshold ``thr_i = c0_i + c1_i D`` (D: distance travelled by the
+model within the residual window, see parity.py), and
+fuzzified with smooth (logistic) membership functions of width ``w``:
+
+    mu_inc(z) = 1 / (1 + exp(-(z - 1)/w)),   mu_dec(z) = mu_inc(-z),
+    mu_norm(z) = 1 - mu_inc(z) - mu_dec(z)
+
+(0.5 exactly at the threshold). A rule per row of the fault-symptom table is
+the fuzzy AND (minimum) of the memberships its pattern asks for; the degree of
+``fault_free`` is the minimum of the mu_norm.
+
+Direction-dependent table. With the models of :mod:`faultmanager.parity`,
+a fault shows in a residual only if it enters the model that residual uses in
+the current spool direction (e.g. an offset of p_S shows in r_2 while
+extending and in r_4 while retracting). The table therefore holds one
+pattern per direction ("pos": y_V > 0, "neg": y_V < 0), entries -1/0/+1 or
+None (either: the entry is not used). Once a fault is detected, the
+diagnoser memorises per direction the most deflected value of each
+residual (signed) seen while the spool has kept that direction for at least
+``settle`` samples (the whole residual window lies in one direction). The
+degree of a class is the minimum over the directions seen so far and over
+the residuals; a class whose pattern is the same in both directions is also
+evaluated on the current residuals, so a position-sensor offset is
+diagnosed in the very sample it is detected. The position-sensor classes
+additionally require the five residuals to be equal (an error of y enters
+every residual identically through y(k) - y(k-W), while every other fault
+deflects the chamber-A and chamber-B models by different amounts).
+
+Decision: the class of highest degree, if at least ``level``; latched
+once no other class has a degree >= level or both directions have been
+seen; ``unknown`` (99) while symptoms exist and no class reaches ``level``.
+"""
+from math import exp
+
+from .classes import CLASSES, INDEX, PAPER_TABLE, POSITION_SENSOR_CLASSES, TABLE_CLASSES
+
+N_RES = 5
+
+
+def _sig(x):
+    if x > 50.0:
+        return 1.0
+    if x < -50.0:
+        return 0.0
+    return 1.0 / (1.0 + exp(-x))
+
+
+def memberships(z, w):
+    """(mu_dec, mu_norm, mu_inc) of a normalised residual z."""
+    inc = _sig((z - 1.0) / w)
+    dec = _sig((-z - 1.0) / w)
+    norm = 1.0 - inc - dec
+    return dec, (norm if norm > 0.0 else 0.0), inc
+
+
+def physics_table():
+    """The direction-resolved table that the models of parity.py predict (see docs/core.md).
+
+    Used when no derived table (harness/symptom_table.py) is available. Offsets follow
+    from which model each sensor enters; process faults from the paper's row, split by
+    the direction in which the faulty line carries flow.
+    """
+    t = {}
+    # residual order r1..r5; pos: r1 A/P->A(p_P) r2 A/P->A(p_S) r3,r4,r5 B/B->T
+    #                        neg: r1,r2,r5 A/A->T r3 B/P->B(p_P) r4 B/P->B(p_S)
+    t["supply_line_congestion"] = {"pos": (-1, -1, 0, 0, 0), "neg": (0, 0, 1, 1, 0)}
+    t["return_line_congestion"] = {"pos": (0, 0, -1, -1, -1), "neg": (1, 1, 0, 0, 1)}
+    # internal leakage: its sign depends on sign(p_A - p_B), i.e. on the load; no rule without data
+    t["internal_leakage"] = {"pos": (None,) * 5, "neg": (None,) * 5}
+    t["p_A_offset_pos"] = {"pos": (1, 1, 0, 0, 0), "neg": (1, 1, 0, 0, 1)}
+    t["p_A_offset_neg"] = {"pos": (-1, -1, 0, 0, 0), "neg": (-1, -1, 0, 0, -1)}
+    t["p_B_offset_pos"] = {"pos": (0, 0, -1, -1, -1), "neg": (0, 0, -1, -1, 0)}
+    t["p_B_offset_neg"] = {"pos": (0, 0, 1, 1, 1), "neg": (0, 0, 1, 1, 0)}
+    t["p_P_offset_pos"] = {"pos": (-1, 0, 0, 0, 0), "neg": (0, 0, 1, 0, 0)}
+    t["p_P_offset_neg"] = {"pos": (1, 0, 0, 0, 0), "neg": (0, 0, -1, 0, 0)}
+    t["p_S_offset_pos"] = {"pos": (0, -1, 0, 0, 0), "neg": (0, 0, 0, 1, 0)}
+    t["p_S_offset_neg"] = {"pos": (0, 1, 0, 0, 0), "neg": (0, 0, 0, -1, 0)}
+    t["y_offset_pos"] = {"pos": (1, 1, 1, 1, 1), "neg": (1, 1, 1, 1, 1)}
+    t["y_offset_neg"] = {"pos": (-1, -1, -1, -1, -1), "neg": (-1, -1, -1, -1, -1)}
+    return t
+
+
+def paper_table_undirected():
+    """The paper's Table 1 as a direction-free table (the same row for both directions)."""
+    return {c: {"pos": PAPER_TABLE[c], "neg": PAPER_TABLE[c]} for c in TABLE_CLASSES}
+
+
+class Diagnoser:
+    """Symptoms, fuzzy degrees of every class, and the diagnosis."""
+
+    def __init__(self, thresholds, table, level=0.5, width=0.15, settle=50, latch=True, y_V_min=2e-5,
+                 slopes=None):
+        self.thr0 = [float(t) for t in thresholds]
+        self.thr1 = [float(t) for t in slopes] if slopes is not None else [0.0] * N_RES
+        self.thr = list(self.thr0)
+        self.level = float(level)
+        self.w = float(width)
+        self.settle = int(settle)
+        self.latch = bool(latch)
+        self.y_V_min = float(y_V_min)
+        self.rules = []     # (class index, pos pattern, neg pattern, symmetric, is_position)
+        for name in TABLE_CLASSES:
+            row = table.get(name)
+            if row is None:
+                continue
+            pos = tuple(row["pos"])
+            neg = tuple(row["neg"])
+            if all(e is None for e in pos + neg):
+                continue            # no evidence for this class: no rule
+            self.rules.append((INDEX[name], pos, neg, pos == neg, name in POSITION_SENSOR_CLASSES))
+        self.n_classes = len(CLASSES)
+        self.degrees = [0.0] * self.n_classes
+        self.degrees[0] = 1.0
+        self.symptoms = [0] * N_RES
+        self.detected = False
+        self.fault_class = 0
+        self.latched = False
+        self.run = 0
+        self.mem = [[0.0] * N_RES, [0.0] * N_RES]    # extreme z per direction (0 pos, 1 neg)
+        self.seen = [False, False]
+        self._mus = [[0.0, 1.0, 0.0] for _ in range(N_RES)]
+        self._z = [0.0] * N_RES
+        self._invalid_idx = [i for i, (c, n) in enumerate(CLASSES) if n.endswith("_invalid")]
+
+    @staticmethod
+    def _rule(pattern, mus):
+        d = 1.0
+        for i in range(N_RES):
+            e = pattern[i]
+            if e is None:
+                continue
+            m = mus[i][e + 1]
+            if m < d:
+                d = m
+        return d
+
+    def step(self, r, y_V, invalid_class=None, D=0.0):
+        """One sample: residuals r, spool travel y_V, an invalid sensor's class (or None),
+        and D, the distance travelled in the residual window (adaptive thresholds)."""
+        thr = self.thr
+        t0 = self.thr0
+        t1 = self.thr1
+        tmax = 0.0
+        for i in range(N_RES):
+            t = t0[i] + t1[i] * D
+            thr[i] = t
+            if t > tmax:
+                tmax = t
+        iw = 1.0 / self.w
+        mus = self._mus
+        sym = self.symptoms
+        any_sym = False
+        ff = 1.0
+        z = self._z
+        for i in range(N_RES):
+            zi = r[i] / thr[i]
+            z[i] = zi
+            a = (zi - 1.0) * iw
+            inc = 1.0 if a > 50.0 else (0.0 if a < -50.0 else 1.0 / (1.0 + exp(-a)))
+            a = (-zi - 1.0) * iw
+            dec = 1.0 if a > 50.0 else (0.0 if a < -50.0 else 1.0 / (1.0 + exp(-a)))
+            norm = 1.0 - inc - dec
+            if norm < 0.0:
+                norm = 0.0
+            m = mus[i]
+            m[0] = dec
+            m[1] = norm
+            m[2] = inc
+            if norm < ff:
+                ff = norm
+            if zi > 1.0:
+                sym[i] = 1
+                any_sym = True
+            elif zi < -1.0:
+                sym[i] = -1
+                any_sym = True
+            else:
+                sym[i] = 0
+        # direction of the spool, and how long it has kept it
+        run = self.run
+        if y_V > self.y_V_min:
+            run = run + 1 if run > 0 else 1
+        elif y_V < -self.y_V_min:
+            run = run - 1 if run < 0 else -1
+        else:
+            run = 0
+        self.run = run
+        detected_now = any_sym or invalid_class is not None
+        if self.latch:
+            detected = self.detected or detected_now
+        else:
+            detected = detected_now
+            if not detected_now and (self.seen[0] or self.seen[1]):
+                self.mem = [[0.0] * N_RES, [0.0] * N_RES]
+                self.seen = [False, False]
+        self.detected = detected
+        deg = self.degrees
+        deg[0] = ff
+        mem_mus = (None, None)
+        if detected:
+            direction = 0 if run >= self.settle else (1 if -run >= self.settle else -1)
+            if direction >= 0:
+                mem = self.mem[direction]
+                for i in range(N_RES):
+                    if abs(z[i]) > abs(mem[i]):
+                        mem[i] = z[i]
+                self.seen[direction] = True
+            w = self.w
+            mem_mus = tuple([memberships(v, w) for v in self.mem[dd]] if self.seen[dd] else None
+                            for dd in (0, 1))
+        # equality of the residuals (for the position-sensor rules)
+        a = (1.0 - (max(r) - min(r)) / (2.0 * tmax)) * iw
+        mu_eq = 1.0 if a > 50.0 else (0.0 if a < -50.0 else 1.0 / (1.0 + exp(-a)))
+        best = 0.0
+        best_i = -1
+        second = 0.0
+        rule = self._rule
+        any_seen = self.seen[0] or self.seen[1]
+        for ci, pos, neg, symmetric, is_pos in self.rules:
+            d = 0.0
+            if symmetric:
+                d = rule(pos, mus)
+                if is_pos:
+                    if mu_eq < d:
+                        d = mu_eq
+                elif 1.0 - mu_eq < d and None not in pos and 0 not in pos:
+                    d = 1.0 - mu_eq     # five equal residuals are the position sensor's signature
+            if detected:
+                if any_seen and not is_pos:
+                    d_mem = 1.0
+                    mm = mem_mus[0]
+                    if mm is not None:
+                        v = rule(pos, mm)
+                        if v < d_mem:
+                            d_mem = v
+                    mm = mem_mus[1]
+                    if mm is not None:
+                        v = rule(neg, mm)
+                        if v < d_mem:
+                            d_mem = v
+                    if d_mem > d:
+                        d = d_mem
+            elif d > 1.0 - ff:
+                d = 1.0 - ff
+            deg[ci] = d
+            if is_pos and d >= self.level:
+                d += 1.0                # position-sensor faults take precedence (equal residuals)
+            if d > best:
+                second = best
+                best, best_i = d, ci
+            elif d > second:
+                second = d
+        # the invalid-sensor classes
+        for ci in self._invalid_idx:
+            deg[ci] = 0.0
+        if invalid_class is not None:
+            deg[INDEX[invalid_class]] = 1.0
+        if best > 1.0:
+            best -= 1.0
+            second = 0.0
+        deg[-1] = (1.0 - best) if detected and invalid_class is None else 0.0
+        # decision
+        if self.latched:
+            return
+        if invalid_class is not None:
+            self.fault_class = CLASSES[INDEX[invalid_class]][0]
+            self.latched = self.latch
+            return
+        if not detected:
+            self.fault_class = 0
+            return
+        if best >= self.level:
+            self.fault_class = CLASSES[best_i][0]
+            if second < self.level or (self.seen[0] and self.seen[1]):
+                self.latched = self.latch
+        else:
+            self.fault_class = 99

@@ -1,0 +1,247 @@
+"""The fault manager of one axis: detection, diagnosis, estimation, soft sensor.
+
+One call of :meth:`Manager.step` per sample (T_0), plain floats in SI units.
+Order within a sample:
+
+1. plausibility of the seven inputs: a non-finite or physically impossible
+   value marks its sensor invalid (class ``<sensor>_invalid``) and is
+   replaced by the sensor's last valid value, so nothing downstream ever
+   sees NaN;
+2. the five parity residuals (:mod:`.parity`) and the fuzzy diagnosis
+   (:mod:`.fuzzy`); residuals raise symptoms only after ``t_startup``
+   (0.1 s): the axis starts out of equilibrium (in the plant, the piston
+   jumps to 0.7 m/s within 9 ms while p_A falls to 7 bar, where entrained air
+   dominates the compressibility), a transient the window of W samples must
+   have left before the residuals mean anything;
+3. the DSFI estimation (:mod:`.estimator`) on the data of d samples ago;
+   it stops for good once a fault is detected (faulty data detected within d
+   samples never enter), and with it the switch to the soft sensor;
+4. the soft sensor (:mod:`.softsensor`): velocity of eq. (4) with the
+   current estimates (before the estimators of a branch are ready, with the
+   commissioned r_2 model: chamber A with p_S, as eq. 10), the shift
+   register of eq. (13), and on a diagnosed position-sensor fault the
+   permanent switch y_C = y_hat.
+
+The whole state is plain Python objects: ``pickle`` round trips restore it
+bit-identically (the FMU's get/set FMU state relies on this).
+"""
+from math import isfinite
+import warnings
+
+from .classes import CLASSES, INVALID_CLASS, POSITION_SENSOR_CLASSES, SENSORS
+from .estimator import ValveEstimator
+from .fuzzy import Diagnoser, physics_table
+from .model import ssqrt
+from .parity import ParityBank, ParitySet, load_commissioning, nominal_theta
+from .params import Params
+from .softsensor import SoftSensor
+
+_NAME_OF_CODE = {c: n for c, n in CLASSES}
+
+
+def _load_table(path):
+    import json
+
+    with open(path) as f:
+        data = json.load(f)
+    table = data.get("table", data)
+    return {name: {"pos": tuple(row["pos"]), "neg": tuple(row["neg"])} for name, row in table.items()}
+
+
+class Manager:
+    """Fault management of one hydraulic servo axis (see the package docstring)."""
+
+    def __init__(self, params=None):
+        p = params if params is not None else Params()
+        self.params = p
+        # commissioning: temperature-dependent parity parameters and thresholds
+        path = p.commissioning_path()
+        thresholds = None
+        self.commissioned = False
+        try:
+            data = load_commissioning(path)
+        except FileNotFoundError:
+            data = None
+        if data is not None:
+            if int(data.get("W", p.W)) != int(p.W) and p.thresholds is None:
+                raise ValueError(f"{path} was commissioned with W = {data['W']}, Params.W = {p.W}: "
+                                 "commission again or give thresholds")
+            pset = ParitySet(data["temperatures"], data["theta"])
+            overlap = float(data.get("y_V_overlap", 0.0))
+            thresholds = data["thresholds"]
+            slopes = data.get("threshold_slopes")
+            self.commissioned = True
+        else:
+            if p.commissioning_file:
+                raise FileNotFoundError(path)
+            warnings.warn("no commissioning data: nominal parity parameters and thresholds", stacklevel=2)
+            pset = ParitySet([313.15], [nominal_theta(p)])
+            overlap = 0.0
+            thresholds = [1e-3 * p.W / 50.0] * 5
+            slopes = [0.2] * 5
+        if p.thresholds is not None:
+            thresholds = list(p.thresholds)
+            slopes = None
+        if p.threshold_slopes is not None:
+            slopes = list(p.threshold_slopes)
+        self.thresholds = [float(t) for t in thresholds]
+        self.threshold_slopes = [float(t) for t in slopes] if slopes is not None else [0.0] * 5
+        tpath = p.symptom_table_path()
+        table = None
+        if tpath is not None:
+            try:
+                table = _load_table(tpath)
+            except FileNotFoundError:
+                if p.symptom_table_file:
+                    raise
+        if table is None:
+            table = physics_table()
+        self.parity = ParityBank(p, pset, overlap=overlap)
+        self.diagnoser = Diagnoser(self.thresholds, table, level=p.fuzzy_level, width=p.fuzzy_width,
+                                   settle=p.direction_settle or p.W, latch=p.latch, y_V_min=p.y_V_min,
+                                   slopes=self.threshold_slopes)
+        self.estimator = ValveEstimator(p)
+        self.soft = SoftSensor(p.T_0, p.d, p.stroke)
+        # plausibility limits and last valid values
+        pmax = p.p_max_factor * p.p_sensor_range
+        ymin, ymax = -p.y_margin, p.stroke + p.y_margin
+        yvm = p.y_V_factor * p.y_V_max
+        self._limits = ((p.p_min, pmax), (p.p_min, pmax), (p.p_min, pmax), (p.p_min, pmax),
+                        (p.T_P_min, p.T_P_max), (-yvm, yvm), (ymin, ymax))
+        self._last = [p.p_S_nom, p.p_S_nom, 0.5 * p.p_S_nom, 0.5 * p.p_S_nom, 313.15, 0.0, 0.5 * p.stroke]
+        self._first_valid = [False] * 7
+        self.invalid = [False] * 7
+        self._p_A_prev = None
+        self._k = 0
+        self._n_startup = int(round(p.t_startup / p.T_0))
+        self._zeros = [0.0] * 5
+        # outputs
+        self.y_C = 0.0
+        self.y_hat = 0.0
+        self.soft_sensor_active = False
+        self.fault_detected = False
+        self.fault_class = 0
+        self.r = [0.0] * 5
+        self.symptoms = [0] * 5
+        self.thr = list(self.thresholds)      # the current (adaptive) thresholds of r_1..r_5
+        self.degrees = list(self.diagnoser.degrees)
+        self.theta_pos = [0.0] * 4
+        self.theta_neg = [0.0] * 4
+        self.G_AB_hat = 0.0
+        self.kappa_A_hat = 0.0
+        self.v_hat = 0.0
+
+    @property
+    def fault_name(self):
+        return _NAME_OF_CODE.get(self.fault_class, "unknown")
+
+    def _velocity(self, p_S, p_A, p_B, y_V, y, dp_A):
+        """Eq. (4) with the current estimates (fallback: the commissioned r_2 model)."""
+        p = self.params
+        est = self.estimator
+        ym = p.y_V_max
+        if y_V > ym:            # ports fully open
+            y_V = ym
+        elif y_V < -ym:
+            y_V = -ym
+        if y_V > 0.0:
+            if est.ready_pos:
+                a, G, kap = est.a_pos, est.G_pos, est.kappa_pos
+                q = (a[0] + y_V * (a[1] + y_V * (a[2] + y_V * a[3]))) * ssqrt(p_S - p_A)
+                return (q - G * (p_A - p_B)) / p.A_A - kap * (p.V_0A + p.A_A * y) * dp_A / (p.A_A * p.T_0)
+            th = self.parity.theta[1]
+            off = 0
+            g = ssqrt(p_S - p_A)
+        elif y_V < 0.0:
+            if est.ready_neg:
+                a, G, kap = est.a_neg, est.G_neg, est.kappa_neg
+                q = (a[0] + y_V * (a[1] + y_V * (a[2] + y_V * a[3]))) * ssqrt(p_A - p.p_T)
+                return (q - G * (p_A - p_B)) / p.A_A - kap * (p.V_0A + p.A_A * y) * dp_A / (p.A_A * p.T_0)
+            th = self.parity.theta[1]
+            off = 7
+            g = ssqrt(p_A - p.p_T)
+        else:
+            th = self.parity.theta[1]
+            off = 0
+            g = 0.0
+        # parity theta are already divided by A_A; valve and leakage columns carry T_0, the
+        # compressibility column is per sample
+        q = (th[off] + y_V * (th[off + 1] + y_V * (th[off + 2] + y_V * th[off + 3]))) * g
+        return q - th[off + 4] * (p_A - p_B) - th[off + 5] * (p.V_0A + p.A_A * y) * dp_A / p.T_0
+
+    def step(self, p_S, p_P, p_A, p_B, T_P, y_V, y):
+        """Process one sample of the seven sensors (SI units). Updates the output attributes."""
+        # 1. plausibility
+        vals = [p_S, p_P, p_A, p_B, T_P, y_V, y]
+        invalid_class = None
+        last = self._last
+        lim = self._limits
+        inv = self.invalid
+        for i in range(7):
+            v = vals[i]
+            try:
+                v = float(v)
+                ok = isfinite(v) and lim[i][0] <= v <= lim[i][1]
+            except (TypeError, ValueError):
+                ok = False
+            if ok:
+                last[i] = v
+                vals[i] = v
+                inv[i] = False
+            else:
+                vals[i] = last[i]
+                inv[i] = True
+                if invalid_class is None:
+                    invalid_class = INVALID_CLASS[SENSORS[i]]
+        p_S, p_P, p_A, p_B, T_P, y_V, y = vals
+
+        # 2. detection and diagnosis
+        r = self.parity.step(p_S, p_P, p_A, p_B, T_P, y_V, y)
+        dg = self.diagnoser
+        # start-up: the plant starts out of equilibrium (pressures not balanced); the
+        # residuals are evaluated once their window no longer reaches into that transient
+        dg.step(r if self._k >= self._n_startup else self._zeros, y_V, invalid_class, self.parity.D)
+        self.fault_detected = dg.detected
+        self.fault_class = dg.fault_class
+
+        # 3. estimation on d-delayed data; stops at the first detection
+        est = self.estimator
+        if est.active:
+            if dg.detected:
+                est.stop()
+                self._refresh()
+            else:
+                est.push(p_S, p_A, p_B, y_V, y)
+                if self._k % self.params.theta_refresh == 0:
+                    self._refresh()
+
+        # 4. soft sensor
+        if self._p_A_prev is None:
+            self._p_A_prev = p_A
+        dp_A = p_A - self._p_A_prev
+        self._p_A_prev = p_A
+        soft = self.soft
+        y_model = soft.y_hat if self._k > 0 else y
+        v = self._velocity(p_S, p_A, p_B, y_V, y_model, dp_A)
+        self.v_hat = v
+        soft.step(y, v)
+        if not soft.active and _NAME_OF_CODE.get(self.fault_class) in POSITION_SENSOR_CLASSES:
+            soft.switch()
+        self.soft_sensor_active = soft.active
+        self.y_hat = soft.y_hat
+        self.y_C = soft.y_hat if soft.active else y
+        self._k += 1
+
+        # outputs
+        self.r = r[:]
+        self.thr = dg.thr[:]
+        self.symptoms = dg.symptoms[:]
+        self.degrees = dg.degrees[:]
+
+    def _refresh(self):
+        est = self.estimator
+        est.refresh()
+        self.theta_pos = list(est.a_pos)
+        self.theta_neg = list(est.a_neg)
+        self.G_AB_hat = est.G_AB
+        self.kappa_A_hat = est.kappa_A

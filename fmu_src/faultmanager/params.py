@@ -1,0 +1,73 @@
+"""Parameters of the fault manager (names as in INTERFACE.md; ``lambda`` is ``lambda_``)."""
+from dataclasses import dataclass
+from math import pi
+from pathlib import Path
+
+DATA_DIR = Path(__file__).resolve().parent / "data"
+
+
+@dataclass
+class Params:
+    # sampling and estimation (paper, section 3.3)
+    T_0: float = 1e-3            #: sample time [s]
+    d: int = 20                  #: delay of the estimator's data and of the soft sensor's start [samples]
+    lambda_: float = 0.9995      #: forgetting factor of the DSFI estimators
+    n_min: int = 200             #: data pairs per branch before the first estimate (Fig. 7: zeros until then)
+    f_svf: float = 40.0          #: corner frequency of the state-variable filters [Hz]
+    y_V_min: float = 2e-5        #: |y_V| below this carries no information: no estimator update [m]
+    theta_refresh: int = 10      #: samples between back substitutions for the soft sensor
+
+    # geometry (DEVELOPERS.md, nominal)
+    A_A: float = pi / 4 * 0.050 ** 2
+    A_B: float = pi / 4 * (0.050 ** 2 - 0.032 ** 2)
+    V_0A: float = 1.0e-4
+    V_0B: float = 1.2e-4
+    stroke: float = 0.300
+    p_S_nom: float = 80e5        #: supply pressure set point [Pa] (scaling only)
+    y_V_max: float = 1e-3        #: spool travel at |u| = 1 [m] (scaling, plausibility)
+    p_T: float = 0.0             #: tank pressure assumed by the models [Pa]
+    p_sensor_range: float = 160e5
+
+    # fault detection: parity equations
+    W: int = 50                  #: window of the bounded output-error residuals [samples]
+    thresholds: tuple = None     #: r_1..r_5 threshold floors c0 [m]; None: from the commissioning file
+    threshold_slopes: tuple = None  #: r_1..r_5 threshold slopes c1 [m/m of travel in the window]; None: file
+    threshold_margin: float = 1.5  #: margin on the largest fault-free |r_i| (used by commissioning)
+    commissioning_file: str = "" #: "" = the packaged data/commissioning.json
+    t_startup: float = 0.1       #: no symptoms before the axis has run this long [s] (start transient)
+
+    # fault diagnosis
+    fuzzy_level: float = 0.5     #: least degree for a diagnosis
+    fuzzy_width: float = 0.15    #: width of the membership transitions, relative to the threshold
+    symptom_table_file: str = "" #: "" = the packaged data/symptom_table.json; "paper" = physics default
+    latch: bool = True           #: fault_detected / fault_class stay once set (single-fault assumption)
+    direction_settle: int = 0    #: samples a direction must last before its symptoms are memorised; 0 = W
+
+    # plausibility of the inputs (outside: the sensor is invalid)
+    p_min: float = -5e5          #: [Pa]
+    p_max_factor: float = 1.1    #: p_max = p_max_factor * p_sensor_range
+    T_P_min: float = 233.15      #: [K]
+    T_P_max: float = 423.15      #: [K]
+    y_margin: float = 0.02       #: y may leave [0, stroke] by this much [m]
+    y_V_factor: float = 1.5      #: |y_V| <= y_V_factor * y_V_max
+
+    def commissioning_path(self):
+        return Path(self.commissioning_file) if self.commissioning_file else DATA_DIR / "commissioning.json"
+
+    def symptom_table_path(self):
+        if self.symptom_table_file == "paper":
+            return None
+        return Path(self.symptom_table_file) if self.symptom_table_file else DATA_DIR / "symptom_table.json"
+
+    def thresholds_for_plot(self, result=None):
+        """Thresholds of r_1..r_5 for plots: the floors c0 [m], or, given a recorded ``result``
+        with fields r_1 ... (and y_V, p_*), nothing more: the floors (the adaptive part needs D)."""
+        if self.thresholds is not None:
+            return list(self.thresholds)
+        import json
+
+        try:
+            with open(self.commissioning_path()) as f:
+                return list(json.load(f)["thresholds"])
+        except FileNotFoundError:
+            return [1e-3 * self.W / 50.0] * 5

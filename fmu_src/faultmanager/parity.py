@@ -1,0 +1,313 @@
+"""The five parity equations r_i = y - yhat_i, eqs. (5)-(9), in a bounded output-error form.
+
+Models (each a flow balance solved for the velocity, eq. 4 and its chamber-B
+analogue, see :mod:`faultmanager.model`), by the open valve edge:
+
+==== ============================ ============================ ==============
+r_i  y_V > 0 (extending)          y_V < 0 (retracting)          sensors
+==== ============================ ============================ ==============
+r_1  chamber A, edge P->A, p_P    chamber A, edge A->T          p_P p_A p_B
+r_2  chamber A, edge P->A, p_S    chamber A, edge A->T          p_S p_A p_B
+r_3  chamber B, edge B->T         chamber B, edge P->B, p_P     p_P p_A p_B
+r_4  chamber B, edge B->T         chamber B, edge P->B, p_S     p_S p_A p_B
+r_5  chamber B, edge B->T         chamber A, edge A->T          p_A p_B
+==== ============================ ============================ ==============
+
+(all with T_P, through the temperature-dependent parameters, and y_V.) So
+while extending r_3 = r_4 = r_5 share one model, and while retracting
+r_1 = r_2 = r_5: a supply-side sensor (p_P, p_S) can only show on the
+chamber that the supply edge feeds, i.e. on r_1 / r_2 while extending and on
+r_3 / r_4 while retracting (docs/core.md).
+
+Bounded residuals. Integrating yhat_i open loop from t = 0 would accumulate
+every model error and drift without bound (an output-error model of an
+integrating plant has no restoring force), so fault-free residuals could not
+be held below a threshold for long. Instead each yhat_i restarts from the
+measured position W samples back:
+
+    r_i(k) = y(k) - [ y(k - W) + sum_{m=k-W+1}^{k} dyhat_i(m) ]
+
+with the per-sample model increment (linear in the parameters theta_i)
+
+    dyhat_i(m) = (f_i(m) + f_i(m-1)) / 2 + theta_kappa (-/+) V (p(m) - p(m-1))
+                 + theta_air (-/+) V (1/p_abs(m-1) - 1/p_abs(m))
+    f_i(m)     = T_0 sum_j theta_ij y_V^j g(m)  (valve, eq. 1/2)
+               + theta_G T_0 (-(p_A - p_B))      (leakage)
+
+(trapezoidal rule for the flows between the samples m-1 and m).
+
+The compressibility term integrates exactly (sum of kappa V pdot T_0 is
+kappa V times the pressure change), so no derivative of a noisy pressure is
+needed. Fault-free, r_i is the model error over at most W T_0 seconds:
+bounded. A sensor offset on p_* gives a constant bias of dyhat, hence r_i
+= W T_0 times that bias; an offset step on y shows at once with its full
+size in all five residuals (y(k) is offset, y(k - W) is not yet) and
+vanishes after W samples — long enough to detect and diagnose it.
+
+Thresholds (fuzzy.py) adapt to the motion: thr_i = c0_i + c1_i D(k), with
+D(k) the distance the model travels within the window (sum of |dyhat_2|):
+the errors of a flow model, and the effect of an offset of a pressure sensor
+too, grow with the flow that passed, while noise sets the floor c0.
+
+The valve polynomial is evaluated in the opening beyond the spool overlap,
+``x = sign(y_V) max(|y_V| - x0, 0)`` (x0 found at commissioning, 0 = the
+paper's polynomial in y_V itself), clamped where the ports are fully open
+(|y_V| = y_V_max): a cubic in y_V cannot follow the kink at the overlap, and
+near null its error dominated the fault-free residuals.
+
+Compressibility: besides the liquid's kappa (eq. 4) an isothermal entrained-air
+term alpha p_atm / p_abs^2, which dominates below about 20 bar (DOMAIN.md:
+0.5 % air halves the bulk modulus at 5 bar); both integrate exactly.
+
+Parameters: for each residual 14 values, (a_0..a_3, theta_G, theta_kappa, theta_air) of
+the y_V > 0 branch and the same of the y_V < 0 branch, already divided by the
+chamber's area; sets at several fluid temperatures from commissioning
+(harness/commission.py), linearly interpolated in T_P (clamped at the ends).
+"""
+import json
+from math import sqrt
+
+N_RES = 5
+N_THETA = 14
+N_BRANCH = 7
+P_ATM = 1.01325e5
+
+# chamber of each residual per branch: "A" or "B"; supply of the P edge: "P" (p_P) or "S" (p_S)
+CHAMBER_POS = ("A", "A", "B", "B", "B")
+CHAMBER_NEG = ("A", "A", "B", "B", "A")
+SUPPLY = ("P", "S", "P", "S", None)
+
+
+def _ssqrt(x):
+    return sqrt(x) if x >= 0.0 else -sqrt(-x)
+
+
+def nominal_theta(params):
+    """Parity parameters from nominal data (linear valve, rated flow; no commissioning)."""
+    p = params
+    a1 = 32.0 / 60000.0 / sqrt(10e5) / p.y_V_max     # b_V = a1 y_V
+    kappa = 1.0 / 1.4e9
+    thetas = []
+    for i in range(N_RES):
+        th = []
+        for ch in (CHAMBER_POS[i], CHAMBER_NEG[i]):
+            A = p.A_A if ch == "A" else p.A_B
+            th += [0.0, a1 / A, 0.0, 0.0, 0.0, kappa / A, 0.0]
+        thetas.append(th)
+    return thetas
+
+
+def columns(y_V, p_S, p_P, p_A, p_B, dp_A, dp_B, y, params, x0=0.0, dq_A=0.0, dq_B=0.0):
+    """The seven active regressor columns of each residual and the branch offset (0 pos, 7 neg).
+
+    Returns (off, cols) where cols[i] is the list of 7 columns of residual i so that
+    dyhat_i = sum_j theta_i[off + j] cols[i][j]: four valve columns T_0 g x^j, the leakage
+    column, the compressibility column V dp and the entrained-air column V dq with
+    dq = 1/p_abs(m-1) - 1/p_abs(m) (isothermal air: its compressibility is
+    alpha p_atm / p_abs^2, whose integral over p is that difference), signs as in eq. (4)
+    for chamber A and its analogue for chamber B. Used by the hot path and by commissioning.
+    """
+    p = params
+    T0 = p.T_0
+    leak = -T0 * (p_A - p_B)
+    V_A = p.V_0A + p.A_A * y
+    V_B = p.V_0B + p.A_B * (p.stroke - y)
+    cA = -V_A * dp_A
+    cB = V_B * dp_B
+    qA = -V_A * dq_A
+    qB = V_B * dq_B
+    if y_V > 0.0:
+        off = 0
+        gP = _ssqrt(p_P - p_A) * T0
+        gS = _ssqrt(p_S - p_A) * T0
+        gT = _ssqrt(p_B - p.p_T) * T0
+        edges = ((gP, cA, qA), (gS, cA, qA), (gT, cB, qB), (gT, cB, qB), (gT, cB, qB))
+    elif y_V < 0.0:
+        off = N_BRANCH
+        gT = _ssqrt(p_A - p.p_T) * T0
+        gP = _ssqrt(p_P - p_B) * T0
+        gS = _ssqrt(p_S - p_B) * T0
+        edges = ((gT, cA, qA), (gT, cA, qA), (gP, cB, qB), (gS, cB, qB), (gT, cA, qA))
+    else:
+        off = 0
+        edges = ((0.0, cA, qA), (0.0, cA, qA), (0.0, cB, qB), (0.0, cB, qB), (0.0, cB, qB))
+    # the opening beyond the overlap x0 (commissioned); the ports are fully open at
+    # |y_V| = y_V_max: a spool overshoot beyond it adds no flow
+    ym = p.y_V_max - x0
+    if y_V > 0.0:
+        x = y_V - x0
+        x = 0.0 if x < 0.0 else (ym if x > ym else x)
+    else:
+        x = y_V + x0
+        x = 0.0 if x > 0.0 else (-ym if x < -ym else x)
+    x2 = x * x
+    x3 = x2 * x
+    cols = [[g, g * x, g * x2, g * x3, leak, c, q] for g, c, q in edges]
+    return off, cols
+
+
+def inv_abs(p_gauge):
+    """1 / absolute pressure (bounded below at 0.1 bar absolute)."""
+    pa = p_gauge + P_ATM
+    return 1.0 / (pa if pa > 1e4 else 1e4)
+
+
+class ParitySet:
+    """Temperature-dependent parameter sets, linearly interpolated in T_P."""
+
+    def __init__(self, temperatures, thetas):
+        # thetas[t][i] = 12 floats of residual i at temperatures[t]
+        order = sorted(range(len(temperatures)), key=lambda t: temperatures[t])
+        self.T = [float(temperatures[t]) for t in order]
+        self.thetas = [[[float(v) for v in thetas[t][i]] for i in range(N_RES)] for t in order]
+
+    def at(self, T_P):
+        T = self.T
+        if len(T) == 1 or T_P <= T[0]:
+            return [list(th) for th in self.thetas[0]]
+        if T_P >= T[-1]:
+            return [list(th) for th in self.thetas[-1]]
+        j = 1
+        while T[j] < T_P:
+            j += 1
+        w = (T_P - T[j - 1]) / (T[j] - T[j - 1])
+        lo, hi = self.thetas[j - 1], self.thetas[j]
+        return [[(1.0 - w) * a + w * b for a, b in zip(lo[i], hi[i])] for i in range(N_RES)]
+
+
+def load_commissioning(path):
+    """Read a commissioning file; returns the dict (see harness/commission.py)."""
+    with open(path) as f:
+        data = json.load(f)
+    return data
+
+
+class ParityBank:
+    """The five windowed residuals, updated once per sample."""
+
+    def __init__(self, params, parity_set, T_step=0.05, overlap=0.0):
+        self.p = params
+        self.x0 = float(overlap)
+        self.W = int(params.W)
+        if self.W < 1:
+            raise ValueError("W must be >= 1")
+        self.set = parity_set
+        self.T_step = T_step
+        self.T_used = None
+        self.theta = None
+        self.inc = [[0.0] * self.W for _ in range(N_RES)]   # ring of increments
+        self.sums = [0.0] * N_RES
+        self.yring = None
+        self.k = 0
+        self.prev = None                                    # (p_A, p_B) of the last sample
+        self.f_prev = [0.0] * N_RES                         # flow part of the last increment
+        self.r = [0.0] * N_RES
+        self.dring = [0.0] * self.W                         # |dyhat_2| per sample
+        self.D = 0.0                                        # distance travelled in the window
+
+    def step(self, p_S, p_P, p_A, p_B, T_P, y_V, y):
+        if self.T_used is None or abs(T_P - self.T_used) > self.T_step:
+            self.theta = self.set.at(T_P)
+            self.T_used = T_P
+        W = self.W
+        first = self.prev is None
+        qa = inv_abs(p_A)
+        qb = inv_abs(p_B)
+        if first:
+            self.prev = (p_A, p_B, qa, qb)
+            self.yring = [y] * W
+        prev = self.prev
+        self.prev = (p_A, p_B, qa, qb)
+        off, cols = columns(y_V, p_S, p_P, p_A, p_B, p_A - prev[0], p_B - prev[1], y, self.p, self.x0,
+                            prev[2] - qa, prev[3] - qb)
+        j = self.k % W
+        self.k += 1
+        y_old = self.yring[j]            # y(k - W)
+        self.yring[j] = y
+        theta = self.theta
+        sums = self.sums
+        inc = self.inc
+        r = self.r
+        f_prev = self.f_prev
+        recompute = j == W - 1
+        for i in range(N_RES):
+            th = theta[i]
+            c = cols[i]
+            f = (th[off] * c[0] + th[off + 1] * c[1] + th[off + 2] * c[2] + th[off + 3] * c[3]
+                 + th[off + 4] * c[4])
+            if first:
+                f_prev[i] = f
+            dy = 0.5 * (f + f_prev[i]) + th[off + 5] * c[5] + th[off + 6] * c[6]
+            if first:
+                dy = 0.0
+            f_prev[i] = f
+            ring = inc[i]
+            s = sums[i] - ring[j] + dy
+            ring[j] = dy
+            if recompute:                # no round-off accumulates in the running sum
+                s = 0.0
+                for v in ring:
+                    s += v
+            sums[i] = s
+            r[i] = y - y_old - s
+            if i == 1:
+                a = dy if dy >= 0.0 else -dy
+                dr = self.dring
+                D = self.D - dr[j] + a
+                dr[j] = a
+                if recompute:
+                    D = 0.0
+                    for v in dr:
+                        D += v
+                self.D = D
+        return r
+
+
+def regressors(y_V, p_S, p_P, p_A, p_B, y, params, x0=0.0):
+    """Vectorised per-sample regressors of the increments (numpy arrays in, R[N, 5, 12] out).
+
+    ``dyhat_i(m) = R[m, i, :] . theta_i``, exactly the increment of :class:`ParityBank`
+    (first sample: zero). For commissioning (harness/commission.py) and tests.
+    """
+    import numpy as np
+
+    y_V, p_S, p_P, p_A, p_B, y = (np.asarray(a, dtype=float) for a in (y_V, p_S, p_P, p_A, p_B, y))
+    N = len(y)
+    dp_A = np.diff(p_A, prepend=p_A[0])
+    dp_B = np.diff(p_B, prepend=p_B[0])
+    qa = np.array([inv_abs(v) for v in p_A.tolist()])
+    qb = np.array([inv_abs(v) for v in p_B.tolist()])
+    dq_A = -np.diff(qa, prepend=qa[0])
+    dq_B = -np.diff(qb, prepend=qb[0])
+    E = np.zeros((N, N_RES, N_THETA))     # flow columns at their branch offset
+    C = np.zeros((N, N_RES, N_THETA))     # compressibility columns
+    for m in range(N):
+        off, cols = columns(y_V[m], p_S[m], p_P[m], p_A[m], p_B[m], dp_A[m], dp_B[m], y[m], params, x0,
+                            dq_A[m], dq_B[m])
+        for i in range(N_RES):
+            c = cols[i]
+            E[m, i, off:off + 5] = c[:5]
+            C[m, i, off + 5] = c[5]
+            C[m, i, off + 6] = c[6]
+    R = C.copy()
+    R[1:] += 0.5 * (E[1:] + E[:-1])
+    R[0] = 0.0
+    return R
+
+
+def travel(R, theta, W):
+    """The D(k) of ParityBank: window sum of |dyhat_2| (theta: 5 x 12 at one temperature)."""
+    import numpy as np
+
+    inc = np.abs(R[:, 1, :] @ np.asarray(theta[1]))
+    return window_sums(inc, W)
+
+
+def window_sums(R, W):
+    """Sum of R over the window of W samples ending at each sample (partial at the start)."""
+    import numpy as np
+
+    cs = np.cumsum(R, axis=0)
+    out = cs.copy()
+    out[W:] -= cs[:-W]
+    return out

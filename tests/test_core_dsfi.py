@@ -1,0 +1,83 @@
+"""DSFI equals exponentially weighted batch least squares."""
+import random
+
+import numpy as np
+import pytest
+
+from faultmanager.dsfi import DSFI
+
+
+def _batch(Psi, Y, lam):
+    N = len(Y)
+    w = lam ** np.arange(N - 1, -1, -1.0)
+    M = (Psi * w[:, None]).T @ Psi
+    v = (Psi * w[:, None]).T @ Y
+    return np.linalg.solve(M, v), M
+
+
+@pytest.mark.parametrize("n,lam,N", [(4, 0.995, 2000), (6, 0.9995, 3000), (3, 1.0, 500)])
+def test_equals_weighted_batch_ls(n, lam, N):
+    rng = np.random.default_rng(n)
+    Psi = rng.normal(size=(N, n)) * rng.uniform(0.1, 10.0, size=n)
+    theta0 = rng.normal(size=n)
+    Y = Psi @ theta0 + 0.1 * rng.normal(size=N)
+    f = DSFI(n, lam)
+    for psi, y in zip(Psi.tolist(), Y.tolist()):
+        f.update(psi, y)
+    th_ref, M_ref = _batch(Psi, Y, lam)
+    th = np.array(f.theta)
+    M = np.array(f.information())
+    assert np.max(np.abs(th - th_ref)) <= 1e-9 * np.max(np.abs(th_ref))
+    assert np.max(np.abs(M - M_ref)) <= 1e-9 * np.max(np.abs(M_ref))
+    # the loss is the weighted sum of squared residuals at the estimate
+    w = lam ** np.arange(N - 1, -1, -1.0)
+    V_ref = float(np.sum(w * (Y - Psi @ th_ref) ** 2))
+    assert f.loss == pytest.approx(V_ref, rel=1e-8)
+
+
+def test_S_upper_triangular_with_nonnegative_diagonal():
+    rng = random.Random(1)
+    f = DSFI(5, 0.99)
+    for _ in range(50):
+        f.update([rng.gauss(0, 1) for _ in range(5)], rng.gauss(0, 1))
+    for i in range(5):
+        assert f.S[i][i] >= 0.0
+        for j in range(i):
+            assert f.S[i][j] == 0.0
+
+
+def test_zeros_until_enough_data_and_full_rank():
+    f = DSFI(3, 0.99, n_min=10)
+    assert f.theta == [0.0, 0.0, 0.0]
+    for k in range(9):
+        f.update([1.0, float(k), float(k * k)], 1.0)
+        assert f.theta == [0.0, 0.0, 0.0]
+    f.update([1.0, 9.0, 81.0], 1.0)
+    assert f.ready
+    assert f.theta[0] == pytest.approx(1.0)
+    # rank deficient data never give an estimate
+    g = DSFI(2, 0.99, n_min=1)
+    for _ in range(20):
+        g.update([1.0, 2.0], 3.0)
+    assert not g.ready and g.theta == [0.0, 0.0]
+
+
+def test_no_information_freezes():
+    f = DSFI(2, 0.9, min_info=1e-12)
+    for k in range(20):
+        f.update([1.0, k / 10.0], 2.0)
+    S = [row[:] for row in f.S]
+    b = f.b[:]
+    assert f.update([0.0, 0.0], 5.0) is False
+    assert f.update([float("nan"), 1.0], 5.0) is False
+    assert f.S == S and f.b == b       # no decay by forgetting while no information arrives
+
+
+def test_tracks_a_parameter_change_with_forgetting():
+    rng = np.random.default_rng(3)
+    f = DSFI(2, 0.98)
+    for k in range(3000):
+        psi = rng.normal(size=2)
+        th = (1.0, 2.0) if k < 1500 else (1.5, 2.0)
+        f.update(psi.tolist(), float(psi @ th))
+    assert f.theta == pytest.approx([1.5, 2.0], rel=1e-9)

@@ -1,0 +1,98 @@
+"""Fuzzy symptoms and the direction-resolved rules of Table 1."""
+import pytest
+
+from faultmanager.classes import CODE, INDEX, TABLE_CLASSES
+from faultmanager.fuzzy import Diagnoser, memberships, paper_table_undirected, physics_table
+
+THR = [1e-4, 2e-4, 1e-4, 1.5e-4, 1e-4]
+
+
+def _feed(dg, pattern, y_V, n, scale=3.0):
+    r = [scale * e * max(THR) if e is not None else 0.0 for e in pattern]
+    for _ in range(n):
+        dg.step(r, y_V)
+    return r
+
+
+def test_memberships():
+    for z in (-5, -1.2, -1.0, -0.5, 0.0, 0.7, 1.0, 3.0):
+        dec, norm, inc = memberships(z, 0.15)
+        assert 0.0 <= dec <= 1 and 0.0 <= norm <= 1 and 0.0 <= inc <= 1
+        assert dec + norm + inc == pytest.approx(1.0)
+    assert memberships(1.0, 0.15)[2] == pytest.approx(0.5)
+    assert memberships(-1.0, 0.15)[0] == pytest.approx(0.5)
+    assert memberships(0.0, 0.15)[1] > 0.99
+
+
+def test_fault_free_raises_nothing():
+    dg = Diagnoser(THR, physics_table())
+    for k in range(1000):
+        dg.step([0.3 * t * ((-1) ** k) for t in THR], 3e-4 if (k // 200) % 2 else -3e-4)
+    assert not dg.detected and dg.fault_class == 0
+    assert dg.degrees[0] > 0.99 and max(dg.degrees[1:]) < 0.01
+
+
+@pytest.mark.parametrize("name", [c for c in TABLE_CLASSES if physics_table()[c]["pos"][0] is not None
+                                  or physics_table()[c]["pos"][2] is not None])
+def test_each_class_from_its_two_directions(name):
+    table = physics_table()
+    dg = Diagnoser(THR, table, settle=50)
+    _feed(dg, (0,) * 5, 3e-4, 100)
+    _feed(dg, table[name]["pos"], 3e-4, 100)
+    _feed(dg, (0,) * 5, -3e-4, 60)       # reversal: the window empties
+    _feed(dg, table[name]["neg"], -3e-4, 100)
+    assert dg.detected
+    assert dg.fault_class == CODE[name], (name, dg.degrees)
+    assert dg.degrees[INDEX[name]] > 0.9
+
+
+def test_one_direction_suffices_where_it_is_unambiguous():
+    dg = Diagnoser(THR, physics_table(), settle=50)
+    _feed(dg, (0, 0, 0, 0, 0), 3e-4, 60)
+    _feed(dg, (0, -1, 0, 0, 0), 3e-4, 60)       # p_S offset + while extending: only r_2
+    assert dg.fault_class == CODE["p_S_offset_pos"] and dg.latched
+    dg = Diagnoser(THR, physics_table(), settle=50)
+    _feed(dg, (0, 0, 0, 0, 0), -3e-4, 60)
+    _feed(dg, (0, 0, 0, 1, 0), -3e-4, 60)       # ... and while retracting: only r_4
+    assert dg.fault_class == CODE["p_S_offset_pos"]
+
+
+def test_position_offset_in_the_first_sample_and_needs_equal_residuals():
+    dg = Diagnoser(THR, physics_table())
+    dg.step([0.0] * 5, 1e-4)
+    dg.step([0.02] * 5, 1e-4)
+    assert dg.detected and dg.fault_class == CODE["y_offset_pos"] and dg.latched
+    dg = Diagnoser(THR, physics_table())
+    dg.step([-0.003] * 5, -1e-4)
+    assert dg.fault_class == CODE["y_offset_neg"]
+    # all increased but very unequal: not the position sensor
+    dg = Diagnoser(THR, physics_table())
+    dg.step([3e-3, 3e-3, 1e-3, 1e-3, 1e-3], 1e-4)
+    assert dg.fault_class != CODE["y_offset_pos"]
+
+
+def test_unknown_pattern():
+    dg = Diagnoser(THR, physics_table(), settle=10)
+    _feed(dg, (1, -1, 1, -1, 0), 3e-4, 50)
+    assert dg.detected and dg.fault_class == 99
+    assert dg.degrees[-1] > 0.9
+
+
+def test_paper_table_reproduces_its_rows():
+    dg_rows = paper_table_undirected()
+    for name in TABLE_CLASSES:
+        dg = Diagnoser(THR, dg_rows, settle=5)
+        _feed(dg, dg_rows[name]["pos"], 3e-4, 20)
+        best = max(range(1, 14), key=lambda i: dg.degrees[i])
+        assert dg.degrees[INDEX[name]] > 0.9
+        if name not in ("supply_line_congestion", "internal_leakage"):
+            assert dg.fault_class == CODE[name]
+        else:   # the paper's two rows are identical: both degrees high
+            assert dg.degrees[INDEX["supply_line_congestion"]] == pytest.approx(dg.degrees[INDEX["internal_leakage"]])
+
+
+def test_invalid_sensor_class():
+    dg = Diagnoser(THR, physics_table())
+    dg.step([0.0] * 5, 0.0, invalid_class="p_B_invalid")
+    assert dg.detected and dg.fault_class == CODE["p_B_invalid"]
+    assert dg.degrees[INDEX["p_B_invalid"]] == 1.0

@@ -1,0 +1,125 @@
+"""The manager: contract of DEVELOPERS.md, pickle round trip, bad input, cost per sample."""
+import math
+import pickle
+import time
+import warnings
+
+import pytest
+
+from faultmanager import CLASSES, Manager, Params
+from faultmanager.classes import CODE
+
+
+def _inputs(N, seed=0, y_offset=0.0, k_fault=None):
+    """A motion consistent with the nominal models of both chambers (linear valve, p_T = 0)."""
+    import random
+
+    from faultmanager.parity import nominal_theta
+
+    p = Params()
+    a1 = nominal_theta(p)[1][1] * p.A_A        # b_V = a1 y_V
+    rng = random.Random(seed)
+    out = []
+    y = 0.15
+    k_AB = (p.A_B / p.A_A) ** 2
+    for k in range(N):
+        t = k * 1e-3
+        yv = 3e-4 * math.sin(2 * math.pi * 0.5 * t)
+        if yv >= 0:
+            pA = 30e5
+            pB = k_AB * (80e5 - pA)
+            v = a1 * yv * math.sqrt(80e5 - pA) / p.A_A
+        else:
+            pB = 70e5
+            pA = (80e5 - pB) / k_AB
+            v = a1 * yv * math.sqrt(pA) / p.A_A
+        yy = y + 3e-6 * rng.gauss(0, 1) + (y_offset if k_fault is not None and k >= k_fault else 0.0)
+        out.append((80e5 + 1e3 * rng.gauss(0, 1), 80e5 + 1e3 * rng.gauss(0, 1), pA, pB, 313.15, yv, yy))
+        y += v * 1e-3
+    return out
+
+
+# The synthetic inputs here are not a consistent hydraulic motion, so the logic is tested
+# with wide thresholds (5 mm); the residuals' thresholds proper come from commissioning and
+# are tested with the plant FMU (test_core_plant.py).
+WIDE = dict(thresholds=(5e-3,) * 5)
+
+
+@pytest.fixture
+def manager():
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return Manager(Params(**WIDE))
+
+
+def test_contract_attributes(manager):
+    m = manager
+    m.step(80e5, 79e5, 30e5, 20e5, 313.15, 1e-4, 0.15)
+    assert isinstance(m.y_C, float) and isinstance(m.y_hat, float)
+    assert isinstance(m.soft_sensor_active, bool) and isinstance(m.fault_detected, bool)
+    assert isinstance(m.fault_class, int)
+    assert len(m.r) == 5 and len(m.symptoms) == 5 and all(s in (-1, 0, 1) for s in m.symptoms)
+    assert len(m.degrees) == len(CLASSES)
+    assert len(m.theta_pos) == 4 and len(m.theta_neg) == 4
+    assert isinstance(m.G_AB_hat, float) and isinstance(m.kappa_A_hat, float)
+    assert Params().lambda_ < 1.0
+
+
+def test_pickle_round_trip_is_bit_identical(manager):
+    m = manager
+    data = _inputs(3000)
+    for s in data[:2000]:
+        m.step(*s)
+    m2 = pickle.loads(pickle.dumps(m))
+    for s in data[2000:]:
+        m.step(*s)
+        m2.step(*s)
+        assert (m.y_C, m.y_hat, m.r, m.degrees, m.theta_pos, m.fault_class) == \
+               (m2.y_C, m2.y_hat, m2.r, m2.degrees, m2.theta_pos, m2.fault_class)
+    assert pickle.dumps(m) == pickle.dumps(m2)
+
+
+@pytest.mark.parametrize("index,name", [(0, "p_S"), (1, "p_P"), (2, "p_A"), (3, "p_B"), (4, "T_P"),
+                                        (5, "y_V"), (6, "y")])
+@pytest.mark.parametrize("bad", [float("nan"), float("inf"), -1e9, 1e12])
+def test_bad_input_is_a_symptom_of_its_sensor_never_nan(index, name, bad):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        m = Manager(Params(**WIDE))
+    data = _inputs(500)
+    for k, s in enumerate(data):
+        s = list(s)
+        if k >= 300:
+            s[index] = bad
+        m.step(*s)
+        outs = [m.y_C, m.y_hat, m.G_AB_hat, m.kappa_A_hat] + m.r + m.degrees + m.theta_pos + m.theta_neg
+        assert all(math.isfinite(v) for v in outs)
+    assert m.fault_detected and m.fault_class == CODE[name + "_invalid"]
+    assert m.soft_sensor_active == (name == "y")
+
+
+def test_y_offset_switches_to_the_soft_sensor(manager):
+    m = manager
+    k0 = 2000
+    data = _inputs(2600, y_offset=0.02, k_fault=k0)
+    for k, s in enumerate(data):
+        m.step(*s)
+        if k == k0 - 1:
+            assert not m.fault_detected and m.y_C == s[6]
+        if k == k0:
+            assert m.fault_detected and m.fault_class == CODE["y_offset_pos"] and m.soft_sensor_active
+    # the soft sensor has not taken the offset over (the synthetic motion fits the nominal
+    # model only, so the commissioned soft-sensor model drifts somewhat here)
+    assert abs(m.y_C - (data[-1][6] - 0.02)) < abs(m.y_C - data[-1][6])
+
+
+def test_cost_per_sample(manager):
+    """Measured, reported; the aim is < 40 us (the assertion leaves room for slow CI machines)."""
+    m = manager
+    data = _inputs(5000)
+    t0 = time.perf_counter()
+    for s in data:
+        m.step(*s)
+    dt = (time.perf_counter() - t0) / len(data)
+    print(f"\nManager.step: {dt * 1e6:.1f} us per sample")
+    assert dt < 200e-6

@@ -1,0 +1,79 @@
+"""Parity equations: hot path equals the vectorised regression, bounded, y offsets show at once."""
+import numpy as np
+import pytest
+
+from faultmanager.params import Params
+from faultmanager.parity import (N_RES, ParityBank, ParitySet, nominal_theta, regressors,
+                                 window_sums)
+
+
+def _data(N=3000, seed=0):
+    rng = np.random.default_rng(seed)
+    t = np.arange(N) * 1e-3
+    y_V = 4e-4 * np.sin(2 * np.pi * 1.1 * t) + 1e-5 * rng.normal(size=N)
+    p_S = 80e5 + 1e4 * rng.normal(size=N)
+    p_P = p_S - 1e5 - 1e4 * rng.normal(size=N)
+    p_A = 35e5 + 10e5 * np.sin(2 * np.pi * 0.8 * t) + 1e4 * rng.normal(size=N)
+    p_B = 25e5 + 5e5 * np.sin(2 * np.pi * 0.6 * t) + 1e4 * rng.normal(size=N)
+    y = 0.15 + 0.05 * np.sin(2 * np.pi * 0.5 * t) + 2e-6 * rng.normal(size=N)
+    T = np.full(N, 313.15)
+    return y_V, p_S, p_P, p_A, p_B, T, y
+
+
+def test_hot_path_equals_vectorised_window():
+    p = Params(W=50)
+    th = np.array(nominal_theta(p))
+    th *= np.random.default_rng(1).uniform(0.8, 1.2, size=th.shape)
+    bank = ParityBank(p, ParitySet([313.15], [th.tolist()]))
+    y_V, p_S, p_P, p_A, p_B, T, y = _data()
+    r_hot = np.array([list(bank.step(p_S[k], p_P[k], p_A[k], p_B[k], T[k], y_V[k], y[k]))
+                      for k in range(len(y))])
+    R = regressors(y_V, p_S, p_P, p_A, p_B, y, p)
+    Rw = window_sums(R, p.W)
+    dy = y - np.concatenate([np.full(p.W, y[0]), y[:-p.W]])
+    r_vec = dy[:, None] - np.einsum("nij,ij->ni", Rw, th)
+    assert np.max(np.abs(r_hot - r_vec)) < 1e-12
+
+
+def test_zero_for_data_the_model_generates_and_bounded_for_a_wrong_model():
+    p = Params(W=40)
+    th = np.array(nominal_theta(p))
+    y_V, p_S, p_P, p_A, p_B, T, _ = _data()
+    R = regressors(y_V, p_S, p_P, p_A, p_B, np.full(len(T), 0.15), p)
+    # positions that follow model 2 exactly (V_A fixed at y = 0.15 for the regressors)
+    y = 0.15 + np.cumsum(R[:, 1, :] @ th[1])
+    pp = Params(W=40)
+    bank = ParityBank(pp, ParitySet([313.15], [th.tolist()]))
+    # the regressors used y = 0.15; recompute with the bank on the generated y: V_A differs slightly
+    r = np.array([list(bank.step(p_S[k], p_P[k], p_A[k], p_B[k], T[k], y_V[k], y[k])) for k in range(len(y))])
+    assert np.max(np.abs(r[:, 1])) < 3e-5      # only the V_A(y) of the compressibility term differs
+    # the other residuals have model errors, but a windowed residual cannot drift
+    first, last = np.abs(r[:1000]).max(axis=0), np.abs(r[-1000:]).max(axis=0)
+    assert np.all(last < 3 * first + 1e-4)
+
+
+def test_y_offset_shows_at_once_in_all_residuals_for_W_samples():
+    p = Params(W=30)
+    bank = ParityBank(p, ParitySet([313.15], [nominal_theta(p)]))
+    y_V, p_S, p_P, p_A, p_B, T, y = _data(N=1000)
+    y = y.copy()
+    k0 = 600
+    ref = ParityBank(p, ParitySet([313.15], [nominal_theta(p)]))
+    for k in range(1000):
+        yk = y[k] + (0.02 if k >= k0 else 0.0)
+        r = list(bank.step(p_S[k], p_P[k], p_A[k], p_B[k], T[k], y_V[k], yk))
+        r0 = list(ref.step(p_S[k], p_P[k], p_A[k], p_B[k], T[k], y_V[k], y[k]))
+        diff = np.array(r) - np.array(r0)
+        if k0 <= k < k0 + p.W:
+            assert diff == pytest.approx([0.02] * N_RES, abs=2e-5)   # V_A changes the compressibility term a little
+        elif k >= k0 + p.W + 1:
+            assert np.max(np.abs(diff)) < 1e-4
+
+
+def test_temperature_interpolation():
+    p = Params()
+    a = np.array(nominal_theta(p))
+    s = ParitySet([333.15, 293.15], [(2 * a).tolist(), a.tolist()])
+    assert np.allclose(s.at(313.15), 1.5 * a)
+    assert np.allclose(s.at(250.0), a)      # clamped
+    assert np.allclose(s.at(400.0), 2 * a)
