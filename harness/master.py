@@ -146,20 +146,24 @@ class Slave:
 
 
 class _Reader:
-    """Reads a list of variables of mixed types into one float buffer."""
+    """Reads a list of variables of mixed types; ``names`` are ordered by FMI type
+    so that each type's values land in one contiguous slice of ``buffer``."""
 
     def __init__(self, slave, names):
-        self.names = list(names)
+        order = {"Real": 0, "Integer": 1, "Enumeration": 1, "Boolean": 2, "String": 3}
+        self.names = sorted(names, key=lambda n: order[slave.variables[n].type])
         self.buffer = np.zeros(len(self.names))
-        self._ports = slave.ports(self.names)
+        self._slices = []
+        for port, idx in slave.ports(self.names):
+            dtype = np.float64 if port.values._type_ is ctypes.c_double else np.int32
+            view = np.frombuffer(port.values, dtype=dtype)
+            self._slices.append((port, self.buffer[idx[0]:idx[-1] + 1], view))
 
     def read(self):
-        buf = self.buffer
-        for port, idx in self._ports:
-            values = port.get()
-            for j, i in enumerate(idx):
-                buf[i] = values[j]
-        return buf
+        for port, target, view in self._slices:
+            port.get()
+            target[:] = view
+        return self.buffer
 
 
 class CoreFaultManager:
