@@ -34,10 +34,10 @@ def run_demo(out, fmu_dir=None, scenario_path=PAPER):
         from faultmanager import Params
 
         figures["Fig. 7: valve flow characteristic"] = plots.valve_characteristic(
-            result, out / "fig7_valve_characteristic.png", true_curve=plant_truth.valve_curve(result))
+            result, out / "fig7_valve_characteristic.png", true_curve=plant_truth.valve_curve())
         figures["Fig. 8: residuals and diagnosis"] = plots.residuals(
-            result, out / "fig8_residuals.png", thresholds=Params().thresholds_for_plot(result),
-            class_names=names, window=(scenario.plant["fault_time"] - 2.0, scenario.plant["fault_time"] + 3.0))
+            result, out / "fig8_residuals.png", thresholds=Params().thresholds_for_plot(),
+            class_names=names, window=(scenario.plant["fault_time"] - 1.0, scenario.plant["fault_time"] + 1.0))
     figures["Fig. 9: consolidated position"] = plots.consolidated_position(result, out / "fig9_consolidated.png") \
         if with_fm else plots.tracking(result, out / "tracking.png")
     html = report.write_demo_report(out / "report.html", scenario, m, figures)

@@ -40,25 +40,47 @@ def valve_characteristic(result, path, true_curve=None, times=(0.5, 1.0, 2.0, 5.
             ax_curve.plot(y * 1e3, b, color=color, label=f"t = {t[k]:g} s" if branch == "pos" else None)
     if true_curve is not None:
         for y in (y_pos, y_neg):
-            ax_curve.plot(y * 1e3, true_curve(y), "k--", lw=1.5, label="plant (true)" if y is y_pos else None)
+            ax_curve.plot(y * 1e3, true_curve(y), "k--", lw=1.5, label="plant edge (true)" if y is y_pos else None)
+    effective = _effective_coefficient(result)
+    if effective is not None:
+        ax_curve.plot(effective[0] * 1e3, effective[1], ".", color="C3", ms=2.5, alpha=0.6,
+                      label="plant, effective Q_A/√Δp")
     ax_curve.set_xlabel("y_V [mm]")
     ax_curve.set_ylabel("b_V [m³/(s·√Pa)]")
     ax_curve.set_title("estimated valve flow characteristic")
     ax_curve.legend(fontsize=8)
     ax_curve.grid(True, alpha=0.3)
-    # b_V at 75 % spool opening over time shows convergence of each branch.
+    # b_V at 30 % spool opening (inside the range the position loop uses) over
+    # time shows the convergence of each branch.
     for branch, sign, style in (("pos", 1.0, "-"), ("neg", -1.0, "--")):
-        yv = 0.75 * y_V_max * sign
+        yv = 0.3 * y_V_max * sign
         b = sum(result[f"theta_{branch}_{i}"] * yv ** i for i in range(4))
         ax_time.plot(t, b, style, label=f"estimate, y_V = {yv * 1e3:+.2f} mm")
         if true_curve is not None:
             ax_time.axhline(float(true_curve(np.array([yv]))[0]), color="k", ls=style, lw=0.8)
     ax_time.set_xlabel("t [s]")
     ax_time.set_ylabel("b_V [m³/(s·√Pa)]")
-    ax_time.set_title("convergence (black: plant)")
+    ax_time.set_title("convergence (black: plant edge)")
     ax_time.legend(fontsize=8)
     ax_time.grid(True, alpha=0.3)
     return _save(fig, path)
+
+
+def _effective_coefficient(result, every=20):
+    """The plant's flow into A over the paper's eq. 1 pressure drop (p_S - p_A for
+    y_V > 0, p_A to tank for y_V < 0), from the true signals: the coefficient that
+    eq. 10/11 can fit, which includes the supply line and fittings that the
+    edge coefficient leaves out. None if the result lacks the true signals."""
+    names = result.dtype.names
+    if not {"Q_A_true", "p_S_true", "p_A_true", "y_V_true"} <= set(names):
+        return None
+    y_V = result["y_V_true"][::every]
+    dp = np.where(y_V > 0.0, result["p_S_true"][::every] - result["p_A_true"][::every], result["p_A_true"][::every])
+    ok = (np.abs(y_V) > 5e-5) & (np.abs(dp) > 5e5)
+    if "fault_detected" in names:
+        ok &= result["fault_detected"][::every] < 0.5
+    # Outflow on the negative branch: Q_A < 0 with p_A > 0, so b_V < 0 there, as in eq. 2.
+    return y_V[ok], result["Q_A_true"][::every][ok] / (np.sqrt(np.abs(dp[ok])) * np.sign(dp[ok]))
 
 
 def residuals(result, path, thresholds=None, class_names=None, window=None):
@@ -73,6 +95,9 @@ def residuals(result, path, thresholds=None, class_names=None, window=None):
         if thresholds is not None:
             for s in (-1, 1):
                 ax.axhline(s * thresholds[i - 1] * 1e3, color="r", lw=0.6)
+            # Linear inside the threshold, logarithmic beyond: the fault-free
+            # noise and a 20 mm fault both stay readable.
+            ax.set_yscale("symlog", linthresh=thresholds[i - 1] * 1e3)
         ax.set_ylabel(f"r_{i} [mm]")
         ax.grid(True, alpha=0.3)
     ax = axes[5]

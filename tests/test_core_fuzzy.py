@@ -82,7 +82,7 @@ def test_paper_table_reproduces_its_rows():
     dg_rows = paper_table_undirected()
     for name in TABLE_CLASSES:
         dg = Diagnoser(THR, dg_rows, settle=5)
-        _feed(dg, dg_rows[name]["pos"], 3e-4, 20)
+        _feed(dg, dg_rows[name]["pos"], 3e-4, 40)    # settle + dwell
         best = max(range(1, 14), key=lambda i: dg.degrees[i])
         assert dg.degrees[INDEX[name]] > 0.9
         if name not in ("supply_line_congestion", "internal_leakage"):

@@ -29,15 +29,51 @@ additionally require the five residuals to be equal (an error of y enters
 every residual identically through y(k) - y(k-W), while every other fault
 deflects the chamber-A and chamber-B models by different amounts).
 
-Decision: the class of highest degree, if at least ``level``; latched
-once no other class has a degree >= level or both directions have been
-seen; ``unknown`` (99) while symptoms exist and no class reaches ``level``.
+Entries of a pattern: -1 decreased, 0 normal, +1 increased, None (not
+used), and the *weak* entries +0.5 / -0.5: "increased or normal" /
+"decreased or normal", membership 1 - mu_dec / 1 - mu_inc. A weak entry is
+where the physics fixes the sign of the residual's sensitivity but its size
+relative to the threshold depends on the operating point (e.g. an offset of
+p_A changes sqrt(p_S - p_A) of the extending model by only ~1.6 % at 1 % FS,
+so r_1/r_2 stay below threshold while extending on some trajectories, while
+sqrt(p_A) of the retracting model changes by ~4 %): a crisp "+" would reject
+the true class whenever that residual peaks just below its threshold; "either"
+(None) would give up the sign, which separates e.g. p_A from p_P offsets.
+
+Decision (evidence accumulation). While symptoms exist, the diagnosis stays
+``unknown`` (99) until one class is unambiguous: its degree is >= ``level``
+and no other class (its ambiguity partner apart, see AMBIGUOUS) reaches
+``level``, or, once both directions have been seen, it leads the runner-up
+by ``margin``; and this holds for ``dwell`` consecutive samples. Then the
+class is latched (single-fault assumption). Classes whose rows differ only
+in the direction not yet seen (e.g. p_B offset + and return-line congestion
+while extending) therefore wait for the other direction instead of the first
+of them in table order being reported. The position-sensor classes (equal
+residuals) and invalid sensors are decided in the sample they appear: the
+soft sensor must take over at once.
 """
 from math import exp
 
 from .classes import CLASSES, INDEX, PAPER_TABLE, POSITION_SENSOR_CLASSES, TABLE_CLASSES
 
 N_RES = 5
+
+#: the pair of classes the paper's Table 1 cannot separate (identical rows); either one counts
+#: as an unambiguous diagnosis against the other (both degrees are reported)
+AMBIGUOUS = frozenset({"supply_line_congestion", "internal_leakage"})
+
+#: pattern entry -> index into the 5 memberships (dec, norm, inc, not dec, not inc)
+_ENTRY_INDEX = {-1: 0, 0: 1, 1: 2, 0.5: 3, -0.5: 4}
+
+
+def _compile(pattern):
+    """A pattern (entries -1, 0, 1, +-0.5, None) as a tuple of (residual, membership index)."""
+    out = []
+    for i, e in enumerate(pattern):
+        if e is None:
+            continue
+        out.append((i, _ENTRY_INDEX[float(e) if abs(e) == 0.5 else int(e)]))
+    return tuple(out)
 
 
 def _sig(x):
@@ -54,6 +90,12 @@ def memberships(z, w):
     dec = _sig((-z - 1.0) / w)
     norm = 1.0 - inc - dec
     return dec, (norm if norm > 0.0 else 0.0), inc
+
+
+def memberships5(z, w):
+    """(mu_dec, mu_norm, mu_inc, 1 - mu_dec, 1 - mu_inc): the memberships the entries use."""
+    dec, norm, inc = memberships(z, w)
+    return dec, norm, inc, 1.0 - dec, 1.0 - inc
 
 
 def physics_table():
@@ -92,7 +134,7 @@ class Diagnoser:
     """Symptoms, fuzzy degrees of every class, and the diagnosis."""
 
     def __init__(self, thresholds, table, level=0.5, width=0.15, settle=50, latch=True, y_V_min=2e-5,
-                 slopes=None):
+                 slopes=None, margin=0.3, dwell=25):
         self.thr0 = [float(t) for t in thresholds]
         self.thr1 = [float(t) for t in slopes] if slopes is not None else [0.0] * N_RES
         self.thr = list(self.thr0)
@@ -101,7 +143,11 @@ class Diagnoser:
         self.settle = int(settle)
         self.latch = bool(latch)
         self.y_V_min = float(y_V_min)
-        self.rules = []     # (class index, pos pattern, neg pattern, symmetric, is_position)
+        self.margin = float(margin)
+        self.dwell = int(dwell)
+        self.candidate = -1         # class index that has been unambiguous ...
+        self.cand_n = 0             # ... for this many consecutive samples
+        self.rules = []     # (class index, pos pattern, neg pattern, symmetric, is_position, partner)
         for name in TABLE_CLASSES:
             row = table.get(name)
             if row is None:
@@ -110,7 +156,11 @@ class Diagnoser:
             neg = tuple(row["neg"])
             if all(e is None for e in pos + neg):
                 continue            # no evidence for this class: no rule
-            self.rules.append((INDEX[name], pos, neg, pos == neg, name in POSITION_SENSOR_CLASSES))
+            partner = -1
+            if name in AMBIGUOUS:
+                partner = INDEX[next(iter(AMBIGUOUS - {name}))]
+            self.rules.append((INDEX[name], _compile(pos), _compile(neg), pos == neg,
+                               name in POSITION_SENSOR_CLASSES, partner))
         self.n_classes = len(CLASSES)
         self.degrees = [0.0] * self.n_classes
         self.degrees[0] = 1.0
@@ -121,18 +171,15 @@ class Diagnoser:
         self.run = 0
         self.mem = [[0.0] * N_RES, [0.0] * N_RES]    # extreme z per direction (0 pos, 1 neg)
         self.seen = [False, False]
-        self._mus = [[0.0, 1.0, 0.0] for _ in range(N_RES)]
+        self._mus = [[0.0, 1.0, 0.0, 1.0, 1.0] for _ in range(N_RES)]
         self._z = [0.0] * N_RES
         self._invalid_idx = [i for i, (c, n) in enumerate(CLASSES) if n.endswith("_invalid")]
 
     @staticmethod
     def _rule(pattern, mus):
         d = 1.0
-        for i in range(N_RES):
-            e = pattern[i]
-            if e is None:
-                continue
-            m = mus[i][e + 1]
+        for i, j in pattern:
+            m = mus[i][j]
             if m < d:
                 d = m
         return d
@@ -169,6 +216,8 @@ class Diagnoser:
             m[0] = dec
             m[1] = norm
             m[2] = inc
+            m[3] = 1.0 - dec
+            m[4] = 1.0 - inc
             if norm < ff:
                 ff = norm
             if zi > 1.0:
@@ -209,24 +258,25 @@ class Diagnoser:
                         mem[i] = z[i]
                 self.seen[direction] = True
             w = self.w
-            mem_mus = tuple([memberships(v, w) for v in self.mem[dd]] if self.seen[dd] else None
+            mem_mus = tuple([memberships5(v, w) for v in self.mem[dd]] if self.seen[dd] else None
                             for dd in (0, 1))
         # equality of the residuals (for the position-sensor rules)
         a = (1.0 - (max(r) - min(r)) / (2.0 * tmax)) * iw
         mu_eq = 1.0 if a > 50.0 else (0.0 if a < -50.0 else 1.0 / (1.0 + exp(-a)))
         best = 0.0
         best_i = -1
+        best_partner = -1
         second = 0.0
         rule = self._rule
         any_seen = self.seen[0] or self.seen[1]
-        for ci, pos, neg, symmetric, is_pos in self.rules:
+        for ci, pos, neg, symmetric, is_pos, partner in self.rules:
             d = 0.0
             if symmetric:
                 d = rule(pos, mus)
                 if is_pos:
                     if mu_eq < d:
                         d = mu_eq
-                elif 1.0 - mu_eq < d and None not in pos and 0 not in pos:
+                elif 1.0 - mu_eq < d and len(pos) == N_RES and all(j in (0, 2) for _, j in pos):
                     d = 1.0 - mu_eq     # five equal residuals are the position sensor's signature
             if detected:
                 if any_seen and not is_pos:
@@ -249,9 +299,10 @@ class Diagnoser:
             if is_pos and d >= self.level:
                 d += 1.0                # position-sensor faults take precedence (equal residuals)
             if d > best:
-                second = best
-                best, best_i = d, ci
-            elif d > second:
+                if best_i != partner or best_i < 0:
+                    second = best
+                best, best_i, best_partner = d, ci, partner
+            elif d > second and ci != best_partner:
                 second = d
         # the invalid-sensor classes
         for ci in self._invalid_idx:
@@ -272,9 +323,24 @@ class Diagnoser:
         if not detected:
             self.fault_class = 0
             return
-        if best >= self.level:
+        if best_i >= 0 and CLASSES[best_i][1] in POSITION_SENSOR_CLASSES and best >= self.level \
+                and second == 0.0:
+            self.fault_class = CLASSES[best_i][0]     # equal residuals: at once
+            self.latched = self.latch
+            return
+        clear = best >= self.level and (second < self.level or (
+            self.seen[0] and self.seen[1] and best - second >= self.margin))
+        if clear:
+            if best_i == self.candidate:
+                self.cand_n += 1
+            else:
+                self.candidate = best_i
+                self.cand_n = 1
+        else:
+            self.candidate = -1
+            self.cand_n = 0
+        if clear and self.cand_n >= self.dwell:
             self.fault_class = CLASSES[best_i][0]
-            if second < self.level or (self.seen[0] and self.seen[1]):
-                self.latched = self.latch
+            self.latched = self.latch
         else:
             self.fault_class = 99

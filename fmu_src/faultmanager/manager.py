@@ -99,7 +99,8 @@ class Manager:
         self.parity = ParityBank(p, pset, overlap=overlap)
         self.diagnoser = Diagnoser(self.thresholds, table, level=p.fuzzy_level, width=p.fuzzy_width,
                                    settle=p.direction_settle or p.W, latch=p.latch, y_V_min=p.y_V_min,
-                                   slopes=self.threshold_slopes)
+                                   slopes=self.threshold_slopes, margin=p.diagnosis_margin,
+                                   dwell=p.diagnosis_dwell)
         self.estimator = ValveEstimator(p)
         self.soft = SoftSensor(p.T_0, p.d, p.stroke)
         # plausibility limits and last valid values

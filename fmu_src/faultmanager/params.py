@@ -42,6 +42,8 @@ class Params:
     symptom_table_file: str = "" #: "" = the packaged data/symptom_table.json; "paper" = physics default
     latch: bool = True           #: fault_detected / fault_class stay once set (single-fault assumption)
     direction_settle: int = 0    #: samples a direction must last before its symptoms are memorised; 0 = W
+    diagnosis_margin: float = 0.3  #: lead over the runner-up class (both directions seen) for a decision
+    diagnosis_dwell: int = 25    #: samples a class must stay unambiguous before it is latched
 
     # plausibility of the inputs (outside: the sensor is invalid)
     p_min: float = -5e5          #: [Pa]
