@@ -14,27 +14,12 @@ from pathlib import Path
 
 from . import campaign
 from .report import figure, page, table
+from faultmanager.classes import PAPER_TABLE
 
 ROOT = Path(__file__).resolve().parents[1]
 
-#: the paper's Table 1 (fault-symptom table), rows in the order of INTERFACE.md's classes 0..13;
-#: columns r_1 ... r_5, -1 decreased, 0 normal, +1 increased.
-PAPER_TABLE1 = {
-    "fault_free": (0, 0, 0, 0, 0),
-    "supply_line_congestion": (-1, -1, 1, 1, 0),
-    "return_line_congestion": (1, 1, -1, -1, 1),
-    "internal_leakage": (-1, -1, 1, 1, 0),
-    "p_A_offset_pos": (1, 1, 0, 0, 1),
-    "p_A_offset_neg": (-1, -1, 0, 0, -1),
-    "p_B_offset_pos": (0, 0, -1, -1, -1),
-    "p_B_offset_neg": (0, 0, 1, 1, 1),
-    "p_P_offset_pos": (-1, 0, 1, 0, 0),
-    "p_P_offset_neg": (1, 0, -1, 0, 0),
-    "p_S_offset_pos": (0, -1, 0, 1, 0),
-    "p_S_offset_neg": (0, 1, 0, -1, 0),
-    "y_offset_pos": (1, 1, 1, 1, 1),
-    "y_offset_neg": (-1, -1, -1, -1, -1),
-}
+#: the paper's Table 1 (fault-symptom table): the core's reference copy.
+PAPER_TABLE1 = PAPER_TABLE
 
 _SYM = {1: "+", -1: "-", 0: "0"}
 
