@@ -1,4 +1,4 @@
-"""The ``servoaxis`` command line: build, run, demo, commission, campaign, report, bench."""
+"""The ``servoaxis`` command line: build, run, demo, commission, campaign, report, regression, bench."""
 import argparse
 import sys
 from pathlib import Path
@@ -54,6 +54,13 @@ def _report(args):
     print(write_campaign_report(args.results, out=args.out))
 
 
+def _regression(args):
+    from .regression import main as regression_main
+
+    raise SystemExit(regression_main((["--update"] if args.update else [])
+                                     + (["--fmu-dir", args.fmu_dir] if args.fmu_dir else [])))
+
+
 def _bench(args):
     from .bench import run_bench
 
@@ -98,6 +105,11 @@ def main(argv=None):
     p.add_argument("results")
     p.add_argument("--out", help="HTML file (default beside the results)")
     p.set_defaults(func=_report)
+
+    p = sub.add_parser("regression", help="re-run the reference scenarios and compare (or --update them)")
+    p.add_argument("--update", action="store_true", help="rewrite tests/references/ from this build")
+    p.add_argument("--fmu-dir")
+    p.set_defaults(func=_regression)
 
     p = sub.add_parser("bench", help="benchmarks: table on the terminal, out/bench/bench.json")
     p.add_argument("--out", default="out/bench")
