@@ -4,7 +4,6 @@ Every figure is the median of repeated runs on this machine, and every
 comparison a ratio of figures measured in the same run. Results go to
 ``out/bench/bench.json`` and a table on the terminal.
 """
-import gc
 import json
 import os
 import platform
@@ -70,52 +69,153 @@ def closed_loop(fmu_dir, mode="fmu", stop_time=20.0):
     return wall / len(result) * 1e6, stop_time / wall
 
 
+def _fm_xmlslave_classes():
+    """The XmlSlave classes of the FaultManager FMUs loaded in this (Python) host."""
+    import sys
+
+    return [m.XmlSlave for name, m in list(sys.modules.items())
+            if name.startswith("FaultManager_") and name.endswith("_pkg.xmlslave")]
+
+
+def campaign_runs_per_min(fmu_dir, workers, n_runs, stop_time, mode="fmu"):
+    """Throughput of run_campaign with ``workers`` local workers on a small fault-free spec."""
+    import tempfile
+
+    from .campaign import run_campaign
+
+    spec = {"name": "bench", "seed": 0, "use_fault_manager": mode, "retries": 0,
+            "defaults": {"T_0": 1e-3, "trajectory": PAPER_TRAJECTORY},
+            "group": [{"name": "ff", "fault_free": True, "stop_time": stop_time,
+                       "temperatures_C": [40.0], "noise_seeds": list(range(1, n_runs + 1))}]}
+    with tempfile.TemporaryDirectory(prefix="bench_campaign_") as d:
+        t0 = time.perf_counter()
+        run_campaign(spec, out=Path(d) / "bench.csv", workers=workers, fmu_dir=fmu_dir, progress=False,
+                     summary=False)
+        wall = time.perf_counter() - t0
+    return n_runs / wall * 60.0
+
+
 def run_bench(out, quick=False, fmu_dir=None):
+    from . import bench_fmu
+
     fmu_dir = Path(fmu_dir or FMU_DIR)
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     repeats = 3 if quick else 5
     figures = {}
-    notes = {}
+    load = {"before": os.getloadavg()}
+    t_start = time.perf_counter()
 
-    def record(key, value, unit, what):
+    def record(key, value, unit, what, runs=None):
         figures[key] = {"value": value, "unit": unit, "what": what}
+        if runs is not None:
+            figures[key]["runs"] = runs
+        print(f"  {key}: {value:.3f} {unit}", flush=True)
 
+    def med(key, unit, what, fn):
+        value, runs = median_of(fn, repeats)
+        record(key, value, unit, what, runs)
+        return value
+
+    fm_path = fmu_dir / "FaultManager.fmu"
+    floor_path = bench_fmu.build_floor(out / "floor")
     sensors = recorded_sensors(fmu_dir=fmu_dir)
+    rows = [tuple(float(x) for x in row) for row in sensors]
+    floor_rows = [(r[-1],) for r in rows]
 
-    med, _ = median_of(lambda: plant_step_us(fmu_dir), repeats)
-    record("plant_step_us", med, "us", "HydraulicServoAxis fmi2DoStep (1 ms)")
+    med("plant_step_us", "us", "HydraulicServoAxis fmi2DoStep (1 ms)", lambda: plant_step_us(fmu_dir))
+    med("core_step_us", "us", "FaultManager core, Manager.step, called directly", lambda: core_step_us(sensors))
+    med("fmu_raw_us", "us", "FaultManager.fmu set 7 + doStep + get all outputs, raw ctypes on fmpy's FMU2Slave",
+        lambda: bench_fmu.round_trip(fm_path, bench_fmu.INPUTS, rows, "raw"))
+    med("fmu_fmpy_us", "us", "the same through fmpy's setReal/doStep/getReal/getInteger/getBoolean",
+        lambda: bench_fmu.round_trip(fm_path, bench_fmu.INPUTS, rows, "fmpy"))
+    med("floor_raw_us", "us", "trivial pythonfmu FMU (y = x), same packaging/shim, raw ctypes",
+        lambda: bench_fmu.round_trip(floor_path, ("x",), floor_rows, "raw"))
+    med("floor_fmpy_us", "us", "trivial pythonfmu FMU through fmpy's convenience methods",
+        lambda: bench_fmu.round_trip(floor_path, ("x",), floor_rows, "fmpy"))
+    os.environ["FAULTMANAGER_NO_FASTPATH"] = os.environ["BENCHFLOOR_NO_FASTPATH"] = "1"
+    try:
+        med("fmu_raw_no_fastpath_us", "us", "FaultManager.fmu raw, shim fast path off (every call through pythonfmu)",
+            lambda: bench_fmu.round_trip(fm_path, bench_fmu.INPUTS, rows, "raw"))
+        med("floor_raw_no_fastpath_us", "us", "trivial FMU raw, shim fast path off (pythonfmu's own round trip)",
+            lambda: bench_fmu.round_trip(floor_path, ("x",), floor_rows, "raw"))
+    finally:
+        del os.environ["FAULTMANAGER_NO_FASTPATH"], os.environ["BENCHFLOOR_NO_FASTPATH"]
+    v = lambda k: figures[k]["value"]  # noqa: E731
+    record("fmu_over_floor_raw", v("fmu_raw_us") / v("floor_raw_us"), "x", "FaultManager FMU / floor (raw; target <= 6)")
+    record("fmu_over_floor_fmpy", v("fmu_fmpy_us") / v("floor_fmpy_us"), "x", "FaultManager FMU / floor (fmpy)")
+    record("fmu_over_pythonfmu_floor", v("fmu_raw_us") / v("floor_raw_no_fastpath_us"), "x",
+           "FaultManager FMU (fast path) / pythonfmu's own round trip of the trivial FMU")
+    record("fmu_over_core", v("fmu_raw_us") / v("core_step_us"), "x", "FaultManager FMU raw / core called directly")
 
-    med, _ = median_of(lambda: core_step_us(sensors), repeats)
-    record("core_step_us", med, "us", "FaultManager core, Manager.step, called directly")
-
-    if (fmu_dir / "FaultManager.fmu").exists():
-        from . import bench_fmu
-
-        fmu_figures = bench_fmu.run(fmu_dir, sensors, repeats=repeats, quick=quick)
-        for key, (value, unit, what) in fmu_figures.items():
-            record(key, value, unit, what)
-
+    stop = 10.0 if quick else 20.0
     for mode in ("none", "core", "fmu"):
-        if mode == "fmu" and not (fmu_dir / "FaultManager.fmu").exists():
-            continue
-        runs = [closed_loop(fmu_dir, mode, stop_time=10.0 if quick else 20.0) for _ in range(repeats)]
-        step = statistics.median(r[0] for r in runs)
-        rtf = statistics.median(r[1] for r in runs)
+        runs = [closed_loop(fmu_dir, mode, stop_time=stop) for _ in range(repeats)]
         label = {"none": "plant + controller", "core": "plant + core + controller",
                  "fmu": "plant + FaultManager.fmu + controller"}[mode]
-        record(f"closed_loop_{mode}_step_us", step, "us", f"closed loop per step, {label}")
-        record(f"closed_loop_{mode}_rtf", rtf, "x", f"real-time factor, {label}")
+        record(f"closed_loop_{mode}_step_us", statistics.median(r[0] for r in runs), "us",
+               f"closed loop per step, {label}", [r[0] for r in runs])
+        record(f"closed_loop_{mode}_rtf", statistics.median(r[1] for r in runs), "x",
+               f"real-time factor, {label} (target >= 20 for fmu)", [r[1] for r in runs])
+    record("master_overhead_us", v("closed_loop_fmu_step_us") - v("fmu_raw_us") - v("plant_step_us"), "us",
+           "closed loop (fmu) - FaultManager FMU raw - plant doStep: controller + master")
 
-    if "fmu_step_us" in figures and "floor_step_us" in figures:
-        record("fmu_over_floor", figures["fmu_step_us"]["value"] / figures["floor_step_us"]["value"], "x",
-               "FaultManager FMU round trip / trivial pythonfmu FMU round trip")
+    # tail latency over a 10-minute simulated run (quick: 1 minute)
+    n_tail = 60000 if quick else 600000
+    times = bench_fmu.step_times(fm_path, bench_fmu.INPUTS, rows, n_tail)
+    pc = bench_fmu.percentiles(times)
+    for k, val in pc.items():
+        record(f"tail_doStep_{k}_us", val, "us", f"FaultManager fmi2DoStep over {n_tail} steps, {k} "
+               f"(targets p999 < 200, max < 1000)")
+    minute = min(60000, n_tail // 2)
+    record("first_minute_doStep_median_us", statistics.median(times[:minute]), "us", "median doStep, first minute")
+    record("last_minute_doStep_median_us", statistics.median(times[-minute:]), "us", "median doStep, last minute")
+    record("last_over_first_minute", v("last_minute_doStep_median_us") / v("first_minute_doStep_median_us"), "x",
+           "growth over the run (1 = none)")
+    # the same with the collector left running inside the step (what the facade did before)
+    n_cmp = 30000 if quick else 120000
+    classes = _fm_xmlslave_classes()
+    for c in classes:
+        c.GC_OFF_IN_STEP = False
+    try:
+        pg = bench_fmu.percentiles(bench_fmu.step_times(fm_path, bench_fmu.INPUTS, rows, n_cmp))
+    finally:
+        for c in classes:
+            c.GC_OFF_IN_STEP = True
+    pn = bench_fmu.percentiles(times[:n_cmp])
+    for k in ("p999", "max"):
+        record(f"tail_gc_in_step_{k}_us", pg[k], "us", f"doStep {k} over {n_cmp} steps, collector on in the step")
+        record(f"tail_gc_off_in_step_{k}_us", pn[k], "us", f"doStep {k}, first {n_cmp} steps, collector off in the step")
 
+    n_grow = 2000 if quick else 5000
+    for n_inst in (1, 4, 16):
+        med(f"instances_{n_inst}_step_us", "us", f"FaultManager FMU raw per step and instance, {n_inst} instances",
+            lambda: bench_fmu.instances_step_us(fm_path, bench_fmu.INPUTS, rows, n_inst, n_grow))
+    record("instances_16_over_1", v("instances_16_step_us") / v("instances_1_step_us"), "x",
+           "per-instance cost, 16 instances / 1")
+
+    all_workers = os.cpu_count() or 1
+    c_repeats = 1 if quick else 3
+    n_runs, c_stop = (2 * all_workers, 3.0) if quick else (4 * all_workers, 5.0)
+    one = [campaign_runs_per_min(fmu_dir, 1, n_runs, c_stop) for _ in range(c_repeats)]
+    record("campaign_1_worker_runs_per_min", statistics.median(one), "runs/min",
+           f"run_campaign, 1 worker, {n_runs} fault-free runs of {c_stop} s (fmu)", one)
+    many = [campaign_runs_per_min(fmu_dir, all_workers, n_runs, c_stop) for _ in range(c_repeats)]
+    record("campaign_all_workers_runs_per_min", statistics.median(many), "runs/min",
+           f"run_campaign, {all_workers} workers, same spec", many)
+    record("campaign_scaling_efficiency", v("campaign_all_workers_runs_per_min")
+           / (all_workers * v("campaign_1_worker_runs_per_min")), "x", f"throughput / ({all_workers} x one worker)")
+
+    load["after"] = os.getloadavg()
     machine = {"python": platform.python_version(), "machine": platform.machine(),
-               "cpus": os.cpu_count(), "processor": platform.processor()}
+               "cpus": os.cpu_count(), "processor": platform.processor(), "loadavg": load}
+    notes = {"quick": quick, "wall_s": time.perf_counter() - t_start,
+             "gc": "FaultManager.fmu: collector disabled inside each doStep (re-enabled after; nothing frozen)"}
     (out / "bench.json").write_text(json.dumps({"machine": machine, "repeats": repeats,
                                                 "figures": figures, "notes": notes}, indent=2))
     print(format_table(figures))
+    print(f"load average (1, 5, 15 min) before {load['before']}, after {load['after']}; "
+          f"{os.cpu_count()} CPUs")
     print(f"written: {out / 'bench.json'}")
     return figures
 

@@ -1,102 +1,200 @@
-"""Cost of one FaultManager.fmu doStep through fmpy, including the FMI calls of one step.
+"""FMU-level benchmarks: round trip per step, the floor, tail latency, growth with instances.
 
-``bench_fmu()`` (called by ``servoaxis bench``) measures, on a closed-loop-like
-input (recorded sensor values of a moving axis, synthetic here so that no plant
-FMU is needed):
-
-* ``fmu_us``: per step setReal(7 inputs) + doStep + getReal(all Real outputs)
-  + getInteger + getBoolean through fmpy's FMU2Slave (what a Python master pays);
-* ``core_us``: Manager.step on the same samples, called directly;
-* ``overhead_us``: the difference (ctypes, shim, pythonfmu's runtime, facade);
-* percentiles of the per-step time of the FMU (p50, p99, p99.9).
+* :func:`build_floor` builds ``BenchFloor.fmu``: the trivial pythonfmu FMU
+  (facade ``fmu_src/facade/floor_slave.py``: copies ``x`` to ``y``), packaged
+  exactly like FaultManager.fmu (same shim, runtime, generic facade);
+* :func:`round_trip` times set inputs + doStep + get outputs per step, either
+  through fmpy's convenience methods (``api="fmpy"``) or with raw ctypes calls
+  on fmpy's loaded FMU2Slave (``api="raw"``: own prototypes, preallocated
+  buffers; what harness/master.py does);
+* :func:`step_times` records every single fmi2DoStep (for percentiles);
+* :func:`instances_step_us` steps N instances side by side.
 """
-import math
-import sys
+import ctypes
+import statistics
+import tempfile
 import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 INPUTS = ("p_S", "p_P", "p_A", "p_B", "T_P", "y_V", "y")
 
+FLOOR_XML = """<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="BenchFloor" guid="{00000000-0000-0000-0000-000000000000}"
+  description="benchmark floor: y = x" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="BenchFloor" canHandleVariableCommunicationStepSize="false"
+    canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true"/>
+  <UnitDefinitions><Unit name="1"/><Unit name="s"><BaseUnit s="1"/></Unit></UnitDefinitions>
+  <LogCategories><Category name="logEvents"/><Category name="logStatusError"/><Category name="logStatusWarning"/></LogCategories>
+  <DefaultExperiment startTime="0.0" stopTime="1.0" stepSize="0.001"/>
+  <ModelVariables>
+    <ScalarVariable name="x" valueReference="0" description="in" causality="input" variability="continuous"><Real unit="1" start="0.0"/></ScalarVariable>
+    <ScalarVariable name="y" valueReference="1" description="out = x" causality="output" variability="discrete"><Real unit="1"/></ScalarVariable>
+    <ScalarVariable name="T_0" valueReference="2" description="sample time" causality="parameter" variability="fixed" initial="exact"><Real unit="s" start="0.001" min="1e-6" max="1"/></ScalarVariable>
+  </ModelVariables>
+  <ModelStructure><Outputs><Unknown index="2" dependencies=""/></Outputs>
+    <InitialUnknowns><Unknown index="2" dependencies="3"/></InitialUnknowns></ModelStructure>
+</fmiModelDescription>
+"""
 
-def _samples(n):
-    out = []
-    for k in range(n):
-        t = k * 1e-3
-        s = math.sin(2 * math.pi * 0.5 * t)
-        out.append([80e5, 79.5e5, 40e5 + 5e5 * s, 30e5 - 5e5 * s, 313.15, 2e-4 * s,
-                    0.15 + 0.05 * math.sin(2 * math.pi * 0.5 * t - 1.0)])
-    return out
+
+def build_floor(out_dir):
+    """BenchFloor.fmu in ``out_dir`` (same packaging and shim as FaultManager.fmu)."""
+    from .fmubuild import pyfmu
+
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    xml = out_dir / "BenchFloor.xml"
+    xml.write_text(FLOOR_XML)
+    return pyfmu.build_python_fmu("BenchFloor", xml, "floor_slave", "FloorSlave", {}, out_dir)
 
 
-def _percentile(sorted_values, q):
-    i = min(len(sorted_values) - 1, max(0, int(round(q * (len(sorted_values) - 1)))))
-    return sorted_values[i]
+class Instance:
+    """One initialised FMU2Slave with the value references of its inputs and outputs."""
+
+    def __init__(self, fmu_path, inputs, name="bench"):
+        from fmpy import extract, read_model_description
+        from fmpy.fmi2 import FMU2Slave
+
+        md = read_model_description(str(fmu_path))
+        self.unzipdir = extract(str(fmu_path), tempfile.mkdtemp(prefix="bench_"))
+        vr = {v.name: v.valueReference for v in md.modelVariables}
+        self.ins = [vr[n] for n in inputs]
+        self.outs = {t: [v.valueReference for v in md.modelVariables if v.causality == "output" and v.type == t]
+                     for t in ("Real", "Integer", "Boolean")}
+        f = self.f = FMU2Slave(guid=md.guid, unzipDirectory=self.unzipdir,
+                               modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
+        f.instantiate()
+        f.setupExperiment(startTime=0.0)
+        f.enterInitializationMode()
+        f.exitInitializationMode()
+
+    def raw(self):
+        """(set(values), do_step(t, h), get()) on the C functions, buffers preallocated."""
+        dll, c = self.f.dll, self.f.component
+
+        def proto(name, value_type=ctypes.c_void_p):
+            fn = dll[name]
+            fn.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_size_t, value_type]
+            fn.restype = ctypes.c_int
+            return fn
+        set_real, get_real = proto("fmi2SetReal"), proto("fmi2GetReal")
+        get_int, get_bool = proto("fmi2GetInteger"), proto("fmi2GetBoolean")
+        do = dll["fmi2DoStep"]
+        do.argtypes = [ctypes.c_void_p, ctypes.c_double, ctypes.c_double, ctypes.c_int]
+        do.restype = ctypes.c_int
+        vin = (ctypes.c_uint * len(self.ins))(*self.ins)
+        xin = (ctypes.c_double * len(self.ins))()
+        groups = []
+        for fn, t, ct in ((get_real, "Real", ctypes.c_double), (get_int, "Integer", ctypes.c_int),
+                          (get_bool, "Boolean", ctypes.c_int)):
+            if self.outs[t]:
+                groups.append((fn, (ctypes.c_uint * len(self.outs[t]))(*self.outs[t]), len(self.outs[t]),
+                               (ct * len(self.outs[t]))()))
+        n_in = len(self.ins)
+
+        def set_inputs(values):
+            xin[:] = values
+            if set_real(c, vin, n_in, xin) > 1:
+                raise RuntimeError("fmi2SetReal failed")
+
+        def do_step(t, h):
+            if do(c, t, h, 1) > 1:
+                raise RuntimeError("fmi2DoStep failed")
+
+        def get_outputs():
+            for fn, vr, n, buf in groups:
+                if fn(c, vr, n, buf) > 1:
+                    raise RuntimeError("fmi2Get* failed")
+        return set_inputs, do_step, get_outputs
+
+    def fmpy(self):
+        f, ins, outs = self.f, self.ins, self.outs
+        getters = [(g, outs[t]) for g, t in ((f.getReal, "Real"), (f.getInteger, "Integer"),
+                                             (f.getBoolean, "Boolean")) if outs[t]]
+
+        def set_inputs(values):
+            f.setReal(ins, values)
+
+        def get_outputs():
+            for g, vr in getters:
+                g(vr)
+        return set_inputs, f.doStep, get_outputs
+
+    def free(self):
+        self.f.terminate()
+        self.f.freeInstance()
 
 
-def bench_fmu(fmu_path=None, steps=20000, warmup=2000):
-    """Measure; returns a dict of microseconds per step (see the module docstring)."""
-    from fmpy import extract, read_model_description
-    from fmpy.fmi2 import FMU2Slave
-
-    fmu_path = Path(fmu_path or ROOT / "build" / "fmus" / "FaultManager.fmu")
-    md = read_model_description(str(fmu_path))
-    unz = extract(str(fmu_path))
-    vr = {v.name: v.valueReference for v in md.modelVariables}
-    ins = [vr[n] for n in INPUTS]
-    outs = {t: [v.valueReference for v in md.modelVariables if v.causality == "output" and v.type == t]
-            for t in ("Real", "Integer", "Boolean")}
-    data = _samples(warmup + steps)
-
-    f = FMU2Slave(guid=md.guid, unzipDirectory=unz, modelIdentifier="FaultManager", instanceName="bench")
-    f.instantiate()
-    f.setupExperiment(startTime=0.0)
-    f.enterInitializationMode()
-    f.exitInitializationMode()
-    setReal, doStep, getReal, getInteger, getBoolean = f.setReal, f.doStep, f.getReal, f.getInteger, f.getBoolean
-    ro, io, bo = outs["Real"], outs["Integer"], outs["Boolean"]
-    clock = time.perf_counter
-    per_step = []
-    t = 0.0
-    for k, u in enumerate(data):
+def round_trip(fmu_path, inputs, rows, api="raw", warmup=500):
+    """Mean microseconds per step of set inputs + doStep + get all outputs over ``rows``."""
+    inst = Instance(fmu_path, inputs)
+    try:
+        set_inputs, do_step, get_outputs = inst.raw() if api == "raw" else inst.fmpy()
+        clock = time.perf_counter
+        t = 0.0
+        for row in rows[:warmup]:
+            set_inputs(row)
+            do_step(t, 1e-3)
+            get_outputs()
+            t += 1e-3
         t0 = clock()
-        setReal(ins, u)
-        doStep(t, 1e-3)
-        getReal(ro)
-        getInteger(io)
-        getBoolean(bo)
-        if k >= warmup:
-            per_step.append(clock() - t0)
-        t += 1e-3
-    f.terminate()
-    f.freeInstance()
-
-    sys.path.insert(0, str(ROOT / "fmu_src"))
-    from faultmanager import Manager, Params
-
-    m = Manager(Params())
-    for u in data[:warmup]:
-        m.step(*u)
-    t0 = clock()
-    for u in data[warmup:]:
-        m.step(*u)
-    core = (clock() - t0) / steps
-
-    s = sorted(per_step)
-    fmu = sum(per_step) / len(per_step)
-    return {
-        "fmu_us": fmu * 1e6,
-        "core_us": core * 1e6,
-        "overhead_us": (fmu - core) * 1e6,
-        "p50_us": _percentile(s, 0.5) * 1e6,
-        "p99_us": _percentile(s, 0.99) * 1e6,
-        "p999_us": _percentile(s, 0.999) * 1e6,
-        "steps": steps,
-        "outputs_read": len(ro) + len(io) + len(bo),
-        "fmu": str(fmu_path),
-    }
+        for row in rows[warmup:]:
+            set_inputs(row)
+            do_step(t, 1e-3)
+            get_outputs()
+            t += 1e-3
+        return (clock() - t0) / (len(rows) - warmup) * 1e6
+    finally:
+        inst.free()
 
 
-if __name__ == "__main__":
-    for k, v in bench_fmu(*sys.argv[1:2]).items():
-        print(f"{k:12s} {v:.2f}" if isinstance(v, float) else f"{k:12s} {v}")
+def step_times(fmu_path, inputs, rows, n_steps):
+    """Every single fmi2DoStep time [us] of one instance over ``n_steps`` (rows replayed cyclically);
+    inputs set and outputs read each step (raw calls), only the doStep timed."""
+    inst = Instance(fmu_path, inputs)
+    try:
+        set_inputs, do_step, get_outputs = inst.raw()
+        clock = time.perf_counter_ns
+        out = [0] * n_steps
+        m = len(rows)
+        t = 0.0
+        for k in range(n_steps):
+            set_inputs(rows[k % m])
+            t0 = clock()
+            do_step(t, 1e-3)
+            out[k] = clock() - t0
+            get_outputs()
+            t += 1e-3
+        return [x * 1e-3 for x in out]
+    finally:
+        inst.free()
+
+
+def instances_step_us(fmu_path, inputs, rows, n_instances, n_steps):
+    """Mean microseconds per step and instance with ``n_instances`` stepped side by side."""
+    insts = [Instance(fmu_path, inputs, name=f"fm{i}") for i in range(n_instances)]
+    try:
+        calls = [i.raw() for i in insts]
+        m = len(rows)
+        t = 0.0
+        t0 = time.perf_counter()
+        for k in range(n_steps):
+            row = rows[k % m]
+            for set_inputs, do_step, get_outputs in calls:
+                set_inputs(row)
+                do_step(t, 1e-3)
+                get_outputs()
+            t += 1e-3
+        return (time.perf_counter() - t0) / (n_steps * n_instances) * 1e6
+    finally:
+        for i in insts:
+            i.free()
+
+
+def percentiles(values):
+    s = sorted(values)
+
+    def q(p):
+        return s[min(len(s) - 1, int(round(p * (len(s) - 1))))]
+    return {"median": statistics.median(s), "p99": q(0.99), "p999": q(0.999), "max": s[-1]}

@@ -62,6 +62,7 @@ class _Port:
         self._get = slave._functions[getter]
         self._set = slave._functions[setter]
         self._c = slave.component
+        self._slave = None   # the Slave, set by Slave.ports (for raw calls)
 
     def get(self):
         status = self._get(self._c, self.vr, self.n, self.values)
@@ -127,6 +128,7 @@ class Slave:
         for typ, idx in groups.items():
             ctype, getter, setter = _TYPES[typ]
             port = _Port(self.fmu, [self.variables[names[i]] for i in idx], ctype, getter, setter)
+            port._slave = self
             result.append((port, idx))
         return result
 
@@ -138,11 +140,55 @@ class Slave:
         if status > 1:
             raise RuntimeError(f"{self.name}: fmi2DoStep at t = {t} failed with status {status}")
 
+    def raw_do_step(self):
+        """``do_step(t, h)`` straight on the C function (own ctypes prototype), status checked."""
+        f = self.fmu.dll["fmi2DoStep"]  # a new function object: fmpy's own keeps its argtypes
+        f.argtypes = [ctypes.c_void_p, ctypes.c_double, ctypes.c_double, ctypes.c_int]
+        f.restype = ctypes.c_int
+        c, name = self._component, self.name
+
+        def do_step(t, h):
+            status = f(c, t, h, 1)
+            if status > 1:
+                raise RuntimeError(f"{name}: fmi2DoStep at t = {t} failed with status {status}")
+        return do_step
+
     def free(self):
         try:
             self.fmu.terminate()
         finally:
             self.fmu.freeInstance()
+
+
+def _raw_call(slave, function, names):
+    """``call(address)``: fmi2Get/SetReal of ``names`` on the doubles at ``address``.
+
+    An own ctypes prototype of the C function taking the values as a plain
+    address, so that the loop can point it into a row of the result array.
+    """
+    f = slave.fmu.dll[function]  # a new function object: fmpy's own keeps its argtypes
+    f.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_size_t, ctypes.c_void_p]
+    f.restype = ctypes.c_int
+    vrs = (ctypes.c_uint * len(names))(*[slave.variables[n].valueReference for n in names])
+    vr_address, n, c, who = ctypes.addressof(vrs), len(names), slave._component, slave.name
+
+    def call(address, _keep=vrs):
+        status = f(c, vr_address, n, address)
+        if status > 1:
+            raise RuntimeError(f"{who}: {function} failed with status {status}")
+    return call
+
+
+def _raw_set(slave, names):
+    return _raw_call(slave, "fmi2SetReal", names)
+
+
+def _raw_get(slave, names):
+    return _raw_call(slave, "fmi2GetReal", names)
+
+
+def _concat(lists):
+    return [x for xs in lists for x in xs]
 
 
 class _Reader:
@@ -158,6 +204,29 @@ class _Reader:
             dtype = np.float64 if port.values._type_ is ctypes.c_double else np.int32
             view = np.frombuffer(port.values, dtype=dtype)
             self._slices.append((port, self.buffer[idx[0]:idx[-1] + 1], view))
+
+    def raw_reads(self, first_column):
+        """[(get(address), byte offset)]: each Real group read straight into a row of float64
+        whose column ``first_column`` holds ``names[0]``."""
+        reads = []
+        for port, target, view in self._slices:
+            if port.values._type_ is ctypes.c_double:
+                col = first_column + self.names.index(port.names[0])
+                reads.append((_raw_call(port._slave, "fmi2GetReal", port.names), col * 8))
+        return reads
+
+    def int_slices(self, first_column):
+        """[(fill() -> int32 view of the values just read, column slice)] of the non-Real groups."""
+        out = []
+        for port, target, view in self._slices:
+            if port.values._type_ is not ctypes.c_double:
+                col = first_column + self.names.index(port.names[0])
+
+                def fill(port=port, view=view):
+                    port.get()
+                    return view
+                out.append((fill, slice(col, col + port.n)))
+        return out
 
     def read(self):
         for port, target, view in self._slices:
@@ -276,38 +345,90 @@ def simulate(scenario, fmu_dir=None, record=None):
         data[:, 0] = t
         data[:, 1] = y_ref
         n_plant = len(plant_out.names)
-        plant_cols = slice(3, 3 + n_plant)
-        fm_cols = slice(3 + n_plant, len(names))
+        plant_col = 3
+
+        # The loop works in place on the rows of ``data``: every FMI call reads
+        # its Real values from, or writes them to, their column of row k (a
+        # pointer into ``data``), so a step allocates nothing and copies nothing.
+        row_bytes = data.strides[0]
+        base = data.ctypes.data
+        f8 = data.itemsize
+        plant_reads = plant_out.raw_reads(plant_col)
+        plant_ints = plant_out.int_slices(plant_col)
+        u_off = 2 * f8
+        y_off = (plant_col + y_index) * f8
+        if mode == "fmu":
+            fm_col = 3 + n_plant
+            fm_reads = fm_out.raw_reads(fm_col)
+            fm_ints = fm_out.int_slices(fm_col)
+            fm_set = _raw_set(fm, [SENSORS[i] for i in _concat(idx for _, idx in fm_in)])
+            sensor_cols = [plant_col + sensor_index[i] for i in _concat(idx for _, idx in fm_in)]
+            contiguous = sensor_cols == list(range(sensor_cols[0], sensor_cols[0] + len(sensor_cols)))
+            sensor_off = sensor_cols[0] * f8
+            sensor_buf = (ctypes.c_double * len(sensor_cols))()
+            yc_off = (fm_col + yc_index) * f8
+            fm_step = fm.raw_do_step()
+        elif mode == "core":
+            fm_cols = slice(3 + n_plant, len(names))
+            sensor_cols = [plant_col + i for i in sensor_index]
+            yc_off = None
+        else:
+            yc_off = y_off
+        ctrl_set_ref = _raw_set(controller, ["y_ref"])
+        ctrl_set_yc = _raw_set(controller, ["y_C"])
+        ctrl_get_u = _raw_get(controller, ["u"])
+        ctrl_step = controller.raw_do_step()
+        plant_set_u = _raw_set(plant, ["u"])
+        plant_step = plant.raw_do_step()
+        isfinite = math.isfinite
+        times = t.tolist()
+        ctrl_in_buf = (ctypes.c_double * 1)()
+        last = n - 1
 
         for k in range(n):
-            tk = t[k]
-            measured = plant_out.read()
-            data[k, plant_cols] = measured
-            sensors = [measured[i] for i in sensor_index]
+            tk = times[k]
+            row = base + k * row_bytes
+            for get, off in plant_reads:
+                get(row + off)
+            for fill, cols in plant_ints:
+                data[k, cols] = fill()
             if mode == "fmu":
-                for port, idx in fm_in:
-                    port.set([sensors[i] for i in idx])
-                fm.do_step(tk, T_0)
-                out = fm_out.read()
-                y_C = out[yc_index]
-                data[k, fm_cols] = out
+                if contiguous:
+                    fm_set(row + sensor_off)
+                else:
+                    values = data[k]
+                    for j, col in enumerate(sensor_cols):
+                        sensor_buf[j] = values[col]
+                    fm_set(ctypes.addressof(sensor_buf))
+                fm_step(tk, T_0)
+                for get, off in fm_reads:
+                    get(row + off)
+                for fill, cols in fm_ints:
+                    data[k, cols] = fill()
+                y_off_k = row + yc_off
             elif mode == "core":
-                out = fm.step(sensors)
-                y_C = out[yc_index]
+                values = data[k]
+                out = fm.step([values[c] for c in sensor_cols])
                 data[k, fm_cols] = out
+                y_off_k = None
+                y_C = out[yc_index]
             else:
-                y_C = measured[y_index]
+                y_off_k = row + y_off
             # Without a FaultManager a lost sensor (NaN) makes u NaN: close
             # the valve rather than hand NaN to the plant.
-            ctrl_in.set((y_ref[k], y_C))
-            controller.do_step(tk, T_0)
-            u = ctrl_u.get()[0]
-            if not math.isfinite(u):
-                u = 0.0
-            data[k, 2] = u
-            if k < n - 1:
-                plant_u.set((u,))
-                plant.do_step(tk, T_0)
+            ctrl_set_ref(row + 8)
+            if y_off_k is None:
+                ctrl_in_buf[0] = y_C
+                ctrl_set_yc(ctypes.addressof(ctrl_in_buf))
+            else:
+                ctrl_set_yc(y_off_k)
+            ctrl_step(tk, T_0)
+            ctrl_get_u(row + u_off)
+            if not isfinite(data[k, 2]):
+                data[k, 2] = 0.0
+            if k < last:
+                plant_set_u(row + u_off)
+                plant_step(tk, T_0)
     finally:
         plant.free()
         controller.free()

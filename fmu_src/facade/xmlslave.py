@@ -9,9 +9,15 @@ this class does the rest:
 * reads ``resources/modelDescription.xml`` (the authored file, with the
   build's GUID) and registers exactly its variables, value references and
   start values, so the XML and the code cannot disagree;
-* keeps one value list per FMI type indexed by value reference; ``get_*``
-  is a list lookup, ``do_step`` calls generated code (no per-step name
-  lookups, no per-step allocation beyond the core's own);
+* keeps one value array per FMI type indexed by value reference (Real,
+  Integer and Boolean in ctypes arrays, i.e. C memory); ``get_*`` is a
+  lookup, ``do_step`` calls generated code that writes every output once
+  (no per-step name lookups, no per-step allocation beyond the core's own);
+* hands those arrays to the FMU's shim after initialisation (:func:`_fast_claim`):
+  the shim then serves fmi2Set/Get* of inputs and outputs from C memory and
+  calls :meth:`XmlSlave._fast_step` for fmi2DoStep, one Python call per step
+  instead of pythonfmu's two per FMI call (docs/performance.md);
+* garbage collection: no collector pause inside a step (see :meth:`_fast_step`);
 * never lets an exception escape to pythonfmu's runtime (which would
   release the instance's Python objects and leave dangling pointers): it
   reports it as an fmi2Error message, which the FMU's shim turns into the
@@ -21,6 +27,7 @@ this class does the rest:
 * FMU state = the pickled core plus the value lists: get/set/serialize
   capture everything the core holds.
 """
+import ctypes
 import gc
 import math
 import pickle
@@ -37,6 +44,31 @@ TYPES = ("Real", "Integer", "Boolean", "String")
 _STATE_FORMAT = 1
 _PARSED = {}  # resources path -> parsed interface (shared by the instances of one FMU)
 _MESSAGES = {}  # text -> the one str object handed to the runtime for it
+_CTYPES = {"Real": ctypes.c_double, "Integer": ctypes.c_int, "Boolean": ctypes.c_int}
+_SERVED_BY_SHIM = ("get_real", "get_integer", "get_boolean", "set_real")
+_FAST = []  # the instance whose initialisation just succeeded, until the shim claims it
+
+
+def _fast_claim():
+    """Called by the FMU's shim right after fmi2ExitInitializationMode succeeded (under its lock).
+
+    Returns (step, address of the Real array, its length, Integer address, length,
+    Boolean address, length, settable flags of the Real value references in step
+    mode) or None. The arrays live as long as the instance (never replaced; the
+    shim drops them before fmi2Reset and fmi2FreeInstance).
+    """
+    if not _FAST:
+        return None
+    slave = _FAST.pop()
+    _FAST.clear()
+    cls = type(slave)
+    if any(getattr(cls, name) is not getattr(XmlSlave, name) for name in _SERVED_BY_SHIM):
+        return None  # a subclass that overrides them wants its own get/set called
+    rv, iv, bv = slave._rv, slave._iv, slave._bv
+    settable = slave._settable_run["Real"]
+    flags = bytes(1 if vr in settable else 0 for vr in range(len(rv)))
+    return (slave._fast_step, ctypes.addressof(rv), len(rv), ctypes.addressof(iv), len(iv),
+            ctypes.addressof(bv), len(bv), flags)
 
 
 class Variable:
@@ -112,7 +144,8 @@ class XmlSlave(Fmi2Slave):
             iface = self._iface = Interface.of(self.resources)
             self.modelName = iface.model_name
             self.log_categories = dict(iface.log_categories)
-            self._values = {t: [None] * iface.size[t] for t in TYPES}
+            self._values = {t: (_CTYPES[t] * iface.size[t])() if t in _CTYPES else [None] * iface.size[t]
+                            for t in TYPES}
             self._rv, self._iv, self._bv, self._sv = (self._values[t] for t in TYPES)
             cfg = {t: set() for t in TYPES}
             run = {t: set() for t in TYPES}
@@ -211,7 +244,8 @@ class XmlSlave(Fmi2Slave):
     # ---------------------------------------------------------- core life
     def _param_values(self):
         vals = self._values
-        return {v.name: vals[v.type][v.vr] for v in self._params}
+        return {v.name: bool(vals[v.type][v.vr]) if v.type == "Boolean" else vals[v.type][v.vr]
+                for v in self._params}
 
     def _ensure_core(self):
         params = self._param_values()
@@ -245,14 +279,31 @@ class XmlSlave(Fmi2Slave):
             self._settable = self._settable_run
             self._lazy = False
             self.log_event(f"initialised: {self._core_params}")
-            if self._gc_freeze:
-                gc.collect()
-                gc.freeze()   # the long-lived objects stay out of later collections
+            _FAST[:] = [self]
         except BaseException as exc:  # noqa: BLE001
             self._error(f"exitInitializationMode: {_describe(exc)}")
 
-    #: gc.freeze() after initialisation (process-wide: off unless the host is this FMU's alone)
-    _gc_freeze = False
+    #: no collection inside a step (see _fast_step); the benchmark switches it off to compare
+    GC_OFF_IN_STEP = True
+
+    def _fast_step(self, current_time, step_size):
+        """fmi2DoStep through the shim's fast path; True if no message is waiting.
+
+        No collector pause inside a step: the collector is off while the core
+        runs (if the host had it on, it is switched back on before returning,
+        so a collection the step's allocations call for runs in the host,
+        between steps). Nothing process-wide is frozen: in a Python host the
+        host's objects stay collectable.
+        """
+        if self.GC_OFF_IN_STEP and _gc_isenabled():
+            _gc_disable()
+            try:
+                self.do_step(current_time, step_size)
+            finally:
+                _gc_enable()
+        else:
+            self.do_step(current_time, step_size)
+        return not self.log_queue
 
     def do_step(self, current_time, step_size):
         T0 = self._T0
@@ -349,8 +400,9 @@ class XmlSlave(Fmi2Slave):
         try:
             if self._broken:
                 raise RuntimeError(self._broken)
+            values = {t: list(v) for t, v in self._values.items()}
             return pickle.dumps((_STATE_FORMAT, self._iface.guid, self._phase, self._time, self._core,
-                                 self._core_params, self._T0, self._lazy, self._values), protocol=5)
+                                 self._core_params, self._T0, self._lazy, values), protocol=5)
         except BaseException as exc:  # noqa: BLE001
             self._error(f"getFMUstate: {_describe(exc)}")
             return b""
@@ -375,6 +427,9 @@ class XmlSlave(Fmi2Slave):
     @staticmethod
     def _fmu_state_from_bytes(data):
         return bytes(data)
+
+
+_gc_isenabled, _gc_disable, _gc_enable = gc.isenabled, gc.disable, gc.enable
 
 
 def _indexed(expr):

@@ -24,7 +24,15 @@
  *      debug logging is on for their category;
  *   5. never lets a crashed Python instance take the host down: after the
  *      runtime reported a Python exception the instance is refused and its
- *      Python object is leaked rather than freed twice.
+ *      Python object is leaked rather than freed twice;
+ *   6. serves the per-step calls itself once the instance is initialised (the
+ *      "fast path", see fast_attach): the facade keeps its Real, Integer and
+ *      Boolean values in C arrays it hands to the shim, so fmi2Set/GetReal,
+ *      Integer, Boolean of inputs and outputs are memory copies here, and
+ *      fmi2DoStep is one Python call of the facade's do_step. pythonfmu's
+ *      runtime would build Python lists of value references and values and
+ *      make two Python calls for each of them (docs/performance.md).
+ *      <MODEL_IDENTIFIER>_NO_FASTPATH=1 in the environment turns it off.
  *
  * Only dlopen/dlsym are used for Python: this library has no undefined Python
  * symbols and loads in any host.
@@ -130,6 +138,12 @@ typedef struct Shim {
     int logging_on;
     size_t n_categories;             /* 0 = all categories */
     char *categories[MAX_CATEGORIES];
+    /* the fast path (attached after fmi2ExitInitializationMode, see fast_attach) */
+    PyObject *fast_step;             /* the facade's bound _fast_step(t, h) -> True if no message */
+    double *R; size_t nR;            /* the facade's value arrays, indexed by value reference */
+    int *I; size_t nI;
+    int *B; size_t nB;
+    unsigned char *settable_R;       /* nR flags: settable in step mode (inputs, tunable parameters) */
 } Shim;
 
 typedef struct {
@@ -507,6 +521,138 @@ static int check_guid(const char *resources, const char *guid, char *err, size_t
 }
 
 /* ------------------------------------------------------------------------ */
+/* the fast path                                                             */
+
+static struct {
+    int ok;
+    PyGILState_STATE (*Ensure)(void);
+    void (*Release)(PyGILState_STATE);
+    int (*IsInitialized)(void);
+    PyObject *(*ImportModule)(const char *);
+    PyObject *(*GetAttrString)(PyObject *, const char *);
+    PyObject *(*CallObject)(PyObject *, PyObject *);
+    PyObject *(*CallFunction)(PyObject *, const char *, ...);
+    PyObject *(*TupleGetItem)(PyObject *, Py_ssize_t);
+    Py_ssize_t (*TupleSize)(PyObject *);
+    void *(*LongAsVoidPtr)(PyObject *);
+    Py_ssize_t (*LongAsSsize_t)(PyObject *);
+    char *(*BytesAsString)(PyObject *);
+    Py_ssize_t (*BytesSize)(PyObject *);
+    int (*IsTrue)(PyObject *);
+    PyObject *(*ErrOccurred)(void);
+    void (*ErrClear)(void);
+    void (*DecRef)(PyObject *);
+} py;
+static char fast_module[512]; /* "<module>_pkg.xmlslave", from resources/slavemodule.txt */
+static pthread_mutex_t attach_lock = PTHREAD_MUTEX_INITIALIZER;
+
+static void fast_init(const char *resources)
+{
+    char path[4096], *text;
+    size_t n;
+    void *h = RTLD_DEFAULT;
+    if (py.ok || fast_module[0]) return;
+    snprintf(path, sizeof path, "%s/slavemodule.txt", resources);
+    text = read_file(path, NULL);
+    if (!text) return;
+    n = strcspn(text, "\r\n \t");
+    text[n] = 0;
+    snprintf(fast_module, sizeof fast_module, "%s_pkg.xmlslave", text);
+    free(text);
+    *(void **)&py.Ensure = dlsym(h, "PyGILState_Ensure");
+    *(void **)&py.Release = dlsym(h, "PyGILState_Release");
+    *(void **)&py.IsInitialized = dlsym(h, "Py_IsInitialized");
+    *(void **)&py.ImportModule = dlsym(h, "PyImport_ImportModule");
+    *(void **)&py.GetAttrString = dlsym(h, "PyObject_GetAttrString");
+    *(void **)&py.CallObject = dlsym(h, "PyObject_CallObject");
+    *(void **)&py.CallFunction = dlsym(h, "PyObject_CallFunction");
+    *(void **)&py.TupleGetItem = dlsym(h, "PyTuple_GetItem");
+    *(void **)&py.TupleSize = dlsym(h, "PyTuple_Size");
+    *(void **)&py.LongAsVoidPtr = dlsym(h, "PyLong_AsVoidPtr");
+    *(void **)&py.LongAsSsize_t = dlsym(h, "PyLong_AsSsize_t");
+    *(void **)&py.BytesAsString = dlsym(h, "PyBytes_AsString");
+    *(void **)&py.BytesSize = dlsym(h, "PyBytes_Size");
+    *(void **)&py.IsTrue = dlsym(h, "PyObject_IsTrue");
+    *(void **)&py.ErrOccurred = dlsym(h, "PyErr_Occurred");
+    *(void **)&py.ErrClear = dlsym(h, "PyErr_Clear");
+    *(void **)&py.DecRef = dlsym(h, "Py_DecRef");
+    py.ok = py.Ensure && py.Release && py.IsInitialized && py.ImportModule && py.GetAttrString &&
+            py.CallObject && py.CallFunction && py.TupleGetItem && py.TupleSize && py.LongAsVoidPtr &&
+            py.LongAsSsize_t && py.BytesAsString && py.BytesSize && py.IsTrue && py.ErrOccurred &&
+            py.ErrClear && py.DecRef;
+}
+
+static int fast_disabled(void)
+{
+    char *v = env_override("NO_FASTPATH");
+    int off = v && strcmp(v, "0") != 0;
+    free(v);
+    return off;
+}
+
+/* Called with attach_lock held, right after the facade's exit_initialization_mode
+   succeeded: the facade parked itself in xmlslave._FAST (its module is private to
+   this FMU), _fast_claim() hands over (step, R address, nR, I address, nI,
+   B address, nB, settable flags of R) and clears it. */
+static void fast_attach(Shim *s)
+{
+    PyGILState_STATE g;
+    PyObject *mod, *claim, *r;
+    if (!py.ok || s->fast_step || fast_disabled()) return;
+    g = py.Ensure();
+    mod = py.ImportModule(fast_module);
+    claim = mod ? py.GetAttrString(mod, "_fast_claim") : NULL;
+    r = claim ? py.CallObject(claim, NULL) : NULL;
+    if (r && py.TupleSize(r) == 8) {
+        PyObject *flags = py.TupleGetItem(r, 7);
+        Py_ssize_t nf = py.BytesSize(flags);
+        s->R = (double *)py.LongAsVoidPtr(py.TupleGetItem(r, 1));
+        s->nR = (size_t)py.LongAsSsize_t(py.TupleGetItem(r, 2));
+        s->I = (int *)py.LongAsVoidPtr(py.TupleGetItem(r, 3));
+        s->nI = (size_t)py.LongAsSsize_t(py.TupleGetItem(r, 4));
+        s->B = (int *)py.LongAsVoidPtr(py.TupleGetItem(r, 5));
+        s->nB = (size_t)py.LongAsSsize_t(py.TupleGetItem(r, 6));
+        s->settable_R = (nf >= 0 && (size_t)nf == s->nR) ? malloc(s->nR + 1) : NULL;
+        if (s->settable_R && !py.ErrOccurred()) {
+            memcpy(s->settable_R, py.BytesAsString(flags), s->nR);
+            s->fast_step = py.TupleGetItem(r, 0);
+            ((void (*)(PyObject *))dlsym(RTLD_DEFAULT, "Py_IncRef"))(s->fast_step);
+        } else {
+            free(s->settable_R);
+            s->settable_R = NULL;
+        }
+    }
+    if (py.ErrOccurred()) py.ErrClear();
+    if (r) py.DecRef(r);
+    if (claim) py.DecRef(claim);
+    if (mod) py.DecRef(mod);
+    py.Release(g);
+}
+
+/* before the runtime drops or replaces the facade object (reset, free) */
+static void fast_detach(Shim *s)
+{
+    if (s->fast_step && py.IsInitialized()) {
+        PyGILState_STATE g = py.Ensure();
+        py.DecRef(s->fast_step);
+        py.Release(g);
+    }
+    s->fast_step = NULL;
+    free(s->settable_R);
+    s->settable_R = NULL;
+    s->R = NULL; s->I = NULL; s->B = NULL;
+    s->nR = s->nI = s->nB = 0;
+}
+
+static int fast_vrs_ok(const fmi2ValueReference vr[], size_t nvr, size_t n)
+{
+    size_t i;
+    for (i = 0; i < nvr; i++)
+        if (vr[i] >= n) return 0;
+    return 1;
+}
+
+/* ------------------------------------------------------------------------ */
 /* helpers for the forwarded calls                                           */
 
 #define SHIM(c) ((Shim *)(c))
@@ -587,6 +733,7 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
         if (rc == 0) py_ready = 1;
     }
     if (rc == 0) rc = load_runtime(err, sizeof err);
+    if (rc == 0) fast_init(resources);
     pthread_mutex_unlock(&init_lock);
     free(resources);
     if (rc != 0) {
@@ -651,6 +798,7 @@ void fmi2FreeInstance(fmi2Component c)
     Slot *slot;
     size_t i;
     if (!s) return;
+    fast_detach(s);
     slot = s->slot;
     slot->owner = NULL;
     if (s->mode != S_BROKEN && !slot->python_exception) {
@@ -726,8 +874,13 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c)
     fmi2Status st;
     if (!allowed(s, "fmi2ExitInitializationMode", M(S_INIT_MODE))) return fmi2Error;
     BEGIN(s);
+    pthread_mutex_lock(&attach_lock);
     st = finish(s, rt.ExitInitializationMode(s->inner));
-    if (st <= fmi2Warning) s->mode = S_STEP_COMPLETE;
+    if (st <= fmi2Warning) {
+        s->mode = S_STEP_COMPLETE;
+        fast_attach(s);
+    }
+    pthread_mutex_unlock(&attach_lock);
     return st;
 }
 
@@ -747,6 +900,7 @@ fmi2Status fmi2Reset(fmi2Component c)
     Shim *s = SHIM(c);
     fmi2Status st;
     if (!allowed(s, "fmi2Reset", ANY_LIVE)) return fmi2Error;
+    fast_detach(s);
     BEGIN(s);
     st = finish(s, rt.Reset(s->inner));
     if (st <= fmi2Warning) s->mode = S_INSTANTIATED;
@@ -762,6 +916,7 @@ fmi2Status fmi2Reset(fmi2Component c)
         if (!allowed(s, "fmi2Get" #Name, GETTABLE)) return fmi2Error;                           \
         if (nvr == 0) return fmi2OK;                                                            \
         if (!vr || !value) return fmi2Error;                                                    \
+        FAST_GET_##Name                                                                         \
         BEGIN(s);                                                                               \
         st = rt.Get##Name(s->inner, vr, nvr, value);                                            \
         if (s->mode == S_ERROR) { /* reading in the error state is allowed; stay there */       \
@@ -770,6 +925,18 @@ fmi2Status fmi2Reset(fmi2Component c)
         }                                                                                       \
         return finish(s, st);                                                                   \
     }
+
+/* fast path: the facade's arrays hold every value (outputs written once per step) */
+#define FAST_GET(ARR, N)                                                                        \
+    if (s->fast_step && s->mode == S_STEP_COMPLETE && fast_vrs_ok(vr, nvr, s->N)) {             \
+        size_t i;                                                                               \
+        for (i = 0; i < nvr; i++) value[i] = s->ARR[vr[i]];                                     \
+        return fmi2OK;                                                                          \
+    }
+#define FAST_GET_Real FAST_GET(R, nR)
+#define FAST_GET_Integer FAST_GET(I, nI)
+#define FAST_GET_Boolean FAST_GET(B, nB)
+#define FAST_GET_String
 
 GETTER(fmi2Real, Real)
 GETTER(fmi2Integer, Integer)
@@ -784,9 +951,24 @@ GETTER(fmi2String, String)
         if (!allowed(s, "fmi2Set" #Name, SETTABLE)) return fmi2Error;                           \
         if (nvr == 0) return fmi2OK;                                                            \
         if (!vr || !value) return fmi2Error;                                                    \
+        FAST_SET_##Name                                                                         \
         BEGIN(s);                                                                               \
         return finish(s, rt.Set##Name(s->inner, vr, nvr, value));                               \
     }
+
+/* fast path: inputs (and tunable parameters) of step mode, as the facade's set_real does */
+#define FAST_SET_Real                                                                           \
+    if (s->fast_step && s->mode == S_STEP_COMPLETE && fast_vrs_ok(vr, nvr, s->nR)) {            \
+        size_t i;                                                                               \
+        for (i = 0; i < nvr && s->settable_R[vr[i]]; i++) {}                                    \
+        if (i == nvr) {                                                                         \
+            for (i = 0; i < nvr; i++) s->R[vr[i]] = value[i];                                   \
+            return fmi2OK;                                                                      \
+        }                                                                                       \
+    }
+#define FAST_SET_Integer
+#define FAST_SET_Boolean
+#define FAST_SET_String
 
 SETTER(fmi2Real, Real)
 SETTER(fmi2Integer, Integer)
@@ -806,6 +988,24 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2R
         return fmi2Error;
     }
     BEGIN(s);
+    if (s->fast_step) {
+        PyGILState_STATE g = py.Ensure();
+        PyObject *r = py.CallFunction(s->fast_step, "dd", currentCommunicationPoint, communicationStepSize);
+        int quiet = r ? py.IsTrue(r) : 0;
+        if (r) py.DecRef(r); else py.ErrClear();
+        py.Release(g);
+        if (!r) {
+            host_log(s, fmi2Error, "logStatusError", "fmi2DoStep at t = %g: the facade raised", currentCommunicationPoint);
+            s->mode = S_ERROR;
+            return fmi2Error;
+        }
+        if (quiet != 1) { /* messages queued: let the runtime deliver them (a call that reads nothing) */
+            fmi2Real none = 0.0;
+            fmi2ValueReference vr0 = 0;
+            rt.GetReal(s->inner, &vr0, 0, &none);
+        }
+        return finish(s, fmi2OK);
+    }
     return finish(s, rt.DoStep(s->inner, currentCommunicationPoint, communicationStepSize,
                                noSetFMUStatePriorToCurrentPoint));
 }

@@ -1,0 +1,68 @@
+"""Smoke test of the benchmark functions with tiny sizes (not a timed test)."""
+import math
+
+import pytest
+from fmpy.fmi1 import FMICallException
+
+from harness import bench, bench_fmu
+from harness.master import FMU_DIR
+
+FM = FMU_DIR / "FaultManager.fmu"
+pytestmark = pytest.mark.skipif(not FM.exists(), reason="FMUs not built")
+
+
+@pytest.fixture(scope="module")
+def rows():
+    sensors = bench.recorded_sensors(stop_time=0.3)
+    return [tuple(float(x) for x in r) for r in sensors]
+
+
+@pytest.fixture(scope="module")
+def floor(tmp_path_factory):
+    return bench_fmu.build_floor(tmp_path_factory.mktemp("floor"))
+
+
+def test_round_trips_and_floor(rows, floor):
+    for api in ("raw", "fmpy"):
+        assert bench_fmu.round_trip(FM, bench_fmu.INPUTS, rows, api, warmup=10) > 0
+        assert bench_fmu.round_trip(floor, ("x",), [(r[-1],) for r in rows], api, warmup=10) > 0
+
+
+def test_floor_copies_its_input(floor):
+    inst = bench_fmu.Instance(floor, ("x",))
+    try:
+        set_inputs, do_step, get_outputs = inst.raw()
+        for k in range(3):
+            inst.f.setReal(inst.ins, [float(k)])
+            do_step(k * 1e-3, 1e-3)
+        assert inst.f.getReal(inst.outs["Real"]) == [2.0]
+    finally:
+        inst.free()
+
+
+def test_fast_path_still_reports_errors(rows):
+    inst = bench_fmu.Instance(FM, bench_fmu.INPUTS)
+    try:
+        inst.f.setReal(inst.ins, list(rows[0]))
+        with pytest.raises(FMICallException):
+            inst.f.doStep(0.0, 2e-3)   # step size != T_0: refused with fmi2Error
+    finally:
+        inst.f.freeInstance()
+
+
+def test_step_times_percentiles_instances(rows):
+    times = bench_fmu.step_times(FM, bench_fmu.INPUTS, rows, 200)
+    assert len(times) == 200 and all(t > 0 for t in times)
+    pc = bench_fmu.percentiles(times)
+    assert pc["median"] <= pc["p99"] <= pc["p999"] <= pc["max"]
+    assert bench_fmu.instances_step_us(FM, bench_fmu.INPUTS, rows, 2, 20) > 0
+
+
+def test_plant_core_closed_loop_campaign(rows, tmp_path):
+    assert bench.plant_step_us(FMU_DIR, n=100) > 0
+    assert bench.core_step_us(rows[:50]) > 0
+    step, rtf = bench.closed_loop(FMU_DIR, "fmu", stop_time=0.2)
+    assert step > 0 and rtf > 0
+    assert bench.campaign_runs_per_min(FMU_DIR, 1, 1, 0.2) > 0
+    assert "plant_step_us" in bench.format_table({"plant_step_us": {"value": 1.0, "unit": "us", "what": "x"}})
+    assert math.isfinite(bench_fmu.percentiles([1.0, 2.0])["max"])
