@@ -893,9 +893,14 @@ def _import(path):
     return getattr(importlib.import_module(module), name)
 
 
-def run_campaign_file(spec, out=None, scheduler=None, workers=None, fmu_dir=None, **kwargs):
-    """The ``servoaxis campaign SPEC.toml`` entry point."""
-    return run_campaign(load_spec(spec), out=out, scheduler=scheduler, workers=workers, fmu_dir=fmu_dir,
+def run_campaign_file(spec, out=None, scheduler=None, workers=None, fmu_dir=None, use_fault_manager=None,
+                      **kwargs):
+    """The ``servoaxis campaign SPEC.toml`` entry point; ``use_fault_manager``
+    overrides the spec's default ("fmu", "core" or "none")."""
+    spec = load_spec(spec)
+    if use_fault_manager:
+        spec["use_fault_manager"] = use_fault_manager
+    return run_campaign(spec, out=out, scheduler=scheduler, workers=workers, fmu_dir=fmu_dir,
                         **kwargs)
 
 

@@ -45,7 +45,7 @@ def _campaign(args):
     from .campaign import run_campaign_file
 
     run_campaign_file(args.spec, out=args.out, scheduler=args.scheduler, workers=args.workers,
-                      fmu_dir=args.fmu_dir)
+                      fmu_dir=args.fmu_dir, use_fault_manager=args.fault_manager)
 
 
 def _report(args):
@@ -98,6 +98,8 @@ def main(argv=None):
     p.add_argument("--out", help="results file (default out/campaigns/<name>.csv); resumed if present")
     p.add_argument("--scheduler", help="dask.distributed scheduler address, e.g. tcp://HOST:PORT")
     p.add_argument("--workers", type=int, help="local worker processes (default: all cores)")
+    p.add_argument("--fault-manager", choices=["fmu", "core", "none"],
+                   help="override the spec's use_fault_manager (core: the core called directly, faster)")
     p.add_argument("--fmu-dir")
     p.set_defaults(func=_campaign)
 
