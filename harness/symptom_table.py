@@ -35,19 +35,33 @@ from faultmanager.fuzzy import physics_table  # noqa: E402
 from harness.commission import SENSORS, simulate  # noqa: E402
 
 FS = 160e5
-TRAJ = {"kind": "multisine", "offset": 0.15, "amplitude": 0.07, "frequencies": [0.17, 0.37, 0.61, 1.3], "seed": 11}
+#: the operating points: every trajectory kind of harness/trajectories.py (with the campaigns'
+#: default multisine), fluid temperatures 20/40/60 degC, several noise seeds
+TRAJECTORIES = {
+    "multisine": {"kind": "multisine", "offset": 0.15, "amplitude": 0.06, "frequencies": [0.13, 0.31, 0.57, 1.1]},
+    "sine": {"kind": "sine"},
+    "triangle": {"kind": "triangle"},
+    "steps": {"kind": "steps"},
+}
+TEMPERATURES_C = (20.0, 60.0)       # the ends of the commissioned range
+OFFSET_FS = (0.005, 0.01, 0.03)
+PROCESS_MAGNITUDES = (0.1, 0.3, 0.6)
 SENSOR_INDEX = {"p_S": 1, "p_P": 2, "p_A": 3, "p_B": 4, "y": 7}
 FAULTS = {}
 for s in ("p_A", "p_B", "p_P", "p_S"):
     for sign, tag in ((1, "pos"), (-1, "neg")):
         FAULTS[f"{s}_offset_{tag}"] = [{"fault_sensor": SENSOR_INDEX[s], "fault_kind": 1,
-                                        "fault_magnitude": sign * f * FS} for f in (0.01, 0.02, 0.05)]
+                                        "fault_magnitude": sign * f * FS} for f in OFFSET_FS]
 for sign, tag in ((1, "pos"), (-1, "neg")):
     FAULTS[f"y_offset_{tag}"] = [{"fault_sensor": 7, "fault_kind": 1, "fault_magnitude": sign * m}
                                  for m in (0.003, 0.02)]
-FAULTS["supply_line_congestion"] = [{"process_fault": 1, "process_fault_magnitude": m} for m in (0.5, 0.7, 0.85)]
-FAULTS["return_line_congestion"] = [{"process_fault": 2, "process_fault_magnitude": m} for m in (0.5, 0.7, 0.85)]
-FAULTS["internal_leakage"] = [{"process_fault": 3, "process_fault_magnitude": m} for m in (0.3, 0.6, 1.0)]
+FAULTS["supply_line_congestion"] = [{"process_fault": 1, "process_fault_magnitude": m} for m in PROCESS_MAGNITUDES]
+FAULTS["return_line_congestion"] = [{"process_fault": 2, "process_fault_magnitude": m} for m in PROCESS_MAGNITUDES]
+FAULTS["internal_leakage"] = [{"process_fault": 3, "process_fault_magnitude": m} for m in PROCESS_MAGNITUDES]
+
+#: combination of the runs' extreme normalised residuals z into one entry (see combine())
+ZERO_BELOW = 0.9     # |z| below this in every run: "normal" (fault-free |z| <= 1/1.5 by the margin)
+WEAK_FLOOR = 0.5     # weak "+": every run above -0.5 (the sign holds), some below threshold
 
 
 def patterns(res, t_fault, params=None):
@@ -87,63 +101,163 @@ def sign_of(v):
     return 1 if v > 1.0 else (-1 if v < -1.0 else 0)
 
 
-def derive(quick=False, stop_time=25.0, t_fault=5.0, fmu_dir=None, verbose=True):
-    table, runs = {}, []
+def combine(values):
+    """One table entry from the extreme z of the runs (detected faults, direction seen):
+    +1 / -1 if beyond the threshold in every run; 0 if below ZERO_BELOW in every run;
+    +0.5 / -0.5 (weak: "increased or normal") if the sign holds in every run (no run beyond
+    -WEAK_FLOOR) but not the size; None if the sign itself changes."""
+    if not values:
+        return None
+    if all(v > 1.0 for v in values):
+        return 1
+    if all(v < -1.0 for v in values):
+        return -1
+    if all(abs(v) < ZERO_BELOW for v in values):
+        return 0
+    if all(v > -WEAK_FLOOR for v in values):
+        return 0.5
+    if all(v < WEAK_FLOOR for v in values):
+        return -0.5
+    return None
+
+
+def _one(job):
+    name, traj_name, T_C, variant, stop_time, t_fault, fmu_dir = job
+    plant = dict(variant, noise_seed=21 + int(T_C), T_P_start=273.15 + T_C)
+    if "process_fault" in variant:
+        plant["process_fault_time"] = t_fault
+    else:
+        plant["fault_time"] = t_fault
+    res = simulate(TRAJECTORIES[traj_name], stop_time, plant, fmu_dir)
+    ext, first = patterns(res, t_fault)
+    return {"class": name, "trajectory": traj_name, "plant": plant, "first_symptom_s": first,
+            "extreme_z": {"pos": ext[0], "neg": ext[1]},
+            "pattern": {k: (None if ext[d] is None else [sign_of(x) for x in ext[d]])
+                        for d, k in ((0, "pos"), (1, "neg"))}}
+
+
+def derive(quick=False, stop_time=10.0, t_fault=5.0, fmu_dir=None, verbose=True, workers=2):
+    """Run the injections (in ``workers`` processes) and combine them into the table."""
+    from concurrent.futures import ProcessPoolExecutor
+
+    jobs = []
+    trajs = ["multisine"] if quick else list(TRAJECTORIES)
+    temps = (40.0,) if quick else TEMPERATURES_C
     for name, variants in FAULTS.items():
-        if quick:
-            variants = variants[:1]
-        per_dir = {"pos": [], "neg": []}
-        for v in variants:
-            plant = dict(v, noise_seed=21)
-            if "process_fault" in v:
-                plant["process_fault_time"] = t_fault
-            else:
-                plant["fault_time"] = t_fault
-            res = simulate(TRAJ, stop_time, plant, fmu_dir)
-            ext, first = patterns(res, t_fault)
-            row = {}
-            for d, key in ((0, "pos"), (1, "neg")):
-                if ext[d] is None:
-                    row[key] = None
-                    continue
-                sg = [sign_of(x) for x in ext[d]]
-                row[key] = sg
-                if any(sg):
-                    per_dir[key].append(sg)
-            runs.append({"class": name, "plant": plant, "first_symptom_s": first,
-                         "extreme_z": {"pos": ext[0], "neg": ext[1]}, "pattern": row})
+        for tn in trajs:
+            for T_C in temps:
+                if name.startswith("y_") and (tn != "multisine" or T_C != temps[0]):
+                    continue        # symmetric rows (below); one operating point for the record
+                for v in (variants[1:2] if quick else variants):
+                    jobs.append((name, tn, T_C, v, stop_time, t_fault, fmu_dir))
+    runs = []
+    with ProcessPoolExecutor(workers) as ex:
+        for i, r in enumerate(ex.map(_one, jobs)):
+            runs.append(r)
             if verbose:
-                print(f"{name:24s} {json.dumps({k: v for k, v in plant.items() if k != 'noise_seed'}):60s} "
-                      f"pos {row['pos']} neg {row['neg']} first {first}", flush=True)
+                print(f"{i + 1}/{len(jobs)} {r['class']:24s} {r['trajectory']:11s} "
+                      f"T {r['plant']['T_P_start'] - 273.15:.0f} "
+                      f"{json.dumps({k: v for k, v in r['plant'].items() if 'fault' in k and 'time' not in k})} "
+                      f"pos {r['pattern']['pos']} neg {r['pattern']['neg']} first {r['first_symptom_s']}",
+                      flush=True)
+    return table_from_runs(runs), runs
+
+
+def table_from_runs(runs):
+    """Combine the runs' extreme z per class, direction and residual (combine()). A run counts for a
+    direction if the fault raised a symptom in that direction (a 0.5 % offset of p_A shows only while
+    retracting: its extending rows say nothing about the size of the deflection); a direction in which
+    no run raised a symptom is combined from all runs (entries 0 or weak)."""
+    table = {}
+    for name in FAULTS:
         entry = {}
+        mine = [r for r in runs if r["class"] == name and r["first_symptom_s"] is not None]
         for key in ("pos", "neg"):
-            obs = per_dir[key]
-            if not obs:
-                entry[key] = [0] * 5 if name.startswith("y_") is False else [None] * 5
-                continue
-            e = []
-            for i in range(5):
-                vals = {o[i] for o in obs}
-                e.append(vals.pop() if len(vals) == 1 else None)
-            entry[key] = e
+            zs = [r["extreme_z"][key] for r in mine if r["extreme_z"][key] is not None]
+            hit = [z for z in zs if any(abs(v) > 1.0 for v in z)]
+            use = hit or zs
+            entry[key] = [combine([z[i] for z in use]) for i in range(5)]
         table[name] = entry
-    # the position-sensor rows: a step offset shows in all five residuals at once, whatever the
-    # direction (the derived entries above confirm it); keep the symmetric rows
     phys = physics_table()
     for name in ("y_offset_pos", "y_offset_neg"):
         table[name] = {k: list(v) for k, v in phys[name].items()}
-    return table, runs
+    return table
+
+
+#: row by row: why the derived rows differ from (or agree with) the paper's Table 1. Residual
+#: models (faultmanager.parity): r_1/r_2 chamber A (P->A edge with p_P / p_S while extending, A->T
+#: edge while retracting); r_3/r_4 chamber B (B->T while extending, P->B edge with p_P / p_S while
+#: retracting); r_5 chamber B (B->T) while extending and chamber A (A->T) while retracting.
+#: r = y - yhat: a fault that makes a model predict a faster extension gives "-".
+PHYSICS = {
+    "supply_line_congestion":
+        "The congestion sits between the p_P sensor and the valve's P port (plant model.c), so the P edge "
+        "passes less flow than both supply models (p_P and p_S upstream of it) predict. Extending, P feeds A: "
+        "r_1, r_2 '-', the B->T models see the true motion (0). Retracting, P feeds B: the piston retracts slower "
+        "than r_3/r_4 predict, '+'; the A->T models 0. The paper's row (- - + + 0) is the union of the two "
+        "directions; identical in substance.",
+    "return_line_congestion":
+        "Back pressure behind the T port: the outflow edge passes less than the models (tank at 0 Pa) predict. "
+        "Extending, B drains: r_3, r_4, r_5 (all B->T) '-'; retracting, A drains: r_1, r_2, r_5 (A->T) '+'. "
+        "The paper's row (+ + - - +) is the union; its r_5 '+' is our retracting r_5 (our r_5 changes chamber "
+        "with the direction, so it is '-' while extending). Small severities show weakly (the return line is "
+        "sized for the flow: 10 % lost area changes the back pressure little).",
+    "internal_leakage":
+        "Added laminar leakage across the piston, G (p_A - p_B). With this differential cylinder (A_A/A_B = 1.7) "
+        "and the light load, p_B > p_A most of the time, so oil leaks from B into A: for the same valve flows "
+        "the piston extends faster / retracts slower than every model (all of which carry only the nominal "
+        "G_AB) predicts: all five residuals '+' (unequal, so not the position sensor), in both directions, "
+        "growing with |p_A - p_B|. The paper's (- - + + 0) needs p_A > p_B (a load pushing against "
+        "extension); the sign follows sign(p_A - p_B), hence weak or 'x' entries where the load changes it. "
+        "This separates it from supply-line congestion here (which deflects only the supply-fed chamber).",
+    "p_A_offset_pos":
+        "Extending: sqrt(p_S - p_A) of r_1/r_2 drops by dp/(2 (p_S - p_A)), about 1.6 % at 1 % FS, so the "
+        "models predict less inflow: '+', but often below threshold (weak entry). Retracting: sqrt(p_A) of the "
+        "A->T models (r_1, r_2, r_5) rises by about 4-8 % at 1 % FS (p_A of 10-20 bar): faster predicted "
+        "retraction, '+'. r_3/r_4 see p_A only through the leakage column G_AB (p_A - p_B): 0 while "
+        "retracting, but while extending they (and r_5, a chamber-B model then) rise above threshold at "
+        "3 % FS on some trajectories, hence weak '(+)' there (the commissioned leakage coefficient of the "
+        "B models is a fitted value, larger than the physical one; cause not further isolated). Paper "
+        "(+ + 0 0 +) = our retracting row.",
+    "p_A_offset_neg": "Mirror image of p_A_offset_pos.",
+    "p_B_offset_pos":
+        "Extending: sqrt(p_B) of the B->T models (r_3, r_4, r_5) rises, faster predicted extension: '-'. "
+        "Retracting: sqrt(p_S - p_B) of the P->B models (r_3, r_4) falls, slower predicted retraction: '-' "
+        "(weaker: p_S - p_B is large); r_5 (chamber A while retracting) 0. Paper (0 0 - - -) = our extending "
+        "row. Return-line congestion shares the extending row: only the retracting direction separates them.",
+    "p_B_offset_neg": "Mirror image of p_B_offset_pos; shares its retracting row with supply-line congestion "
+                      "(0 0 + + 0): only the extending direction separates them.",
+    "p_P_offset_pos":
+        "p_P enters only the P-edge models that use it: r_1 while extending (more inflow to A predicted: '-') "
+        "and r_3 while retracting (more inflow to B: faster predicted retraction, '+'). Paper (- 0 + 0 0) is "
+        "the union of the two directions.",
+    "p_P_offset_neg": "Mirror image of p_P_offset_pos.",
+    "p_S_offset_pos":
+        "As p_P with the p_S models: r_2 '-' while extending, r_4 '+' while retracting. Paper (0 - 0 + 0) is "
+        "the union.",
+    "p_S_offset_neg": "Mirror image of p_S_offset_pos.",
+    "y_offset_pos":
+        "A step of y enters every residual identically through y(k) - y(k-W): all five '+', equal, in both "
+        "directions, for W samples: as the paper.",
+    "y_offset_neg": "Mirror image of y_offset_pos.",
+}
 
 
 def write_markdown(table, runs, path):
     def fmt(e):
-        return {1: "+", -1: "-", 0: "0", None: "x"}[e]
+        return {1: "+", -1: "-", 0: "0", None: "x", 0.5: "(+)", -0.5: "(-)"}[e]
 
     lines = ["# Fault-symptom table of this axis (derived) against the paper's Table 1", "",
              "Generated by `python -m harness.symptom_table` (injection into HydraulicServoAxis.fmu, "
              "residuals of the core with the commissioned thresholds). Per class two rows: the spool "
              "direction y_V > 0 (extending, 'ext') and y_V < 0 (retracting, 'ret'); '+' increased, "
-             "'-' decreased, '0' normal, 'x' either (depends on magnitude, not used by the rule).", "",
+             "'-' decreased, '0' normal, '(+)'/'(-)' weak (the sign holds in every run, the size not: "
+             "'increased or normal'), 'x' either (the sign changes between runs; not used by the rule). "
+             f"Entries combine {len(runs)} injections: trajectories {', '.join(TRAJECTORIES)}, "
+             f"{', '.join(f'{t:g}' for t in TEMPERATURES_C)} degC, offsets {', '.join(f'{100 * f:g}' for f in OFFSET_FS)} % FS "
+             f"both signs, process faults at severities {', '.join(f'{m:g}' for m in PROCESS_MAGNITUDES)}; "
+             f"a run counts if the fault raised a symptom; '0' means |z| < {ZERO_BELOW} in every such run "
+             "(z = r / threshold; fault-free |z| <= 1/1.5 by the commissioning margin).", "",
              "| fault | paper r1..r5 | derived ext r1..r5 | derived ret r1..r5 |",
              "| --- | --- | --- | --- |"]
     for name in TABLE_CLASSES:
@@ -152,13 +266,22 @@ def write_markdown(table, runs, path):
         ext = " ".join(fmt(e) for e in row.get("pos", [None] * 5))
         ret = " ".join(fmt(e) for e in row.get("neg", [None] * 5))
         lines.append(f"| {name} | {pap} | {ext} | {ret} |")
-    lines += ["", "## Runs", "", "| class | injection | first symptom after onset [s] | ext | ret |",
-              "| --- | --- | --- | --- | --- |"]
+    lines += ["", "## Row by row against the paper's Table 1", "",
+              "Residual models (`faultmanager.parity`): r_1/r_2 chamber A (P->A edge with p_P / p_S while "
+              "extending, A->T edge while retracting); r_3/r_4 chamber B (B->T while extending, P->B edge with "
+              "p_P / p_S while retracting); r_5 chamber B (B->T) while extending, chamber A (A->T) while "
+              "retracting; r = y - yhat, so a fault that makes a model predict a faster extension gives '-'. "
+              "The paper's table has one row per fault: it is, row by row, the union of our two directions "
+              "(a long run shows both), except internal leakage (below).", ""]
+    for name in TABLE_CLASSES:
+        lines.append(f"* **{name}**: {PHYSICS[name]}")
+    lines += ["", "## Runs", "", "| class | trajectory | injection | first symptom after onset [s] | ext | ret |",
+              "| --- | --- | --- | --- | --- | --- |"]
     for r in runs:
         inj = ", ".join(f"{k}={v:g}" for k, v in r["plant"].items() if k not in ("noise_seed",) and "time" not in k)
         p = r["pattern"]
         f = "-" if r["first_symptom_s"] is None else f"{r['first_symptom_s']:.3f}"
-        lines.append(f"| {r['class']} | {inj} | {f} | "
+        lines.append(f"| {r['class']} | {r.get('trajectory', '')} | {inj} | {f} | "
                      f"{' '.join(fmt(e) for e in p['pos']) if p['pos'] else 'not seen'} | "
                      f"{' '.join(fmt(e) for e in p['neg']) if p['neg'] else 'not seen'} |")
     Path(path).write_text("\n".join(lines) + "\n")
@@ -170,9 +293,17 @@ def main(argv=None):
     ap.add_argument("--doc", default=str(ROOT / "docs" / "fault_symptom_table.md"))
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--fmu-dir")
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--from-runs", help="recombine the runs of an earlier output file (no simulation)")
     a = ap.parse_args(argv)
-    table, runs = derive(a.quick, fmu_dir=a.fmu_dir)
-    Path(a.out).write_text(json.dumps({"table": table, "runs": runs, "trajectory": TRAJ}, indent=1))
+    if a.from_runs:
+        runs = json.loads(Path(a.from_runs).read_text())["runs"]
+        table = table_from_runs(runs)
+    else:
+        table, runs = derive(a.quick, fmu_dir=a.fmu_dir, workers=a.workers)
+    Path(a.out).write_text(json.dumps({"table": table, "runs": runs, "trajectories": TRAJECTORIES,
+                                       "temperatures_C": TEMPERATURES_C, "zero_below": ZERO_BELOW,
+                                       "weak_floor": WEAK_FLOOR}, indent=1))
     Path(a.doc).parent.mkdir(parents=True, exist_ok=True)
     write_markdown(table, runs, a.doc)
     print(f"written {a.out}, {a.doc}")

@@ -96,3 +96,33 @@ def test_invalid_sensor_class():
     dg.step([0.0] * 5, 0.0, invalid_class="p_B_invalid")
     assert dg.detected and dg.fault_class == CODE["p_B_invalid"]
     assert dg.degrees[INDEX["p_B_invalid"]] == 1.0
+
+
+def test_weak_entry_accepts_normal_and_its_sign_but_not_the_opposite():
+    """+0.5: "increased or normal" (sign known from physics, size depends on the operating point)."""
+    table = {"p_A_offset_pos": {"pos": (0.5, 0.5, 0, 0, 0), "neg": (1, 1, 0, 0, 0.5)}}
+    for r1, ok in ((0.9, True), (2.0, True), (0.0, True), (-2.0, False)):
+        dg = Diagnoser(THR, table, settle=10, dwell=5)
+        _feed(dg, (0,) * 5, 3e-4, 20)
+        r = [r1 * THR[0], r1 * THR[1], 0.0, 0.0, 0.0]
+        for _ in range(20):
+            dg.step(r, 3e-4)
+        for _ in range(30):
+            dg.step([0.0] * 5, -3e-4)
+        for _ in range(30):
+            dg.step([2 * THR[0], 2 * THR[1], 0.0, 0.0, 0.96 * THR[4]], -3e-4)   # r_5 just under threshold
+        assert dg.detected
+        assert (dg.fault_class == CODE["p_A_offset_pos"]) == ok, (r1, dg.degrees)
+
+
+def test_waits_for_the_direction_that_separates_two_classes():
+    """p_B offset + and return-line congestion share the extending pattern (00---): no class is
+    reported (99) until the retracting direction has decided."""
+    table = physics_table()
+    dg = Diagnoser(THR, table, settle=20, dwell=10)
+    _feed(dg, (0,) * 5, 3e-4, 30)
+    _feed(dg, (0, 0, -1, -1, -1), 3e-4, 200)
+    assert dg.detected and dg.fault_class == 99 and not dg.latched
+    _feed(dg, (0,) * 5, -3e-4, 30)
+    _feed(dg, (0, 0, -1, -1, 0), -3e-4, 60)
+    assert dg.fault_class == CODE["p_B_offset_pos"] and dg.latched

@@ -148,6 +148,8 @@ class Diagnoser:
         self.candidate = -1         # class index that has been unambiguous ...
         self.cand_n = 0             # ... for this many consecutive samples
         self.rules = []     # (class index, pos pattern, neg pattern, symmetric, is_position, partner)
+        self.strong = {}    # class index -> (strong entries pos, strong entries neg): the positive evidence
+        self.relaxed = {}   # class index -> (pos, neg) with +/- relaxed to weak: a direction without symptom
         for name in TABLE_CLASSES:
             row = table.get(name)
             if row is None:
@@ -161,6 +163,10 @@ class Diagnoser:
                 partner = INDEX[next(iter(AMBIGUOUS - {name}))]
             self.rules.append((INDEX[name], _compile(pos), _compile(neg), pos == neg,
                                name in POSITION_SENSOR_CLASSES, partner))
+            self.relaxed[INDEX[name]] = tuple(tuple((i, {0: 4, 2: 3}.get(j, j)) for i, j in _compile(row))
+                                              for row in (pos, neg))
+            self.strong[INDEX[name]] = tuple(tuple((i, j) for i, j in _compile(row) if j in (0, 2))
+                                             for row in (pos, neg))
         self.n_classes = len(CLASSES)
         self.degrees = [0.0] * self.n_classes
         self.degrees[0] = 1.0
@@ -173,6 +179,8 @@ class Diagnoser:
         self.seen = [False, False]
         self._mus = [[0.0, 1.0, 0.0, 1.0, 1.0] for _ in range(N_RES)]
         self._z = [0.0] * N_RES
+        self._hit = [False, False]
+        self._mem_mus = None
         self._invalid_idx = [i for i, (c, n) in enumerate(CLASSES) if n.endswith("_invalid")]
 
     @staticmethod
@@ -183,6 +191,46 @@ class Diagnoser:
             if m < d:
                 d = m
         return d
+
+    @staticmethod
+    def _fit(pattern, mus):
+        """Mean fit of a pattern (tie-break): strong and '0' entries their membership, a weak
+        entry half its 'not opposite' and half its 'same sign' membership, so a residual that
+        stays normal fits a '0' better than a weak entry (a p_B offset leaves r_1/r_2 exactly
+        normal where internal leakage would deflect them a little)."""
+        s = 0.0
+        for i, j in pattern:
+            m = mus[i]
+            if j == 3:
+                s += 0.5 * (m[3] + m[2])
+            elif j == 4:
+                s += 0.5 * (m[4] + m[0])
+            else:
+                s += m[j]
+        return s, len(pattern)
+
+    def _tie_break(self, mem_mus):
+        """Among the classes with degree >= level, the best mean fit over both directions, if it
+        leads the runner-up's fit by margin / 3. Returns (class index, decided)."""
+        deg = self.degrees
+        fits = []
+        for ci, pos, neg, symmetric, is_pos, partner in self.rules:
+            if is_pos or deg[ci] < self.level:
+                continue
+            rl = self.relaxed[ci]
+            a, na = self._fit(pos if self._hit[0] else rl[0], mem_mus[0])
+            b, nb = self._fit(neg if self._hit[1] else rl[1], mem_mus[1])
+            fits.append(((a + b) / max(1, na + nb), ci, partner))
+        if not fits:
+            return -1, False
+        fits.sort(reverse=True)
+        f0, c0, p0 = fits[0]
+        f1 = 0.0
+        for f, c, _ in fits[1:]:
+            if c != p0:
+                f1 = f
+                break
+        return c0, f0 - f1 >= self.margin / 3.0
 
     def step(self, r, y_V, invalid_class=None, D=0.0):
         """One sample: residuals r, spool travel y_V, an invalid sensor's class (or None),
@@ -245,21 +293,34 @@ class Diagnoser:
             if not detected_now and (self.seen[0] or self.seen[1]):
                 self.mem = [[0.0] * N_RES, [0.0] * N_RES]
                 self.seen = [False, False]
+                self._mem_mus = None
         self.detected = detected
         deg = self.degrees
         deg[0] = ff
         mem_mus = (None, None)
         if detected:
             direction = 0 if run >= self.settle else (1 if -run >= self.settle else -1)
+            changed = self._mem_mus is None
             if direction >= 0:
                 mem = self.mem[direction]
                 for i in range(N_RES):
                     if abs(z[i]) > abs(mem[i]):
                         mem[i] = z[i]
-                self.seen[direction] = True
-            w = self.w
-            mem_mus = tuple([memberships5(v, w) for v in self.mem[dd]] if self.seen[dd] else None
-                            for dd in (0, 1))
+                        changed = True
+                if not self.seen[direction]:
+                    self.seen[direction] = True
+                    changed = True
+            if changed:         # the memberships of the memory change only with the memory
+                w = self.w
+                self._mem_mus = tuple([memberships5(v, w) for v in self.mem[dd]] if self.seen[dd] else None
+                                      for dd in (0, 1))
+                # a seen direction in which no residual has crossed its threshold shows the fault
+                # too weakly for its strong entries: they count as weak there (as in the derivation
+                # of the table, harness/symptom_table.py, whose strong entries hold where the
+                # direction raised a symptom)
+                self._hit = [self.seen[dd] and max(abs(v) for v in self.mem[dd]) > 1.0 for dd in (0, 1)]
+            mem_mus = self._mem_mus
+            hit = self._hit
         # equality of the residuals (for the position-sensor rules)
         a = (1.0 - (max(r) - min(r)) / (2.0 * tmax)) * iw
         mu_eq = 1.0 if a > 50.0 else (0.0 if a < -50.0 else 1.0 / (1.0 + exp(-a)))
@@ -281,16 +342,29 @@ class Diagnoser:
             if detected:
                 if any_seen and not is_pos:
                     d_mem = 1.0
+                    rl = self.relaxed[ci]
                     mm = mem_mus[0]
                     if mm is not None:
-                        v = rule(pos, mm)
+                        v = rule(pos if hit[0] else rl[0], mm)
                         if v < d_mem:
                             d_mem = v
                     mm = mem_mus[1]
                     if mm is not None:
-                        v = rule(neg, mm)
+                        v = rule(neg if hit[1] else rl[1], mm)
                         if v < d_mem:
                             d_mem = v
+                    # positive evidence: some strong (+/-) entry of a seen direction must be met;
+                    # weak and '0' entries alone ("nothing happened") diagnose nothing
+                    ev = 0.0
+                    st = self.strong[ci]
+                    for dd in (0, 1):
+                        mm = mem_mus[dd]
+                        if mm is not None and hit[dd]:
+                            for i, j in st[dd]:
+                                if mm[i][j] > ev:
+                                    ev = mm[i][j]
+                    if ev < d_mem:
+                        d_mem = ev
                     if d_mem > d:
                         d = d_mem
             elif d > 1.0 - ff:
@@ -330,6 +404,10 @@ class Diagnoser:
             return
         clear = best >= self.level and (second < self.level or (
             self.seen[0] and self.seen[1] and best - second >= self.margin))
+        if not clear and best >= self.level and self.seen[0] and self.seen[1]:
+            # both directions seen and still two classes within the margin: the one whose pattern
+            # explains the memorised residuals more specifically (see _fit)
+            best_i, clear = self._tie_break(mem_mus)
         if clear:
             if best_i == self.candidate:
                 self.cand_n += 1

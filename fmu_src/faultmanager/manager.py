@@ -100,7 +100,7 @@ class Manager:
         self.diagnoser = Diagnoser(self.thresholds, table, level=p.fuzzy_level, width=p.fuzzy_width,
                                    settle=p.direction_settle or p.W, latch=p.latch, y_V_min=p.y_V_min,
                                    slopes=self.threshold_slopes, margin=p.diagnosis_margin,
-                                   dwell=p.diagnosis_dwell)
+                                   dwell=p.diagnosis_dwell or p.W)
         self.estimator = ValveEstimator(p)
         self.soft = SoftSensor(p.T_0, p.d, p.stroke)
         # plausibility limits and last valid values

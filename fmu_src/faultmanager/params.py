@@ -43,7 +43,8 @@ class Params:
     latch: bool = True           #: fault_detected / fault_class stay once set (single-fault assumption)
     direction_settle: int = 0    #: samples a direction must last before its symptoms are memorised; 0 = W
     diagnosis_margin: float = 0.3  #: lead over the runner-up class (both directions seen) for a decision
-    diagnosis_dwell: int = 25    #: samples a class must stay unambiguous before it is latched
+    diagnosis_dwell: int = 0     #: samples a class must stay unambiguous before it is latched; 0 = W
+                                 #: (a newly seen direction's window has filled)
 
     # plausibility of the inputs (outside: the sensor is invalid)
     p_min: float = -5e5          #: [Pa]
