@@ -81,3 +81,21 @@ def test_tracks_a_parameter_change_with_forgetting():
         th = (1.0, 2.0) if k < 1500 else (1.5, 2.0)
         f.update(psi.tolist(), float(psi @ th))
     assert f.theta == pytest.approx([1.5, 2.0], rel=1e-9)
+
+
+def test_update6_is_bit_identical_to_update():
+    """The unrolled n = 6 update (the estimator's hot path) does the same arithmetic as update."""
+    rng = random.Random(3)
+    f, g = DSFI(6, 0.9995, n_min=10), DSFI(6, 0.9995, n_min=10)
+    for k in range(3000):
+        psi = [rng.gauss(0, 1) for _ in range(6)]
+        if k % 7 == 0:
+            psi[k % 6] = 0.0          # the no-rotation branch of a row
+        if k % 501 == 0:
+            psi = [0.0] * 6           # no information: skipped by both
+        y = rng.gauss(0, 1)
+        assert f.update(psi, y) == g.update6(*psi, y)
+        assert f.S == g.S and f.b == g.b and f.loss == g.loss and f.count == g.count
+    assert f.theta == g.theta and f.ready and g.ready
+    with pytest.raises(ValueError):
+        DSFI(5).update6(1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 1.0)

@@ -102,6 +102,172 @@ class DSFI:
         self._dirty = True
         return True
 
+    def update6(self, r0, r1, r2, r3, r4, r5, ry):
+        """:meth:`update` for n = 6 with the regressor as six floats and ``y`` a float.
+
+        The same floating-point operations in the same order as :meth:`update` (so the
+        same bits), unrolled: no regressor list, no loop, S's rows and b held in locals.
+        The estimator calls this every sample; ``update`` stays the reference
+        (``tests/test_core_dsfi.py`` checks both give identical S, b, loss).
+        """
+        if self.n != 6:
+            raise ValueError("update6 needs n == 6")
+        info = r0 * r0 + r1 * r1 + r2 * r2 + r3 * r3 + r4 * r4 + r5 * r5
+        if not info > self.min_info:     # also catches NaN
+            return False
+        sl = self._sl
+        S0, S1, S2, S3, S4, S5 = self.S
+        b = self.b
+        b0, b1, b2, b3, b4, b5 = b
+        # row 0
+        sii = S0[0] * sl
+        if r0 == 0.0:
+            S0[0] = sii
+            S0[1] *= sl
+            S0[2] *= sl
+            S0[3] *= sl
+            S0[4] *= sl
+            S0[5] *= sl
+            b0 *= sl
+        else:
+            rho = sqrt(sii * sii + r0 * r0)
+            c = sii / rho
+            s = r0 / rho
+            S0[0] = rho
+            t = S0[1] * sl
+            S0[1] = c * t + s * r1
+            r1 = c * r1 - s * t
+            t = S0[2] * sl
+            S0[2] = c * t + s * r2
+            r2 = c * r2 - s * t
+            t = S0[3] * sl
+            S0[3] = c * t + s * r3
+            r3 = c * r3 - s * t
+            t = S0[4] * sl
+            S0[4] = c * t + s * r4
+            r4 = c * r4 - s * t
+            t = S0[5] * sl
+            S0[5] = c * t + s * r5
+            r5 = c * r5 - s * t
+            t = b0 * sl
+            b0 = c * t + s * ry
+            ry = c * ry - s * t
+        # row 1
+        sii = S1[1] * sl
+        if r1 == 0.0:
+            S1[1] = sii
+            S1[2] *= sl
+            S1[3] *= sl
+            S1[4] *= sl
+            S1[5] *= sl
+            b1 *= sl
+        else:
+            rho = sqrt(sii * sii + r1 * r1)
+            c = sii / rho
+            s = r1 / rho
+            S1[1] = rho
+            t = S1[2] * sl
+            S1[2] = c * t + s * r2
+            r2 = c * r2 - s * t
+            t = S1[3] * sl
+            S1[3] = c * t + s * r3
+            r3 = c * r3 - s * t
+            t = S1[4] * sl
+            S1[4] = c * t + s * r4
+            r4 = c * r4 - s * t
+            t = S1[5] * sl
+            S1[5] = c * t + s * r5
+            r5 = c * r5 - s * t
+            t = b1 * sl
+            b1 = c * t + s * ry
+            ry = c * ry - s * t
+        # row 2
+        sii = S2[2] * sl
+        if r2 == 0.0:
+            S2[2] = sii
+            S2[3] *= sl
+            S2[4] *= sl
+            S2[5] *= sl
+            b2 *= sl
+        else:
+            rho = sqrt(sii * sii + r2 * r2)
+            c = sii / rho
+            s = r2 / rho
+            S2[2] = rho
+            t = S2[3] * sl
+            S2[3] = c * t + s * r3
+            r3 = c * r3 - s * t
+            t = S2[4] * sl
+            S2[4] = c * t + s * r4
+            r4 = c * r4 - s * t
+            t = S2[5] * sl
+            S2[5] = c * t + s * r5
+            r5 = c * r5 - s * t
+            t = b2 * sl
+            b2 = c * t + s * ry
+            ry = c * ry - s * t
+        # row 3
+        sii = S3[3] * sl
+        if r3 == 0.0:
+            S3[3] = sii
+            S3[4] *= sl
+            S3[5] *= sl
+            b3 *= sl
+        else:
+            rho = sqrt(sii * sii + r3 * r3)
+            c = sii / rho
+            s = r3 / rho
+            S3[3] = rho
+            t = S3[4] * sl
+            S3[4] = c * t + s * r4
+            r4 = c * r4 - s * t
+            t = S3[5] * sl
+            S3[5] = c * t + s * r5
+            r5 = c * r5 - s * t
+            t = b3 * sl
+            b3 = c * t + s * ry
+            ry = c * ry - s * t
+        # row 4
+        sii = S4[4] * sl
+        if r4 == 0.0:
+            S4[4] = sii
+            S4[5] *= sl
+            b4 *= sl
+        else:
+            rho = sqrt(sii * sii + r4 * r4)
+            c = sii / rho
+            s = r4 / rho
+            S4[4] = rho
+            t = S4[5] * sl
+            S4[5] = c * t + s * r5
+            r5 = c * r5 - s * t
+            t = b4 * sl
+            b4 = c * t + s * ry
+            ry = c * ry - s * t
+        # row 5
+        sii = S5[5] * sl
+        if r5 == 0.0:
+            S5[5] = sii
+            b5 *= sl
+        else:
+            rho = sqrt(sii * sii + r5 * r5)
+            c = sii / rho
+            s = r5 / rho
+            S5[5] = rho
+            t = b5 * sl
+            b5 = c * t + s * ry
+            ry = c * ry - s * t
+        b[0] = b0
+        b[1] = b1
+        b[2] = b2
+        b[3] = b3
+        b[4] = b4
+        b[5] = b5
+        self.loss = self.lambda_ * self.loss + ry * ry
+        self.count += 1
+        self._dirty = True
+        return True
+
     @property
     def ready(self):
         """True once enough data pairs have entered and S has full rank."""

@@ -30,7 +30,6 @@ spool travel by ``y_V_max``...); :meth:`refresh` returns SI values.
 from math import ceil, pi, sqrt
 
 from .dsfi import DSFI
-from .model import ssqrt
 
 
 def svf_design(f0, T_0):
@@ -71,6 +70,7 @@ class ValveEstimator:
         self.G_ref = 1e-12
         self.kappa_ref = 1.0 / 1.4e9
         self.p_ref = p.p_S_nom
+        self._k_valve = self.b_ref / self.Q_ref      # valve columns: ssqrt(dp) * b_ref / Q_ref
         w0 = 2.0 * pi * p.f_svf
         self.settle = int(ceil(8.0 / (w0 * p.T_0)))
         (self._p11, self._p12), (self._p21, self._p22) = svf_design(p.f_svf, p.T_0)[0]
@@ -95,14 +95,16 @@ class ValveEstimator:
         """Enter the current sample; process the one of d samples ago (if active)."""
         if not self.active:
             return
-        if self.d == 0:
+        d = self.d
+        if d == 0:
             self._process(p_S, p_A, p_B, y_V, y)
             return
-        d = self.delay
-        i = self.k % self.d
-        old = d[i]                       # the sample of k - d
-        d[i] = (p_S, p_A, p_B, y_V, y)
-        self.k += 1
+        k = self.k
+        reg = self.delay
+        i = k % d
+        old = reg[i]                     # the sample of k - d
+        reg[i] = (p_S, p_A, p_B, y_V, y)
+        self.k = k + 1
         if old is not None:
             self._process(*old)
 
@@ -112,60 +114,83 @@ class ValveEstimator:
 
     # -- one delayed sample ---------------------------------------------
     def _process(self, p_S, p_A, p_B, y_V, y):
+        # Runs every sample: the 11 filter channels are written out (no input list, no loop);
+        # the arithmetic is that of the plain loop, in the same order (same bits).
         ym = self.y_V_max
         x = 1.0 if y_V > ym else (-1.0 if y_V < -ym else y_V / ym)   # ports fully open beyond y_V_max
-        k = self.b_ref / self.Q_ref
-        u = [0.0] * N_CH
+        u0 = u1 = u2 = u3 = u4 = u5 = u6 = u7 = 0.0
+        run = self.run
         if y_V > 0.0:
-            g = ssqrt(p_S - p_A) * k
-            u[0] = g
+            dp = p_S - p_A
+            g = (sqrt(dp) if dp >= 0.0 else -sqrt(-dp)) * self._k_valve     # ssqrt(dp) * b_ref / Q_ref
+            u0 = g
             g *= x
-            u[1] = g
+            u1 = g
             g *= x
-            u[2] = g
-            u[3] = g * x
-            self.run = self.run + 1 if self.run > 0 else 1
+            u2 = g
+            u3 = g * x
+            run = run + 1 if run > 0 else 1
         elif y_V < 0.0:
-            g = ssqrt(p_A - self.p_T) * k
-            u[4] = g
+            dp = p_A - self.p_T
+            g = (sqrt(dp) if dp >= 0.0 else -sqrt(-dp)) * self._k_valve
+            u4 = g
             g *= x
-            u[5] = g
+            u5 = g
             g *= x
-            u[6] = g
-            u[7] = g * x
-            self.run = self.run - 1 if self.run < 0 else -1
+            u6 = g
+            u7 = g * x
+            run = run - 1 if run < 0 else -1
         else:
-            self.run = 0
-        u[8] = -(p_A - p_B) * self.G_ref / self.Q_ref
-        u[9] = p_A
-        u[10] = y
+            run = 0
+        self.run = run
+        Q_ref = self.Q_ref
+        u8 = -(p_A - p_B) * self.G_ref / Q_ref
+        u9 = p_A
+        u10 = y
         xs = self.x
         if not self.started:
             # start the filters in steady state (no derivative transient)
-            for c in range(N_CH):
-                xs[2 * c] = u[c]
-                xs[2 * c + 1] = 0.0
+            xs[0::2] = (u0, u1, u2, u3, u4, u5, u6, u7, u8, u9, u10)
+            xs[1::2] = (0.0,) * N_CH
             self.started = True
             return
         p11, p12, p21, p22, g1, g2 = self._p11, self._p12, self._p21, self._p22, self._g1, self._g2
-        for c in range(N_CH):
-            j = 2 * c
-            a = xs[j]
-            b = xs[j + 1]
-            uc = u[c]
-            xs[j] = p11 * a + p12 * b + g1 * uc
-            xs[j + 1] = p21 * a + p22 * b + g2 * uc
-        run = self.run
-        if run >= self.settle and y_V > self.y_V_min:
+        (a0, b0, a1, b1, a2, b2, a3, b3, a4, b4, a5, b5,
+         a6, b6, a7, b7, a8, b8, a9, b9, a10, b10) = xs
+        xs[0] = p11 * a0 + p12 * b0 + g1 * u0
+        xs[1] = p21 * a0 + p22 * b0 + g2 * u0
+        xs[2] = p11 * a1 + p12 * b1 + g1 * u1
+        xs[3] = p21 * a1 + p22 * b1 + g2 * u1
+        xs[4] = p11 * a2 + p12 * b2 + g1 * u2
+        xs[5] = p21 * a2 + p22 * b2 + g2 * u2
+        xs[6] = p11 * a3 + p12 * b3 + g1 * u3
+        xs[7] = p21 * a3 + p22 * b3 + g2 * u3
+        xs[8] = p11 * a4 + p12 * b4 + g1 * u4
+        xs[9] = p21 * a4 + p22 * b4 + g2 * u4
+        xs[10] = p11 * a5 + p12 * b5 + g1 * u5
+        xs[11] = p21 * a5 + p22 * b5 + g2 * u5
+        xs[12] = p11 * a6 + p12 * b6 + g1 * u6
+        xs[13] = p21 * a6 + p22 * b6 + g2 * u6
+        xs[14] = p11 * a7 + p12 * b7 + g1 * u7
+        xs[15] = p21 * a7 + p22 * b7 + g2 * u7
+        xs[16] = p11 * a8 + p12 * b8 + g1 * u8
+        xs[17] = p21 * a8 + p22 * b8 + g2 * u8
+        xs[18] = p11 * a9 + p12 * b9 + g1 * u9
+        xs[19] = p21 * a9 + p22 * b9 + g2 * u9
+        xs[20] = p11 * a10 + p12 * b10 + g1 * u10
+        xs[21] = p21 * a10 + p22 * b10 + g2 * u10
+
+        settle = self.settle
+        if run >= settle and y_V > self.y_V_min:
             est, off = self.pos, 0
-        elif -run >= self.settle and y_V < -self.y_V_min:
+        elif -run >= settle and y_V < -self.y_V_min:
             est, off = self.neg, 8
         else:
             return
-        V_A = self.V_0A + self.A_A * xs[20]
-        psi = [xs[off], xs[off + 2], xs[off + 4], xs[off + 6], xs[16],
-               -V_A * xs[19] * self.kappa_ref / self.Q_ref]
-        est.update(psi, self.A_A * xs[21] / self.Q_ref)
+        A_A = self.A_A
+        V_A = self.V_0A + A_A * xs[20]
+        est.update6(xs[off], xs[off + 2], xs[off + 4], xs[off + 6], xs[16],
+                    -V_A * xs[19] * self.kappa_ref / Q_ref, A_A * xs[21] / Q_ref)
 
     # -- results -----------------------------------------------------------
     def _unscale(self, th):
