@@ -216,6 +216,48 @@ def envelope(absr, D, bins=400):
     return float(c0), float(c1)
 
 
+SPREAD_RULE = ("spread s = max_i r_i - min_i r_i (the position sensor enters all five residuals "
+               "identically, so s does not see it); bound s_thr = spread_threshold + spread_slope * D, "
+               "margin times the least line above the fault-free s of the validation runs "
+               "(from t_startup on, as the core evaluates them)")
+
+
+def spread_envelope(runs_r, runs_D, params):
+    """(c0, c1) of the least line above the fault-free spread max_i r_i - min_i r_i of the runs
+    (signed residuals, each run from t_startup on; without margin)."""
+    n0 = int(round(params.t_startup / params.T_0))
+    s = np.concatenate([np.ptp(np.asarray(r)[n0:], axis=1) for r in runs_r])
+    D = np.concatenate([np.asarray(d)[n0:] for d in runs_D])
+    return envelope(s, D)
+
+
+def add_spread(path=None, params=None, fmu_dir=None, verbose=True):
+    """Add the spread bound to an existing commissioning file: re-simulates its validation runs
+    (recorded in "runs") with its parameter sets. Same result as a full commission() would give
+    for the spread (the runs are deterministic)."""
+    params = params or Params()
+    path = Path(path or DATA_DIR / "commissioning.json")
+    data = json.loads(path.read_text())
+    rs, Ds = [], []
+    for run in data["runs"]:
+        if run["use"] != "validation":
+            continue
+        res = simulate(run["trajectory"], run["stop_time"], run["plant"], fmu_dir)
+        r, D = residuals_core(res, data["temperatures"], data["theta"], params, with_travel=True,
+                              x0=data.get("y_V_overlap", 0.0))
+        rs.append(r)
+        Ds.append(D)
+    c0, c1 = spread_envelope(rs, Ds, params)
+    m = data["margin"]
+    data["spread_threshold"] = m * c0
+    data["spread_slope"] = m * c1
+    data["spread_rule"] = SPREAD_RULE
+    path.write_text(json.dumps(data, indent=1))
+    if verbose:
+        print(f"spread bound: {1e6 * m * c0:.1f} um + {1e2 * m * c1:.2f} % of D (margin {m}) -> {path}")
+    return data
+
+
 def commission(temperatures_C=(20, 30, 40, 50, 60), fit_time=30.0, val_time=60.0, margin=None,
                params=None, fmu_dir=None, out=None, val_temperatures_C=None, verbose=True):
     params = params or Params()
@@ -256,7 +298,7 @@ def commission(temperatures_C=(20, 30, 40, 50, 60), fit_time=30.0, val_time=60.0
             plant = {"T_P_start": celsius(TC), "noise_seed": 5000 + 10 * i + j}
             res = simulate(traj, val_time, plant, fmu_dir)
             r, D = residuals_core(res, sets_T, sets_theta, params, with_travel=True, x0=x0)
-            all_r.append(np.abs(r))
+            all_r.append(r)
             all_D.append(D)
             m = np.max(np.abs(r), axis=0)
             rmax = np.maximum(rmax, m)
@@ -267,7 +309,8 @@ def commission(temperatures_C=(20, 30, 40, 50, 60), fit_time=30.0, val_time=60.0
         if verbose:
             print(f"validation {TC} degC: max |r| so far [um] " + " ".join(f"{1e6 * v:.1f}" for v in rmax),
                   flush=True)
-    all_r = np.concatenate(all_r)
+    spread_env = spread_envelope(all_r, all_D, params)
+    all_r = np.concatenate([np.abs(r) for r in all_r])
     all_D = np.concatenate(all_D)
     env = [envelope(all_r[:, i], all_D) for i in range(N_RES)]
     thresholds = [margin * c0 for c0, _ in env]
@@ -289,6 +332,9 @@ def commission(temperatures_C=(20, 30, 40, 50, 60), fit_time=30.0, val_time=60.0
                           "in the window [m]; margin times the least line above all fault-free |r_i| "
                           "of the validation runs",
         "margin": margin,
+        "spread_threshold": margin * spread_env[0],
+        "spread_slope": margin * spread_env[1],
+        "spread_rule": SPREAD_RULE,
         "fault_free_max_abs_r": rmax.tolist(),
         "validation": per_run,
         "runs": runs_info,
@@ -315,8 +361,13 @@ def main(argv=None):
     ap.add_argument("--W", type=int, help="residual window [samples] (default Params.W)")
     ap.add_argument("--fmu-dir")
     ap.add_argument("--quick", action="store_true", help="short runs (a smoke test, not for use)")
+    ap.add_argument("--add-spread", action="store_true",
+                    help="only add the residual-spread bound to the existing file (--out or the packaged one)")
     a = ap.parse_args(argv)
     params = Params(W=a.W) if a.W else Params()
+    if a.add_spread:
+        add_spread(a.out, params, a.fmu_dir)
+        return
     fit, val = (a.fit_time, a.val_time) if not a.quick else (5.0, 5.0)
     commission(a.temperatures, fit, val, a.margin, params, a.fmu_dir, a.out)
 

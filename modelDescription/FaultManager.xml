@@ -425,6 +425,14 @@
     <ScalarVariable name="y_V_factor" valueReference="72" description="largest plausible |y_V|, relative to y_V_max" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="1.0" max="10.0" start="1.5"/>
     </ScalarVariable>
+    <!-- 88 -->
+    <ScalarVariable name="spread_threshold" valueReference="73" description="bound of the residual spread max(r)-min(r) for the position-sensor rules; 0 = from the commissioning data packaged with the FMU" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" min="0.0" max="1.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- 89 -->
+    <ScalarVariable name="spread_slope" valueReference="74" description="slope of the spread bound per metre of model travel in the window (used when spread_threshold &gt; 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.0" max="10.0" start="0.0"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>

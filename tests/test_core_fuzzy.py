@@ -126,3 +126,29 @@ def test_waits_for_the_direction_that_separates_two_classes():
     _feed(dg, (0,) * 5, -3e-4, 30)
     _feed(dg, (0, 0, -1, -1, 0), -3e-4, 60)
     assert dg.fault_class == CODE["p_B_offset_pos"] and dg.latched
+
+
+def test_position_sensor_without_a_step_waits_for_the_dwell_and_needs_a_small_spread():
+    # equal residuals that build up over many samples (y stuck / drift): the position sensor, but
+    # only after they stayed equal for dwell samples (no one-sample step of all five)
+    dg = Diagnoser(THR, physics_table(), dwell=20, spread=(5e-5, 0.0))
+    for k in range(200):
+        v = 1e-5 * k
+        dg.step([v + 1e-6 * (i % 2) for i in range(5)], 1e-4)
+        if dg.detected and dg.fault_class != 99:
+            break
+    assert dg.fault_class == CODE["y_offset_pos"]
+    n_detect = next(k for k in range(200) if 1e-5 * k > 2e-4)   # all five beyond their thresholds
+    assert k >= n_detect + 15          # not in the sample the pattern appeared
+    # all five increased and growing apart (internal leakage: chamber B models deflect ~1.7 x
+    # chamber A): never the position sensor, though the residuals were equal-ish at first
+    dg = Diagnoser(THR, physics_table(), dwell=20, spread=(5e-5, 0.0))
+    for k in range(300):
+        v = 1e-5 * k
+        dg.step([v, v, 1.7 * v, 1.7 * v, 1.7 * v], 1e-4)
+    assert dg.fault_class not in (CODE["y_offset_pos"], CODE["y_offset_neg"])
+    # a step of y: at once, even with a tight spread bound
+    dg = Diagnoser(THR, physics_table(), dwell=20, spread=(5e-5, 0.0))
+    dg.step([1e-5] * 5, 1e-4)
+    dg.step([3e-3 + 1e-5] * 5, 1e-4)
+    assert dg.fault_class == CODE["y_offset_pos"] and dg.latched

@@ -134,10 +134,13 @@ class Diagnoser:
     """Symptoms, fuzzy degrees of every class, and the diagnosis."""
 
     def __init__(self, thresholds, table, level=0.5, width=0.15, settle=50, latch=True, y_V_min=2e-5,
-                 slopes=None, margin=0.3, dwell=25):
+                 slopes=None, margin=0.3, dwell=25, spread=None):
         self.thr0 = [float(t) for t in thresholds]
         self.thr1 = [float(t) for t in slopes] if slopes is not None else [0.0] * N_RES
         self.thr = list(self.thr0)
+        # bound of the residual spread max(r) - min(r) for the position-sensor rules: (s0, s1) of
+        # s_thr = s0 + s1 D from fault-free data (commissioning); None: the old 2 max_i thr_i
+        self.spread = (float(spread[0]), float(spread[1])) if spread is not None else None
         self.level = float(level)
         self.w = float(width)
         self.settle = int(settle)
@@ -181,6 +184,8 @@ class Diagnoser:
         self._z = [0.0] * N_RES
         self._hit = [False, False]
         self._mem_mus = None
+        self._r_prev = [0.0] * N_RES
+        self.jump = False           # this sample: every residual stepped by more than its threshold
         self._invalid_idx = [i for i, (c, n) in enumerate(CLASSES) if n.endswith("_invalid")]
 
     @staticmethod
@@ -244,6 +249,21 @@ class Diagnoser:
             thr[i] = t
             if t > tmax:
                 tmax = t
+        # one-sample jump of all five residuals, same sign, each beyond its threshold: the signature
+        # of a step of y (an offset shows its whole size within one sample; a process fault or a
+        # pressure offset builds up over the window at the rate of the flow error)
+        rp = self._r_prev
+        j0 = r[0] - rp[0]
+        jump = abs(j0) > thr[0]
+        if jump:
+            for i in range(1, N_RES):
+                ji = r[i] - rp[i]
+                if (ji > 0.0) != (j0 > 0.0) or abs(ji) <= thr[i]:
+                    jump = False
+                    break
+        self.jump = jump
+        for i in range(N_RES):
+            rp[i] = r[i]
         iw = 1.0 / self.w
         mus = self._mus
         sym = self.symptoms
@@ -321,8 +341,12 @@ class Diagnoser:
                 self._hit = [self.seen[dd] and max(abs(v) for v in self.mem[dd]) > 1.0 for dd in (0, 1)]
             mem_mus = self._mem_mus
             hit = self._hit
-        # equality of the residuals (for the position-sensor rules)
-        a = (1.0 - (max(r) - min(r)) / (2.0 * tmax)) * iw
+        # equality of the residuals (for the position-sensor rules): their spread against its
+        # fault-free bound (a y fault leaves the spread alone, a process or pressure fault moves the
+        # chamber-A and chamber-B models apart)
+        sp = self.spread
+        smax = (sp[0] + sp[1] * D) if sp is not None else 2.0 * tmax
+        a = (1.0 - (max(r) - min(r)) / smax) * iw
         mu_eq = 1.0 if a > 50.0 else (0.0 if a < -50.0 else 1.0 / (1.0 + exp(-a)))
         best = 0.0
         best_i = -1
@@ -398,8 +422,11 @@ class Diagnoser:
             self.fault_class = 0
             return
         if best_i >= 0 and CLASSES[best_i][1] in POSITION_SENSOR_CLASSES and best >= self.level \
-                and second == 0.0:
-            self.fault_class = CLASSES[best_i][0]     # equal residuals: at once
+                and second == 0.0 and jump:
+            # equal residuals that stepped together: a step of y, at once. Without the step (drift,
+            # stuck, gain building up) the class must stay unambiguous for dwell samples like any
+            # other: a process fault that raised all five residuals spreads them apart meanwhile
+            self.fault_class = CLASSES[best_i][0]
             self.latched = self.latch
             return
         clear = best >= self.level and (second < self.level or (

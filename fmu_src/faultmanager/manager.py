@@ -57,6 +57,7 @@ class Manager:
         # commissioning: temperature-dependent parity parameters and thresholds
         path = p.commissioning_path()
         thresholds = None
+        spread = None
         self.commissioned = False
         try:
             data = load_commissioning(path)
@@ -70,6 +71,8 @@ class Manager:
             overlap = float(data.get("y_V_overlap", 0.0))
             thresholds = data["thresholds"]
             slopes = data.get("threshold_slopes")
+            if "spread_threshold" in data:
+                spread = (data["spread_threshold"], data.get("spread_slope", 0.0))
             self.commissioned = True
         else:
             if p.commissioning_file:
@@ -82,8 +85,12 @@ class Manager:
         if p.thresholds is not None:
             thresholds = list(p.thresholds)
             slopes = None
+            spread = None       # the commissioned spread bound belongs to the commissioned thresholds
         if p.threshold_slopes is not None:
             slopes = list(p.threshold_slopes)
+        if p.spread_threshold > 0.0:
+            spread = (p.spread_threshold, p.spread_slope)
+        self.spread = spread
         self.thresholds = [float(t) for t in thresholds]
         self.threshold_slopes = [float(t) for t in slopes] if slopes is not None else [0.0] * 5
         tpath = p.symptom_table_path()
@@ -100,7 +107,7 @@ class Manager:
         self.diagnoser = Diagnoser(self.thresholds, table, level=p.fuzzy_level, width=p.fuzzy_width,
                                    settle=p.direction_settle or p.W, latch=p.latch, y_V_min=p.y_V_min,
                                    slopes=self.threshold_slopes, margin=p.diagnosis_margin,
-                                   dwell=p.diagnosis_dwell or p.W)
+                                   dwell=p.diagnosis_dwell or p.W, spread=spread)
         self.estimator = ValveEstimator(p)
         self.soft = SoftSensor(p.T_0, p.d, p.stroke)
         # plausibility limits and last valid values

@@ -32,6 +32,9 @@ class Params:
     W: int = 50                  #: window of the bounded output-error residuals [samples]
     thresholds: tuple = None     #: r_1..r_5 threshold floors c0 [m]; None: from the commissioning file
     threshold_slopes: tuple = None  #: r_1..r_5 threshold slopes c1 [m/m of travel in the window]; None: file
+    spread_threshold: float = 0.0  #: bound s0 of the residual spread max-min for the position-sensor
+                                 #: rules [m]; 0: from the commissioning file (absent: 2 max thr_i)
+    spread_slope: float = 0.0    #: its slope s1 [m/m of travel]; used when spread_threshold > 0
     threshold_margin: float = 1.5  #: margin on the largest fault-free |r_i| (used by commissioning)
     commissioning_file: str = "" #: "" = the packaged data/commissioning.json
     t_startup: float = 0.1       #: no symptoms before the axis has run this long [s] (start transient)
