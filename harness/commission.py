@@ -178,18 +178,85 @@ def fit_theta(runs, params, x0=0.0):
     return thetas, rms
 
 
-def residuals_core(res, temperatures, thetas, params, with_travel=False, x0=0.0):
+def residuals_core(res, temperatures, thetas, params, with_travel=False, x0=0.0, with_long=False):
     """The five residuals of the core's hot path (ParityBank) on a recorded run, shape (N, 5);
-    with_travel: also D(k), the model's travel in the window (adaptive thresholds)."""
+    with_travel: also D(k), the model's travel in the window (adaptive thresholds);
+    with_long: also the long window's residuals (N, 5) and travel D_L(k) (Params.W_long)."""
     bank = ParityBank(params, ParitySet(temperatures, thetas), overlap=x0)
     cols = [np.asarray(res[s], float).tolist() for s in SENSORS]
-    out = np.empty((len(cols[0]), N_RES))
-    D = np.empty(len(cols[0]))
+    n = len(cols[0])
+    out = np.empty((n, N_RES))
+    D = np.empty(n)
+    outL = np.zeros((n, N_RES))
+    DL = np.zeros(n)
     step = bank.step
     for k, vals in enumerate(zip(*cols)):
         out[k] = step(*vals)
         D[k] = bank.D
+        if with_long:
+            outL[k] = bank.rL
+            DL[k] = bank.DL
+    if with_long:
+        return out, D, outL, DL
     return (out, D) if with_travel else out
+
+
+LONG_RULE = ("long window: r_L,i = y(k) - [y(k - W_long) + sum of the model's increments over the last "
+             "W_long samples]; thr_L,i = long_thresholds[i] + long_threshold_slopes[i] * D_L, spread bound "
+             "long_spread_threshold + long_spread_slope * D_L; margin times the least line above the "
+             "fault-free |r_L,i| (spread) of the validation runs, each from t_startup + (W_long - W) T_0 on "
+             "(the core evaluates the long window only once it no longer reaches into the start transient)")
+
+
+def long_start(params):
+    """First sample at which the core evaluates the long window."""
+    return int(round(params.t_startup / params.T_0)) + max(0, int(params.W_long) - int(params.W))
+
+
+def long_envelopes(runs_rL, runs_DL, params, margin):
+    """Thresholds and spread bound of the long window (dict of commissioning-file entries)."""
+    n0 = long_start(params)
+    r = np.concatenate([np.abs(np.asarray(x)[n0:]) for x in runs_rL])
+    s = np.concatenate([np.ptp(np.asarray(x)[n0:], axis=1) for x in runs_rL])
+    D = np.concatenate([np.asarray(d)[n0:] for d in runs_DL])
+    env = [envelope(r[:, i], D) for i in range(N_RES)]
+    sc0, sc1 = envelope(s, D)
+    return {
+        "W_long": int(params.W_long),
+        "long_thresholds": [margin * c0 for c0, _ in env],
+        "long_threshold_slopes": [margin * c1 for _, c1 in env],
+        "long_spread_threshold": margin * sc0,
+        "long_spread_slope": margin * sc1,
+        "long_fault_free_max_abs_r": np.max(r, axis=0).tolist(),
+        "long_rule": LONG_RULE,
+    }
+
+
+def add_long(path=None, params=None, fmu_dir=None, verbose=True):
+    """Add the long window's thresholds and spread bound to an existing commissioning file:
+    re-simulates its validation runs (recorded in "runs") with its parameter sets (deterministic:
+    the same result as a full commission())."""
+    params = params or Params()
+    path = Path(path or DATA_DIR / "commissioning.json")
+    data = json.loads(path.read_text())
+    rLs, DLs = [], []
+    for run in data["runs"]:
+        if run["use"] != "validation":
+            continue
+        res = simulate(run["trajectory"], run["stop_time"], run["plant"], fmu_dir)
+        _, _, rL, DL = residuals_core(res, data["temperatures"], data["theta"], params,
+                                      x0=data.get("y_V_overlap", 0.0), with_long=True)
+        rLs.append(rL)
+        DLs.append(DL)
+    data.update(long_envelopes(rLs, DLs, params, data["margin"]))
+    path.write_text(json.dumps(data, indent=1))
+    if verbose:
+        print(f"long window W_long = {params.W_long}: thresholds c0 [um] "
+              + " ".join(f"{1e6 * v:.1f}" for v in data["long_thresholds"])
+              + ", slopes [%] " + " ".join(f"{1e2 * v:.2f}" for v in data["long_threshold_slopes"])
+              + f", spread {1e6 * data['long_spread_threshold']:.1f} um + "
+              f"{1e2 * data['long_spread_slope']:.2f} % of D_L -> {path}")
+    return data
 
 
 def envelope(absr, D, bins=400):
@@ -293,11 +360,14 @@ def commission(temperatures_C=(20, 30, 40, 50, 60), fit_time=30.0, val_time=60.0
     rmax = np.zeros(N_RES)
     per_run = []
     all_r, all_D = [], []
+    all_rL, all_DL = [], []
     for i, TC in enumerate(val_T):
         for j, traj in enumerate(VAL_TRAJECTORIES):
             plant = {"T_P_start": celsius(TC), "noise_seed": 5000 + 10 * i + j}
             res = simulate(traj, val_time, plant, fmu_dir)
-            r, D = residuals_core(res, sets_T, sets_theta, params, with_travel=True, x0=x0)
+            r, D, rL, DL = residuals_core(res, sets_T, sets_theta, params, x0=x0, with_long=True)
+            all_rL.append(rL)
+            all_DL.append(DL)
             all_r.append(r)
             all_D.append(D)
             m = np.max(np.abs(r), axis=0)
@@ -336,6 +406,7 @@ def commission(temperatures_C=(20, 30, 40, 50, 60), fit_time=30.0, val_time=60.0
         "spread_slope": margin * spread_env[1],
         "spread_rule": SPREAD_RULE,
         "fault_free_max_abs_r": rmax.tolist(),
+        **(long_envelopes(all_rL, all_DL, params, margin) if params.W_long else {}),
         "validation": per_run,
         "runs": runs_info,
         "seconds": round(time.time() - t_start, 1),
@@ -363,8 +434,16 @@ def main(argv=None):
     ap.add_argument("--quick", action="store_true", help="short runs (a smoke test, not for use)")
     ap.add_argument("--add-spread", action="store_true",
                     help="only add the residual-spread bound to the existing file (--out or the packaged one)")
+    ap.add_argument("--add-long", action="store_true",
+                    help="only add the long window's thresholds and spread bound to the existing file")
+    ap.add_argument("--W-long", type=int, help="long residual window [samples] (default Params.W_long)")
     a = ap.parse_args(argv)
     params = Params(W=a.W) if a.W else Params()
+    if a.W_long is not None:
+        params.W_long = a.W_long
+    if a.add_long:
+        add_long(a.out, params, a.fmu_dir)
+        return
     if a.add_spread:
         add_spread(a.out, params, a.fmu_dir)
         return

@@ -433,6 +433,10 @@
     <ScalarVariable name="spread_slope" valueReference="74" description="slope of the spread bound per metre of model travel in the window (used when spread_threshold &gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.0" max="10.0" start="0.0"/>
     </ScalarVariable>
+    <!-- 90 -->
+    <ScalarVariable name="W_long" valueReference="75" description="second, longer residual window (samples); its thresholds come from the packaged commissioning data (commissioned with the same W_long), else unused; 0 = off" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="1000000" start="400"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>

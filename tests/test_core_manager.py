@@ -123,3 +123,13 @@ def test_cost_per_sample(manager):
     dt = (time.perf_counter() - t0) / len(data)
     print(f"\nManager.step: {dt * 1e6:.1f} us per sample")
     assert dt < 200e-6
+
+
+def test_long_window_from_the_commissioning_file_and_off_without_it():
+    from faultmanager import Manager, Params
+
+    m = Manager(Params())
+    assert m.long is not None and m.long["W"] == Params().W_long
+    assert len(m.long["thresholds"]) == 5 and m.diagnoser.long is not None
+    assert Manager(Params(W_long=0)).long is None          # W_long differs from the file's: unused
+    assert Manager(Params(W_long=0)).diagnoser.long is None

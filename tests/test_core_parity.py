@@ -77,3 +77,26 @@ def test_temperature_interpolation():
     assert np.allclose(s.at(313.15), 1.5 * a)
     assert np.allclose(s.at(250.0), a)      # clamped
     assert np.allclose(s.at(400.0), 2 * a)
+
+
+def test_long_window_equals_vectorised_window_and_travel():
+    """The long window (O(1): rings of cumulative sums) is the same bounded form over W_long."""
+    p = Params(W=50, W_long=400)
+    th = np.array(nominal_theta(p))
+    th *= np.random.default_rng(2).uniform(0.8, 1.2, size=th.shape)
+    bank = ParityBank(p, ParitySet([313.15], [th.tolist()]))
+    y_V, p_S, p_P, p_A, p_B, T, y = _data()
+    rL, DL = [], []
+    for k in range(len(y)):
+        bank.step(p_S[k], p_P[k], p_A[k], p_B[k], T[k], y_V[k], y[k])
+        rL.append(list(bank.rL))
+        DL.append(bank.DL)
+    R = regressors(y_V, p_S, p_P, p_A, p_B, y, p)
+    WL = p.W_long
+    Rw = window_sums(R, WL)
+    dy = y - np.concatenate([np.full(WL, y[0]), y[:-WL]])
+    r_vec = dy[:, None] - np.einsum("nij,ij->ni", Rw, th)
+    assert np.max(np.abs(np.array(rL) - r_vec)) < 1e-12
+    D_vec = window_sums(np.abs(R[:, 1, :] @ th[1]), WL)
+    assert np.max(np.abs(np.array(DL) - D_vec)) < 1e-12
+    assert not hasattr(ParityBank(Params(W_long=0), ParitySet([313.15], [th.tolist()])), "cumring")

@@ -134,7 +134,18 @@ class Diagnoser:
     """Symptoms, fuzzy degrees of every class, and the diagnosis."""
 
     def __init__(self, thresholds, table, level=0.5, width=0.15, settle=50, latch=True, y_V_min=2e-5,
-                 slopes=None, margin=0.3, dwell=25, spread=None):
+                 slopes=None, margin=0.3, dwell=25, spread=None, long=None):
+        # the long window (parity.py): None, or a dict with thresholds/slopes (thr_L = c0 + c1 D_L),
+        # spread (s0, s1) and W_long (the direction must have lasted that long before a long
+        # deflection enters the direction memory)
+        self.long = None
+        if long is not None:
+            self.long = {"thr0": [float(t) for t in long["thresholds"]],
+                         "thr1": [float(t) for t in long["slopes"]],
+                         "spread": (float(long["spread"][0]), float(long["spread"][1])),
+                         "W": int(long["W"])}
+        self.thrL = list(self.long["thr0"]) if self.long else [1.0] * N_RES
+        self.long_patterns = False      # read a direction's pattern from the long window (see step)
         self.thr0 = [float(t) for t in thresholds]
         self.thr1 = [float(t) for t in slopes] if slopes is not None else [0.0] * N_RES
         self.thr = list(self.thr0)
@@ -178,10 +189,14 @@ class Diagnoser:
         self.fault_class = 0
         self.latched = False
         self.run = 0
-        self.mem = [[0.0] * N_RES, [0.0] * N_RES]    # extreme z per direction (0 pos, 1 neg)
+        self.mem = [[0.0] * N_RES, [0.0] * N_RES]    # extreme z per direction (0 pos, 1 neg), used
+        self.memS = [[0.0] * N_RES, [0.0] * N_RES]   # ... of the short window
+        self.memL = [[0.0] * N_RES, [0.0] * N_RES]   # ... of the long window (within one direction)
         self.seen = [False, False]
         self._mus = [[0.0, 1.0, 0.0, 1.0, 1.0] for _ in range(N_RES)]
         self._z = [0.0] * N_RES
+        self._zL = [0.0] * N_RES
+        self._zm = [0.0] * N_RES
         self._hit = [False, False]
         self._mem_mus = None
         self._r_prev = [0.0] * N_RES
@@ -237,9 +252,10 @@ class Diagnoser:
                 break
         return c0, f0 - f1 >= self.margin / 3.0
 
-    def step(self, r, y_V, invalid_class=None, D=0.0):
+    def step(self, r, y_V, invalid_class=None, D=0.0, rL=None, DL=0.0):
         """One sample: residuals r, spool travel y_V, an invalid sensor's class (or None),
-        and D, the distance travelled in the residual window (adaptive thresholds)."""
+        and D, the distance travelled in the residual window (adaptive thresholds); rL, DL: the
+        long window's residuals and travel (None: not evaluated this sample)."""
         thr = self.thr
         t0 = self.thr0
         t1 = self.thr1
@@ -264,14 +280,47 @@ class Diagnoser:
         self.jump = jump
         for i in range(N_RES):
             rp[i] = r[i]
+        # direction of the spool, and how long it has kept it
+        run = self.run
+        if y_V > self.y_V_min:
+            run = run + 1 if run > 0 else 1
+        elif y_V < -self.y_V_min:
+            run = run - 1 if run < 0 else -1
+        else:
+            run = 0
+        self.run = run
+        # the long window: normalised deflections z_L,i = r_L,i / thr_L,i; a residual's symptom is
+        # the stronger of its two normalised deflections, the long one only while the spool has kept
+        # its direction for the whole long window (otherwise it mixes both directions' patterns; on
+        # a busy trajectory the short window sees enough flow anyway)
+        lg = self.long
+        zL = None
+        if lg is not None and rL is not None:
+            l0 = lg["thr0"]
+            l1 = lg["thr1"]
+            thrL = self.thrL
+            zL = self._zL
+            for i in range(N_RES):
+                t = l0[i] + l1[i] * DL
+                thrL[i] = t
+                zL[i] = rL[i] / t
+            one_dir = run >= lg["W"] or -run >= lg["W"]
         iw = 1.0 / self.w
         mus = self._mus
         sym = self.symptoms
         any_sym = False
         ff = 1.0
         z = self._z
+        zm = self._zm
+        fused = False
         for i in range(N_RES):
             zi = r[i] / thr[i]
+            zm[i] = zi
+            if zL is not None:
+                zl = zL[i]
+                if one_dir and abs(zl) > abs(zi):
+                    zi = zl
+                    fused = True
             z[i] = zi
             a = (zi - 1.0) * iw
             inc = 1.0 if a > 50.0 else (0.0 if a < -50.0 else 1.0 / (1.0 + exp(-a)))
@@ -296,15 +345,6 @@ class Diagnoser:
                 any_sym = True
             else:
                 sym[i] = 0
-        # direction of the spool, and how long it has kept it
-        run = self.run
-        if y_V > self.y_V_min:
-            run = run + 1 if run > 0 else 1
-        elif y_V < -self.y_V_min:
-            run = run - 1 if run < 0 else -1
-        else:
-            run = 0
-        self.run = run
         detected_now = any_sym or invalid_class is not None
         if self.latch:
             detected = self.detected or detected_now
@@ -312,6 +352,8 @@ class Diagnoser:
             detected = detected_now
             if not detected_now and (self.seen[0] or self.seen[1]):
                 self.mem = [[0.0] * N_RES, [0.0] * N_RES]
+                self.memS = [[0.0] * N_RES, [0.0] * N_RES]
+                self.memL = [[0.0] * N_RES, [0.0] * N_RES]
                 self.seen = [False, False]
                 self._mem_mus = None
         self.detected = detected
@@ -322,14 +364,30 @@ class Diagnoser:
             direction = 0 if run >= self.settle else (1 if -run >= self.settle else -1)
             changed = self._mem_mus is None
             if direction >= 0:
-                mem = self.mem[direction]
+                # the direction memory holds the short window's extremes and, beside them, the long
+                # window's (only while it lies wholly in this direction). The symptom table was
+                # derived on the short window, and the long window's pattern differs (e.g. a p_A
+                # offset enters the chamber-B models through the leakage term, 8 x more over W_long:
+                # p_A - 1 % became p_P + on the smoke trajectory), so patterns are read from the
+                # short window (long_patterns False) until a long-window table is derived
+                mem = self.memS[direction]
                 for i in range(N_RES):
-                    if abs(z[i]) > abs(mem[i]):
-                        mem[i] = z[i]
+                    if abs(zm[i]) > abs(mem[i]):
+                        mem[i] = zm[i]
                         changed = True
+                if zL is not None and one_dir:
+                    mem = self.memL[direction]
+                    for i in range(N_RES):
+                        if abs(zL[i]) > abs(mem[i]):
+                            mem[i] = zL[i]
+                            changed = True
                 if not self.seen[direction]:
                     self.seen[direction] = True
                     changed = True
+                if changed:
+                    ms, ml = self.memS[direction], self.memL[direction]
+                    use = ml if self.long_patterns and max(abs(v) for v in ml) > 1.0 else ms
+                    self.mem[direction] = use[:]
             if changed:         # the memberships of the memory change only with the memory
                 w = self.w
                 self._mem_mus = tuple([memberships5(v, w) for v in self.mem[dd]] if self.seen[dd] else None
@@ -347,7 +405,13 @@ class Diagnoser:
         sp = self.spread
         smax = (sp[0] + sp[1] * D) if sp is not None else 2.0 * tmax
         a = (1.0 - (max(r) - min(r)) / smax) * iw
+        if zL is not None:      # and the long window's spread against its own bound
+            sp = lg["spread"]
+            aL = (1.0 - (max(rL) - min(rL)) / (sp[0] + sp[1] * DL)) * iw
+            if aL < a:
+                a = aL
         mu_eq = 1.0 if a > 50.0 else (0.0 if a < -50.0 else 1.0 / (1.0 + exp(-a)))
+        mus_s = [memberships5(v, self.w) for v in zm] if fused else mus
         best = 0.0
         best_i = -1
         best_partner = -1
@@ -357,7 +421,9 @@ class Diagnoser:
         for ci, pos, neg, symmetric, is_pos, partner in self.rules:
             d = 0.0
             if symmetric:
-                d = rule(pos, mus)
+                # the position-sensor rules on the short window only (a long-window '+++++' of a
+                # small leakage must not switch y_C: leakage 0.1 did on the 126-run sample)
+                d = rule(pos, mus_s if (is_pos and fused) else mus)
                 if is_pos:
                     if mu_eq < d:
                         d = mu_eq

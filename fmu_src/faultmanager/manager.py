@@ -58,6 +58,7 @@ class Manager:
         path = p.commissioning_path()
         thresholds = None
         spread = None
+        long = None             # the long window's thresholds (only from a file commissioned with W_long)
         self.commissioned = False
         try:
             data = load_commissioning(path)
@@ -73,6 +74,10 @@ class Manager:
             slopes = data.get("threshold_slopes")
             if "spread_threshold" in data:
                 spread = (data["spread_threshold"], data.get("spread_slope", 0.0))
+            if p.W_long and int(data.get("W_long", 0)) == int(p.W_long) and "long_thresholds" in data:
+                long = {"thresholds": data["long_thresholds"], "slopes": data["long_threshold_slopes"],
+                        "spread": (data["long_spread_threshold"], data["long_spread_slope"]),
+                        "W": int(p.W_long)}
             self.commissioned = True
         else:
             if p.commissioning_file:
@@ -86,11 +91,13 @@ class Manager:
             thresholds = list(p.thresholds)
             slopes = None
             spread = None       # the commissioned spread bound belongs to the commissioned thresholds
+            long = None
         if p.threshold_slopes is not None:
             slopes = list(p.threshold_slopes)
         if p.spread_threshold > 0.0:
             spread = (p.spread_threshold, p.spread_slope)
         self.spread = spread
+        self.long = long
         self.thresholds = [float(t) for t in thresholds]
         self.threshold_slopes = [float(t) for t in slopes] if slopes is not None else [0.0] * 5
         tpath = p.symptom_table_path()
@@ -107,7 +114,7 @@ class Manager:
         self.diagnoser = Diagnoser(self.thresholds, table, level=p.fuzzy_level, width=p.fuzzy_width,
                                    settle=p.direction_settle or p.W, latch=p.latch, y_V_min=p.y_V_min,
                                    slopes=self.threshold_slopes, margin=p.diagnosis_margin,
-                                   dwell=p.diagnosis_dwell or p.W, spread=spread)
+                                   dwell=p.diagnosis_dwell or p.W, spread=spread, long=long)
         self.estimator = ValveEstimator(p)
         self.soft = SoftSensor(p.T_0, p.d, p.stroke)
         # plausibility limits and last valid values
@@ -122,6 +129,8 @@ class Manager:
         self._p_A_prev = None
         self._k = 0
         self._n_startup = int(round(p.t_startup / p.T_0))
+        # the long window is evaluated once it no longer reaches into the start transient
+        self._n_startup_long = self._n_startup + max(0, int(p.W_long) - int(p.W)) if long else -1
         self._zeros = [0.0] * 5
         # outputs
         self.y_C = 0.0
@@ -130,6 +139,7 @@ class Manager:
         self.fault_detected = False
         self.fault_class = 0
         self.r = [0.0] * 5
+        self.r_long = [0.0] * 5             # the long window's residuals (Params.W_long)
         self.symptoms = [0] * 5
         self.thr = list(self.thresholds)      # the current (adaptive) thresholds of r_1..r_5
         self.degrees = list(self.diagnoser.degrees)
@@ -208,7 +218,9 @@ class Manager:
         dg = self.diagnoser
         # start-up: the plant starts out of equilibrium (pressures not balanced); the
         # residuals are evaluated once their window no longer reaches into that transient
-        dg.step(r if self._k >= self._n_startup else self._zeros, y_V, invalid_class, self.parity.D)
+        pb = self.parity
+        rL = pb.rL if 0 <= self._n_startup_long <= self._k else None
+        dg.step(r if self._k >= self._n_startup else self._zeros, y_V, invalid_class, pb.D, rL, pb.DL)
         self.fault_detected = dg.detected
         self.fault_class = dg.fault_class
 
@@ -242,6 +254,7 @@ class Manager:
 
         # outputs
         self.r = r[:]
+        self.r_long = pb.rL[:]
         self.thr = dg.thr[:]
         self.symptoms = dg.symptoms[:]
         self.degrees = dg.degrees[:]

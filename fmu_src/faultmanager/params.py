@@ -38,6 +38,8 @@ class Params:
     threshold_margin: float = 1.5  #: margin on the largest fault-free |r_i| (used by commissioning)
     commissioning_file: str = "" #: "" = the packaged data/commissioning.json
     t_startup: float = 0.1       #: no symptoms before the axis has run this long [s] (start transient)
+    W_long: int = 400            #: the second, longer residual window [samples]; its thresholds come from
+                                 #: the commissioning file (commissioned with the same W_long), else unused
 
     # fault diagnosis
     fuzzy_level: float = 0.5     #: least degree for a diagnosis

@@ -204,6 +204,19 @@ class ParityBank:
         self.r = [0.0] * N_RES
         self.dring = [0.0] * self.W                         # |dyhat_2| per sample
         self.D = 0.0                                        # distance travelled in the window
+        # the long window (W_long samples, 0: none): the same bounded output-error form restarting
+        # from y(k - W_long). O(1) per sample: rings of the cumulative sums of the increments (and of
+        # |dyhat_2|), the window sum is the difference of two of them (round-off: the W_long additions
+        # in between, ~1e-13 m)
+        self.WL = int(getattr(params, "W_long", 0) or 0)
+        self.rL = [0.0] * N_RES
+        self.DL = 0.0
+        if self.WL:
+            self.cum = [0.0] * N_RES                        # cumulative increments since the start
+            self.cumring = [[0.0] * self.WL for _ in range(N_RES)]
+            self.cumD = 0.0
+            self.cumDring = [0.0] * self.WL
+            self.yringL = None
 
     def step(self, p_S, p_P, p_A, p_B, T_P, y_V, y):
         if self.T_used is None or abs(T_P - self.T_used) > self.T_step:
@@ -216,6 +229,8 @@ class ParityBank:
         if first:
             self.prev = (p_A, p_B, qa, qb)
             self.yring = [y] * W
+            if self.WL:
+                self.yringL = [y] * self.WL
         prev = self.prev
         self.prev = (p_A, p_B, qa, qb)
         off, cols = columns(y_V, p_S, p_P, p_A, p_B, p_A - prev[0], p_B - prev[1], y, self.p, self.x0,
@@ -260,6 +275,24 @@ class ParityBank:
                     for v in dr:
                         D += v
                 self.D = D
+        WL = self.WL
+        if WL:
+            jL = (self.k - 1) % WL
+            yL = self.yringL[jL]             # y(k - W_long)
+            self.yringL[jL] = y
+            cum = self.cum
+            rL = self.rL
+            cr = self.cumring
+            for i in range(N_RES):
+                c = cum[i] + inc[i][j]
+                cum[i] = c
+                ring = cr[i]
+                rL[i] = y - yL - (c - ring[jL])
+                ring[jL] = c
+            c = self.cumD + self.dring[j]
+            self.cumD = c
+            self.DL = c - self.cumDring[jL]
+            self.cumDring[jL] = c
         return r
 
 
