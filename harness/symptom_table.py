@@ -12,6 +12,11 @@ combined: all the same -> that sign; 0 at some magnitudes and a deflection at
 others -> None (either; the entry does not count in the rule); conflicting
 signs -> None.
 
+The same is recorded for the long window (r_L / thr_L, only while the spool has kept its direction
+for W_long samples) and combined into a second table, ``table_long`` (table_from_runs(runs, "long")),
+which the diagnosis reads the long window's direction memory against. Spool-position (y_V) offsets
+are injected too, for analysis only (EXTRA; no class of the table).
+
 Writes fmu_src/faultmanager/data/symptom_table.json (used by the diagnosis)
 and docs/fault_symptom_table.md (row by row against the paper's Table 1).
 
@@ -46,7 +51,7 @@ TRAJECTORIES = {
 TEMPERATURES_C = (20.0, 60.0)       # the ends of the commissioned range
 OFFSET_FS = (0.005, 0.01, 0.03)
 PROCESS_MAGNITUDES = (0.1, 0.3, 0.6)
-SENSOR_INDEX = {"p_S": 1, "p_P": 2, "p_A": 3, "p_B": 4, "y": 7}
+SENSOR_INDEX = {"p_S": 1, "p_P": 2, "p_A": 3, "p_B": 4, "y_V": 6, "y": 7}
 FAULTS = {}
 for s in ("p_A", "p_B", "p_P", "p_S"):
     for sign, tag in ((1, "pos"), (-1, "neg")):
@@ -55,6 +60,9 @@ for s in ("p_A", "p_B", "p_P", "p_S"):
 for sign, tag in ((1, "pos"), (-1, "neg")):
     FAULTS[f"y_offset_{tag}"] = [{"fault_sensor": 7, "fault_kind": 1, "fault_magnitude": sign * m}
                                  for m in (0.003, 0.02)]
+#: recorded for analysis (not a class of the table): spool-position sensor offsets, 1 % / 3 % of y_V_max
+EXTRA = {f"y_V_offset_{tag}": [{"fault_sensor": 6, "fault_kind": 1, "fault_magnitude": sign * f * 1e-3}
+                               for f in (0.01, 0.03)] for sign, tag in ((1, "pos"), (-1, "neg"))}
 FAULTS["supply_line_congestion"] = [{"process_fault": 1, "process_fault_magnitude": m} for m in PROCESS_MAGNITUDES]
 FAULTS["return_line_congestion"] = [{"process_fault": 2, "process_fault_magnitude": m} for m in PROCESS_MAGNITUDES]
 FAULTS["internal_leakage"] = [{"process_fault": 3, "process_fault_magnitude": m} for m in PROCESS_MAGNITUDES]
@@ -65,17 +73,22 @@ WEAK_FLOOR = 0.5     # weak "+": every run above -0.5 (the sign holds), some bel
 
 
 def patterns(res, t_fault, params=None):
-    """Per direction: signed extreme z of each residual after the onset (None if not seen), and
-    the time of the first symptom."""
+    """Per direction: signed extreme z of each residual after the onset (None if not seen), the time
+    of the first symptom, and the same for the long window (z_L = r_L / thr_L, only while the spool
+    has kept its direction for the whole long window, as the diagnosis memorises it)."""
     m = Manager(params or Params(symptom_table_file="paper", latch=False))
     W = m.params.W
+    WL = int(m.params.W_long) if m.long else 0
     settle = m.params.direction_settle or W
     cols = [np.asarray(res[s], float).tolist() for s in SENSORS]
     t = np.asarray(res["time"])
     k0 = int(np.searchsorted(t, t_fault - 1e-9))
     ext = [None, None]
+    extL = [None, None]
     run = 0
     first = None
+    firstL = None
+    dg = m.diagnoser
     for k, v in enumerate(zip(*cols)):
         m.step(*v)
         yv = v[5]
@@ -94,7 +107,16 @@ def patterns(res, t_fault, params=None):
         for i in range(5):
             if abs(z[i]) > abs(ext[d][i]):
                 ext[d][i] = z[i]
-    return ext, first
+        if WL and abs(run) >= WL and k >= m._n_startup_long:
+            zl = [ri / ti for ri, ti in zip(m.r_long, dg.thrL)]
+            if firstL is None and any(abs(x) > 1 for x in zl):
+                firstL = t[k] - t_fault
+            if extL[d] is None:
+                extL[d] = [0.0] * 5
+            for i in range(5):
+                if abs(zl[i]) > abs(extL[d][i]):
+                    extL[d][i] = zl[i]
+    return ext, first, extL, firstL
 
 
 def sign_of(v):
@@ -129,9 +151,10 @@ def _one(job):
     else:
         plant["fault_time"] = t_fault
     res = simulate(TRAJECTORIES[traj_name], stop_time, plant, fmu_dir)
-    ext, first = patterns(res, t_fault)
+    ext, first, extL, firstL = patterns(res, t_fault)
     return {"class": name, "trajectory": traj_name, "plant": plant, "first_symptom_s": first,
             "extreme_z": {"pos": ext[0], "neg": ext[1]},
+            "first_symptom_long_s": firstL, "extreme_z_long": {"pos": extL[0], "neg": extL[1]},
             "pattern": {k: (None if ext[d] is None else [sign_of(x) for x in ext[d]])
                         for d, k in ((0, "pos"), (1, "neg"))}}
 
@@ -143,11 +166,13 @@ def derive(quick=False, stop_time=10.0, t_fault=5.0, fmu_dir=None, verbose=True,
     jobs = []
     trajs = ["multisine"] if quick else list(TRAJECTORIES)
     temps = (40.0,) if quick else TEMPERATURES_C
-    for name, variants in FAULTS.items():
+    for name, variants in list(FAULTS.items()) + list(EXTRA.items()):
         for tn in trajs:
             for T_C in temps:
-                if name.startswith("y_") and (tn != "multisine" or T_C != temps[0]):
+                if name.startswith("y_offset") and (tn != "multisine" or T_C != temps[0]):
                     continue        # symmetric rows (below); one operating point for the record
+                if name in EXTRA and T_C != temps[0]:
+                    continue        # analysis only: one temperature
                 for v in (variants[1:2] if quick else variants):
                     jobs.append((name, tn, T_C, v, stop_time, t_fault, fmu_dir))
     runs = []
@@ -163,17 +188,27 @@ def derive(quick=False, stop_time=10.0, t_fault=5.0, fmu_dir=None, verbose=True,
     return table_from_runs(runs), runs
 
 
-def table_from_runs(runs):
+def table_from_runs(runs, window="short"):
     """Combine the runs' extreme z per class, direction and residual (combine()). A run counts for a
     direction if the fault raised a symptom in that direction (a 0.5 % offset of p_A shows only while
     retracting: its extending rows say nothing about the size of the deflection); a direction in which
-    no run raised a symptom is combined from all runs (entries 0 or weak)."""
+    no run raised a symptom is combined from all runs (entries 0 or weak).
+
+    window "long": the same on the long window's extremes (``extreme_z_long``, z_L = r_L / thr_L), from
+    the runs in which the fault was detected at all (short or long window); the long window's pattern
+    differs from the short one's (e.g. a p_A offset enters the chamber-B models through the leakage
+    term, W_long / W times more), so the diagnosis reads it against this table."""
     table = {}
+    key_z = "extreme_z" if window == "short" else "extreme_z_long"
     for name in FAULTS:
         entry = {}
-        mine = [r for r in runs if r["class"] == name and r["first_symptom_s"] is not None]
+        if window == "short":
+            mine = [r for r in runs if r["class"] == name and r["first_symptom_s"] is not None]
+        else:
+            mine = [r for r in runs if r["class"] == name and key_z in r
+                    and (r["first_symptom_s"] is not None or r.get("first_symptom_long_s") is not None)]
         for key in ("pos", "neg"):
-            zs = [r["extreme_z"][key] for r in mine if r["extreme_z"][key] is not None]
+            zs = [r[key_z][key] for r in mine if r[key_z][key] is not None]
             hit = [z for z in zs if any(abs(v) > 1.0 for v in z)]
             use = hit or zs
             entry[key] = [combine([z[i] for z in use]) for i in range(5)]
@@ -243,7 +278,12 @@ PHYSICS = {
 }
 
 
-def write_markdown(table, runs, path):
+def _fmt_long(r, key, fmt):
+    z = r.get("extreme_z_long", {}).get(key)
+    return "not seen" if z is None else " ".join(fmt(sign_of(v)) for v in z)
+
+
+def write_markdown(table, runs, path, table_long=None):
     def fmt(e):
         return {1: "+", -1: "-", 0: "0", None: "x", 0.5: "(+)", -0.5: "(-)"}[e]
 
@@ -266,6 +306,20 @@ def write_markdown(table, runs, path):
         ext = " ".join(fmt(e) for e in row.get("pos", [None] * 5))
         ret = " ".join(fmt(e) for e in row.get("neg", [None] * 5))
         lines.append(f"| {name} | {pap} | {ext} | {ret} |")
+    if table_long:
+        lines += ["", "## Long window (W_long samples): the table the diagnosis reads the long residuals against", "",
+                  "The same combination on the long window's extremes z_L = r_L / thr_L (memorised only while the "
+                  "spool has kept its direction for the whole long window), from every run in which the fault was "
+                  "detected (short or long window). It differs from the short table where a fault enters a model "
+                  "through a term that integrates over the window (the leakage column: a p_A offset deflects the "
+                  "chamber-B models W_long / W times more). The diagnosis uses it when the short window's "
+                  "direction memory holds no symptom (see docs/core.md).", "",
+                  "| fault | long ext r1..r5 | long ret r1..r5 |", "| --- | --- | --- |"]
+        for name in TABLE_CLASSES:
+            row = table_long.get(name, {})
+            ext = " ".join(fmt(e) for e in row.get("pos", [None] * 5))
+            ret = " ".join(fmt(e) for e in row.get("neg", [None] * 5))
+            lines.append(f"| {name} | {ext} | {ret} |")
     lines += ["", "## Row by row against the paper's Table 1", "",
               "Residual models (`faultmanager.parity`): r_1/r_2 chamber A (P->A edge with p_P / p_S while "
               "extending, A->T edge while retracting); r_3/r_4 chamber B (B->T while extending, P->B edge with "
@@ -275,15 +329,16 @@ def write_markdown(table, runs, path):
               "(a long run shows both), except internal leakage (below).", ""]
     for name in TABLE_CLASSES:
         lines.append(f"* **{name}**: {PHYSICS[name]}")
-    lines += ["", "## Runs", "", "| class | trajectory | injection | first symptom after onset [s] | ext | ret |",
-              "| --- | --- | --- | --- | --- | --- |"]
+    lines += ["", "## Runs", "", "| class | trajectory | injection | first symptom after onset [s] | ext | ret |"
+              " long ext | long ret |", "| --- | --- | --- | --- | --- | --- | --- | --- |"]
     for r in runs:
         inj = ", ".join(f"{k}={v:g}" for k, v in r["plant"].items() if k not in ("noise_seed",) and "time" not in k)
         p = r["pattern"]
         f = "-" if r["first_symptom_s"] is None else f"{r['first_symptom_s']:.3f}"
         lines.append(f"| {r['class']} | {r.get('trajectory', '')} | {inj} | {f} | "
                      f"{' '.join(fmt(e) for e in p['pos']) if p['pos'] else 'not seen'} | "
-                     f"{' '.join(fmt(e) for e in p['neg']) if p['neg'] else 'not seen'} |")
+                     f"{' '.join(fmt(e) for e in p['neg']) if p['neg'] else 'not seen'} | "
+                     f"{_fmt_long(r, 'pos', fmt)} | {_fmt_long(r, 'neg', fmt)} |")
     Path(path).write_text("\n".join(lines) + "\n")
 
 
@@ -301,11 +356,12 @@ def main(argv=None):
         table = table_from_runs(runs)
     else:
         table, runs = derive(a.quick, fmu_dir=a.fmu_dir, workers=a.workers)
-    Path(a.out).write_text(json.dumps({"table": table, "runs": runs, "trajectories": TRAJECTORIES,
+    table_long = table_from_runs(runs, "long") if any("extreme_z_long" in r for r in runs) else None
+    Path(a.out).write_text(json.dumps({"table": table, "table_long": table_long, "runs": runs, "trajectories": TRAJECTORIES,
                                        "temperatures_C": TEMPERATURES_C, "zero_below": ZERO_BELOW,
                                        "weak_floor": WEAK_FLOOR}, indent=1))
     Path(a.doc).parent.mkdir(parents=True, exist_ok=True)
-    write_markdown(table, runs, a.doc)
+    write_markdown(table, runs, a.doc, table_long)
     print(f"written {a.out}, {a.doc}")
 
 

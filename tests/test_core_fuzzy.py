@@ -152,3 +152,57 @@ def test_position_sensor_without_a_step_waits_for_the_dwell_and_needs_a_small_sp
     dg.step([1e-5] * 5, 1e-4)
     dg.step([3e-3 + 1e-5] * 5, 1e-4)
     assert dg.fault_class == CODE["y_offset_pos"] and dg.latched
+
+
+def _long_cfg(W=100):
+    return {"thresholds": THR, "slopes": [0.0] * 5, "spread": (1.0, 0.0), "W": W}
+
+
+def _swapped_long_table():
+    """The physics table with the rows of p_P_offset_pos and p_S_offset_pos swapped: a long table that
+    reads a pattern differently from the short one."""
+    t = physics_table()
+    t["p_P_offset_pos"], t["p_S_offset_pos"] = t["p_S_offset_pos"], t["p_P_offset_pos"]
+    return t
+
+
+def _feed_long(dg, r, rL, y_V, n):
+    for _ in range(n):
+        dg.step(r, y_V, rL=rL)
+
+
+def test_long_window_patterns_read_against_the_long_table_when_the_short_window_is_quiet():
+    rL = [-3.0 * max(THR), 0.0, 0.0, 0.0, 0.0]       # only the long r_1 beyond threshold, extending
+    quiet = [0.0] * 5
+    dg = Diagnoser(THR, physics_table(), settle=50, long=_long_cfg(), long_table=_swapped_long_table())
+    _feed_long(dg, quiet, [0.0] * 5, 3e-4, 150)
+    assert not dg.detected
+    _feed_long(dg, quiet, rL, 3e-4, 60)
+    assert dg.detected and dg.use_long
+    assert dg.fault_class == 99         # long memory alone: waits for the other direction
+    _feed_long(dg, quiet, [0.0] * 5, -3e-4, 160)
+    assert dg.use_long
+    assert dg.fault_class == CODE["p_S_offset_pos"], dg.degrees   # the long table's row
+    # without a long table the long memory is not read: detected, but no pattern
+    dg = Diagnoser(THR, physics_table(), settle=50, long=_long_cfg())
+    _feed_long(dg, quiet, [0.0] * 5, 3e-4, 150)
+    _feed_long(dg, quiet, rL, 3e-4, 60)
+    assert dg.detected and not dg.use_long and dg.fault_class == 99
+
+
+def test_short_window_symptoms_keep_the_short_table_and_a_class_must_fit_both_memories():
+    r = [-3.0 * max(THR), 0.0, 0.0, 0.0, 0.0]
+    dg = Diagnoser(THR, physics_table(), settle=50, long=_long_cfg(), long_table=_swapped_long_table())
+    _feed_long(dg, [0.0] * 5, [0.0] * 5, 3e-4, 150)
+    _feed_long(dg, r, [0.0] * 5, 3e-4, 60)          # the long window quiet: the short table decides
+    assert not dg.use_long and not dg.both_mem and dg.fault_class == CODE["p_P_offset_pos"], dg.degrees
+    # both windows deflected, and the tables disagree on the class (p_P short, p_S long): neither
+    dg = Diagnoser(THR, physics_table(), settle=50, long=_long_cfg(), long_table=_swapped_long_table())
+    _feed_long(dg, [0.0] * 5, [0.0] * 5, 3e-4, 150)
+    _feed_long(dg, r, r, 3e-4, 60)
+    assert dg.both_mem and dg.fault_class == 99, dg.degrees
+    # ... and agree (the physics table as the long table too): that class
+    dg = Diagnoser(THR, physics_table(), settle=50, long=_long_cfg(), long_table=physics_table())
+    _feed_long(dg, [0.0] * 5, [0.0] * 5, 3e-4, 150)
+    _feed_long(dg, r, r, 3e-4, 60)
+    assert dg.both_mem and dg.fault_class == CODE["p_P_offset_pos"], dg.degrees

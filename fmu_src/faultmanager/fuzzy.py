@@ -51,6 +51,11 @@ while extending) therefore wait for the other direction instead of the first
 of them in table order being reported. The position-sensor classes (equal
 residuals) and invalid sensors are decided in the sample they appear: the
 soft sensor must take over at once.
+
+Long window (Params.W_long): its direction memory is read against its own derived table
+(``long_table``): alone while the short memory holds no symptom (then both directions seen by the long
+window and a lead of ``margin`` are required, no tie-break), and as the minimum of the two degrees per
+class once both memories hold a symptom (see docs/core.md).
 """
 from math import exp
 
@@ -134,7 +139,7 @@ class Diagnoser:
     """Symptoms, fuzzy degrees of every class, and the diagnosis."""
 
     def __init__(self, thresholds, table, level=0.5, width=0.15, settle=50, latch=True, y_V_min=2e-5,
-                 slopes=None, margin=0.3, dwell=25, spread=None, long=None):
+                 slopes=None, margin=0.3, dwell=25, spread=None, long=None, long_table=None):
         # the long window (parity.py): None, or a dict with thresholds/slopes (thr_L = c0 + c1 D_L),
         # spread (s0, s1) and W_long (the direction must have lasted that long before a long
         # deflection enters the direction memory)
@@ -145,7 +150,9 @@ class Diagnoser:
                          "spread": (float(long["spread"][0]), float(long["spread"][1])),
                          "W": int(long["W"])}
         self.thrL = list(self.long["thr0"]) if self.long else [1.0] * N_RES
-        self.long_patterns = False      # read a direction's pattern from the long window (see step)
+        # the long window's own table (harness/symptom_table.py on r_L): the long direction memory is
+        # read against it while the short window's memory holds no symptom (see step); None: unused
+        self.long_patterns = long_table is not None and self.long is not None
         self.thr0 = [float(t) for t in thresholds]
         self.thr1 = [float(t) for t in slopes] if slopes is not None else [0.0] * N_RES
         self.thr = list(self.thr0)
@@ -181,6 +188,21 @@ class Diagnoser:
                                               for row in (pos, neg))
             self.strong[INDEX[name]] = tuple(tuple((i, j) for i, j in _compile(row) if j in (0, 2))
                                              for row in (pos, neg))
+        # the long-window table compiled like the short one: class index -> (pos, neg), relaxed, strong
+        self.patL, self.relaxedL, self.strongL = {}, {}, {}
+        if self.long_patterns:
+            for name in TABLE_CLASSES:
+                row = long_table.get(name)
+                if row is None or name in POSITION_SENSOR_CLASSES:
+                    continue
+                pos, neg = tuple(row["pos"]), tuple(row["neg"])
+                if all(e is None for e in pos + neg):
+                    continue
+                ci = INDEX[name]
+                self.patL[ci] = (_compile(pos), _compile(neg))
+                self.relaxedL[ci] = tuple(tuple((i, {0: 4, 2: 3}.get(j, j)) for i, j in _compile(r))
+                                          for r in (pos, neg))
+                self.strongL[ci] = tuple(tuple((i, j) for i, j in _compile(r) if j in (0, 2)) for r in (pos, neg))
         self.n_classes = len(CLASSES)
         self.degrees = [0.0] * self.n_classes
         self.degrees[0] = 1.0
@@ -193,6 +215,11 @@ class Diagnoser:
         self.memS = [[0.0] * N_RES, [0.0] * N_RES]   # ... of the short window
         self.memL = [[0.0] * N_RES, [0.0] * N_RES]   # ... of the long window (within one direction)
         self.seen = [False, False]
+        self.seenL = [False, False]                  # directions whose long window lay wholly in them
+        self._mem_musL = (None, None)
+        self._hitL = [False, False]
+        self.use_long = False       # this sample: the patterns were read from the long window alone
+        self.both_mem = False       # ... from both windows (each against its table)
         self._mus = [[0.0, 1.0, 0.0, 1.0, 1.0] for _ in range(N_RES)]
         self._z = [0.0] * N_RES
         self._zL = [0.0] * N_RES
@@ -218,6 +245,8 @@ class Diagnoser:
         entry half its 'not opposite' and half its 'same sign' membership, so a residual that
         stays normal fits a '0' better than a weak entry (a p_B offset leaves r_1/r_2 exactly
         normal where internal leakage would deflect them a little)."""
+        if mus is None:         # a direction not seen (long window): no fit
+            return 0.0, 0
         s = 0.0
         for i, j in pattern:
             m = mus[i]
@@ -229,18 +258,62 @@ class Diagnoser:
                 s += m[j]
         return s, len(pattern)
 
-    def _tie_break(self, mem_mus):
+    @staticmethod
+    def _mem_degree(pos, neg, rl, st, mem_mus, hit):
+        """Degree of a class from a direction memory: the rule of each seen direction (strong entries
+        relaxed to weak where that direction raised no symptom), and some strong entry of a direction
+        with a symptom met (positive evidence: weak and '0' entries alone diagnose nothing)."""
+        rule = Diagnoser._rule
+        d = 1.0
+        mm = mem_mus[0]
+        if mm is not None:
+            v = rule(pos if hit[0] else rl[0], mm)
+            if v < d:
+                d = v
+        mm = mem_mus[1]
+        if mm is not None:
+            v = rule(neg if hit[1] else rl[1], mm)
+            if v < d:
+                d = v
+        ev = 0.0
+        for dd in (0, 1):
+            mm = mem_mus[dd]
+            if mm is not None and hit[dd]:
+                for i, j in st[dd]:
+                    if mm[i][j] > ev:
+                        ev = mm[i][j]
+        return ev if ev < d else d
+
+    def _tie_break(self, mem_mus, use_long=False, both=False):
         """Among the classes with degree >= level, the best mean fit over both directions, if it
-        leads the runner-up's fit by margin / 3. Returns (class index, decided)."""
+        leads the runner-up's fit by margin / 3. Returns (class index, decided). use_long: the
+        long window's memory decides the degrees; use_long or both: the fits of the two memories
+        (each against its table) are added."""
         deg = self.degrees
         fits = []
         for ci, pos, neg, symmetric, is_pos, partner in self.rules:
             if is_pos or deg[ci] < self.level:
                 continue
-            rl = self.relaxed[ci]
-            a, na = self._fit(pos if self._hit[0] else rl[0], mem_mus[0])
-            b, nb = self._fit(neg if self._hit[1] else rl[1], mem_mus[1])
-            fits.append(((a + b) / max(1, na + nb), ci, partner))
+            # the short memory's fit counts always (below threshold it still tells '0' from a weak
+            # entry: a p_A offset leaves r_3/r_4 normal where internal leakage raises them)
+            f, n = 0.0, 0
+            if True:
+                rl = self.relaxed[ci]
+                hit = self._hit
+                a, na = self._fit(pos if hit[0] else rl[0], mem_mus[0])
+                b, nb = self._fit(neg if hit[1] else rl[1], mem_mus[1])
+                f, n = a + b, na + nb
+            if (use_long or both) and ci in self.patL:
+                pl = self.patL[ci]
+                rl = self.relaxedL[ci]
+                hit = self._hitL
+                mm = self._mem_musL
+                a, na = self._fit(pl[0] if hit[0] else rl[0], mm[0])
+                b, nb = self._fit(pl[1] if hit[1] else rl[1], mm[1])
+                f, n = f + a + b, n + na + nb
+            elif use_long:
+                continue
+            fits.append((f / max(1, n), ci, partner))
         if not fits:
             return -1, False
         fits.sort(reverse=True)
@@ -355,21 +428,24 @@ class Diagnoser:
                 self.memS = [[0.0] * N_RES, [0.0] * N_RES]
                 self.memL = [[0.0] * N_RES, [0.0] * N_RES]
                 self.seen = [False, False]
+                self.seenL = [False, False]
+                self._mem_musL = (None, None)
+                self._hitL = [False, False]
                 self._mem_mus = None
         self.detected = detected
         deg = self.degrees
         deg[0] = ff
         mem_mus = (None, None)
+        hit = self._hit
         if detected:
             direction = 0 if run >= self.settle else (1 if -run >= self.settle else -1)
             changed = self._mem_mus is None
             if direction >= 0:
                 # the direction memory holds the short window's extremes and, beside them, the long
-                # window's (only while it lies wholly in this direction). The symptom table was
-                # derived on the short window, and the long window's pattern differs (e.g. a p_A
-                # offset enters the chamber-B models through the leakage term, 8 x more over W_long:
-                # p_A - 1 % became p_P + on the smoke trajectory), so patterns are read from the
-                # short window (long_patterns False) until a long-window table is derived
+                # window's (only while it lies wholly in this direction). Each is read against its own
+                # table: the long window's pattern differs (e.g. a p_A offset enters the chamber-B
+                # models through the leakage term, 8 x more over W_long: read against the short table,
+                # p_A - 1 % became p_P + on the smoke trajectory)
                 mem = self.memS[direction]
                 for i in range(N_RES):
                     if abs(zm[i]) > abs(mem[i]):
@@ -377,17 +453,23 @@ class Diagnoser:
                         changed = True
                 if zL is not None and one_dir:
                     mem = self.memL[direction]
+                    changedL = not self.seenL[direction]
+                    self.seenL[direction] = True
                     for i in range(N_RES):
                         if abs(zL[i]) > abs(mem[i]):
                             mem[i] = zL[i]
-                            changed = True
+                            changedL = True
+                    if changedL and self.long_patterns:
+                        w = self.w
+                        self._mem_musL = tuple([memberships5(v, w) for v in self.memL[dd]] if self.seenL[dd]
+                                               else None for dd in (0, 1))
+                        self._hitL = [self.seenL[dd] and max(abs(v) for v in self.memL[dd]) > 1.0
+                                      for dd in (0, 1)]
                 if not self.seen[direction]:
                     self.seen[direction] = True
                     changed = True
                 if changed:
-                    ms, ml = self.memS[direction], self.memL[direction]
-                    use = ml if self.long_patterns and max(abs(v) for v in ml) > 1.0 else ms
-                    self.mem[direction] = use[:]
+                    self.mem[direction] = self.memS[direction][:]
             if changed:         # the memberships of the memory change only with the memory
                 w = self.w
                 self._mem_mus = tuple([memberships5(v, w) for v in self.mem[dd]] if self.seen[dd] else None
@@ -399,6 +481,17 @@ class Diagnoser:
                 self._hit = [self.seen[dd] and max(abs(v) for v in self.mem[dd]) > 1.0 for dd in (0, 1)]
             mem_mus = self._mem_mus
             hit = self._hit
+        # the long window's memory against the long table: alone while the short memory holds no
+        # symptom (a fault the short window does not see: small offsets on slow trajectories); beside
+        # the short one (a class must fit both) once both memories hold a symptom
+        long_hit = detected and self.long_patterns and (self._hitL[0] or self._hitL[1])
+        short_hit = hit[0] or hit[1]
+        use_long = long_hit and not short_hit
+        both_mem = long_hit and short_hit
+        self.use_long = use_long
+        self.both_mem = both_mem
+        mem_musL = self._mem_musL
+        hitL = self._hitL
         # equality of the residuals (for the position-sensor rules): their spread against its
         # fault-free bound (a y fault leaves the spread alone, a process or pressure fault moves the
         # chamber-A and chamber-B models apart)
@@ -429,34 +522,17 @@ class Diagnoser:
                         d = mu_eq
                 elif 1.0 - mu_eq < d and len(pos) == N_RES and all(j in (0, 2) for _, j in pos):
                     d = 1.0 - mu_eq     # five equal residuals are the position sensor's signature
-            if detected:
-                if any_seen and not is_pos:
-                    d_mem = 1.0
-                    rl = self.relaxed[ci]
-                    mm = mem_mus[0]
-                    if mm is not None:
-                        v = rule(pos if hit[0] else rl[0], mm)
-                        if v < d_mem:
-                            d_mem = v
-                    mm = mem_mus[1]
-                    if mm is not None:
-                        v = rule(neg if hit[1] else rl[1], mm)
-                        if v < d_mem:
-                            d_mem = v
-                    # positive evidence: some strong (+/-) entry of a seen direction must be met;
-                    # weak and '0' entries alone ("nothing happened") diagnose nothing
-                    ev = 0.0
-                    st = self.strong[ci]
-                    for dd in (0, 1):
-                        mm = mem_mus[dd]
-                        if mm is not None and hit[dd]:
-                            for i, j in st[dd]:
-                                if mm[i][j] > ev:
-                                    ev = mm[i][j]
-                    if ev < d_mem:
-                        d_mem = ev
-                    if d_mem > d:
-                        d = d_mem
+            if detected and not is_pos:
+                d_mem = -1.0
+                if any_seen and not use_long:
+                    d_mem = self._mem_degree(pos, neg, self.relaxed[ci], self.strong[ci], mem_mus, hit)
+                if (use_long or both_mem) and ci in self.patL:
+                    pl = self.patL[ci]
+                    dl = self._mem_degree(pl[0], pl[1], self.relaxedL[ci], self.strongL[ci], mem_musL, hitL)
+                    if d_mem < 0.0 or dl < d_mem:
+                        d_mem = dl
+                if d_mem > d:
+                    d = d_mem
             elif d > 1.0 - ff:
                 d = 1.0 - ff
             deg[ci] = d
@@ -495,12 +571,20 @@ class Diagnoser:
             self.fault_class = CLASSES[best_i][0]
             self.latched = self.latch
             return
-        clear = best >= self.level and (second < self.level or (
-            self.seen[0] and self.seen[1] and best - second >= self.margin))
-        if not clear and best >= self.level and self.seen[0] and self.seen[1]:
+        both = (self.seenL[0] and self.seenL[1]) if use_long else (self.seen[0] and self.seen[1])
+        if use_long:
+            # the long memory alone: both directions seen by the long window and a lead of margin over
+            # the runner-up, no tie-break (its deflections sit near the threshold when only it sees
+            # the fault: on smoke, p_A - 1 % read p_P + from a long r_2 at 0.98 of its threshold
+            # against r_1 at 1.01; a supply congestion read p_P + from a long r_4 at 0.9 while the
+            # other direction was not seen yet)
+            clear = best >= self.level and both and best - second >= self.margin
+        else:
+            clear = best >= self.level and (second < self.level or (both and best - second >= self.margin))
+        if not clear and best >= self.level and both and not use_long:
             # both directions seen and still two classes within the margin: the one whose pattern
             # explains the memorised residuals more specifically (see _fit)
-            best_i, clear = self._tie_break(mem_mus)
+            best_i, clear = self._tie_break(mem_mus, use_long, both_mem)
         if clear:
             if best_i == self.candidate:
                 self.cand_n += 1

@@ -40,12 +40,18 @@ _NAME_OF_CODE = {c: n for c, n in CLASSES}
 
 
 def _load_table(path):
+    """(short-window table, long-window table or None) of a symptom-table file."""
     import json
 
     with open(path) as f:
         data = json.load(f)
     table = data.get("table", data)
-    return {name: {"pos": tuple(row["pos"]), "neg": tuple(row["neg"])} for name, row in table.items()}
+
+    def rows(t):
+        return {name: {"pos": tuple(row["pos"]), "neg": tuple(row["neg"])} for name, row in t.items()}
+
+    long = data.get("table_long") if "table" in data else None
+    return rows(table), (rows(long) if long else None)
 
 
 class Manager:
@@ -102,9 +108,10 @@ class Manager:
         self.threshold_slopes = [float(t) for t in slopes] if slopes is not None else [0.0] * 5
         tpath = p.symptom_table_path()
         table = None
+        table_long = None
         if tpath is not None:
             try:
-                table = _load_table(tpath)
+                table, table_long = _load_table(tpath)
             except FileNotFoundError:
                 if p.symptom_table_file:
                     raise
@@ -114,7 +121,8 @@ class Manager:
         self.diagnoser = Diagnoser(self.thresholds, table, level=p.fuzzy_level, width=p.fuzzy_width,
                                    settle=p.direction_settle or p.W, latch=p.latch, y_V_min=p.y_V_min,
                                    slopes=self.threshold_slopes, margin=p.diagnosis_margin,
-                                   dwell=p.diagnosis_dwell or p.W, spread=spread, long=long)
+                                   dwell=p.diagnosis_dwell or p.W, spread=spread, long=long,
+                                   long_table=table_long)
         self.estimator = ValveEstimator(p)
         self.soft = SoftSensor(p.T_0, p.d, p.stroke)
         # plausibility limits and last valid values
