@@ -13,17 +13,6 @@ FMU_DIR = ROOT / "build" / "fmus"
 T0 = 1e-3
 
 
-@pytest.fixture(scope="module")
-def fmu_paths(tmp_path_factory):
-    paths = {m: FMU_DIR / f"{m}.fmu" for m in ("HydraulicServoAxis", "PositionController")}
-    if not all(p.exists() for p in paths.values()):
-        from harness.fmubuild import native
-
-        out = tmp_path_factory.mktemp("fmus")
-        native.build(out)
-        paths = {m: out / f"{m}.fmu" for m in paths}
-    return paths
-
 
 class FMU:
     def __init__(self, path):

@@ -26,17 +26,6 @@ TRUE = ["y_true", "v_true", "p_A_true", "p_B_true", "p_S_true", "p_P_true", "y_V
 # helpers
 # ---------------------------------------------------------------------------
 
-@pytest.fixture(scope="session")
-def fmu_paths(tmp_path_factory):
-    paths = {m: FMU_DIR / f"{m}.fmu" for m in ("HydraulicServoAxis", "PositionController")}
-    if not all(p.exists() for p in paths.values()):
-        from harness.fmubuild import native
-
-        out = tmp_path_factory.mktemp("fmus")
-        native.build(out)
-        paths = {m: out / f"{m}.fmu" for m in paths}
-    return paths
-
 
 class Unzipped:
     def __init__(self, path: Path):
