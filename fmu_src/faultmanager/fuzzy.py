@@ -263,18 +263,20 @@ class Diagnoser:
         """Degree of a class from a direction memory: the rule of each seen direction (strong entries
         relaxed to weak where that direction raised no symptom), and some strong entry of a direction
         with a symptom met (positive evidence: weak and '0' entries alone diagnose nothing)."""
-        rule = Diagnoser._rule
+        # the two rules (Diagnoser._rule) written out: the minimum over both patterns' entries
         d = 1.0
         mm = mem_mus[0]
         if mm is not None:
-            v = rule(pos if hit[0] else rl[0], mm)
-            if v < d:
-                d = v
+            for i, j in (pos if hit[0] else rl[0]):
+                m = mm[i][j]
+                if m < d:
+                    d = m
         mm = mem_mus[1]
         if mm is not None:
-            v = rule(neg if hit[1] else rl[1], mm)
-            if v < d:
-                d = v
+            for i, j in (neg if hit[1] else rl[1]):
+                m = mm[i][j]
+                if m < d:
+                    d = m
         ev = 0.0
         for dd in (0, 1):
             mm = mem_mus[dd]
@@ -509,14 +511,22 @@ class Diagnoser:
         best_i = -1
         best_partner = -1
         second = 0.0
-        rule = self._rule
+        mem_degree = self._mem_degree
+        relaxed = self.relaxed
+        strong = self.strong
+        level = self.level
         any_seen = self.seen[0] or self.seen[1]
         for ci, pos, neg, symmetric, is_pos, partner in self.rules:
             d = 0.0
             if symmetric:
                 # the position-sensor rules on the short window only (a long-window '+++++' of a
                 # small leakage must not switch y_C: leakage 0.1 did on the 126-run sample)
-                d = rule(pos, mus_s if (is_pos and fused) else mus)
+                mm = mus_s if (is_pos and fused) else mus
+                d = 1.0             # rule(pos, mm), written out
+                for i, j in pos:
+                    m = mm[i][j]
+                    if m < d:
+                        d = m
                 if is_pos:
                     if mu_eq < d:
                         d = mu_eq
@@ -525,7 +535,7 @@ class Diagnoser:
             if detected and not is_pos:
                 d_mem = -1.0
                 if any_seen and not use_long:
-                    d_mem = self._mem_degree(pos, neg, self.relaxed[ci], self.strong[ci], mem_mus, hit)
+                    d_mem = mem_degree(pos, neg, relaxed[ci], strong[ci], mem_mus, hit)
                 if (use_long or both_mem) and ci in self.patL:
                     pl = self.patL[ci]
                     dl = self._mem_degree(pl[0], pl[1], self.relaxedL[ci], self.strongL[ci], mem_musL, hitL)
@@ -536,7 +546,7 @@ class Diagnoser:
             elif d > 1.0 - ff:
                 d = 1.0 - ff
             deg[ci] = d
-            if is_pos and d >= self.level:
+            if is_pos and d >= level:
                 d += 1.0                # position-sensor faults take precedence (equal residuals)
             if d > best:
                 if best_i != partner or best_i < 0:

@@ -37,6 +37,9 @@ from .params import Params
 from .softsensor import SoftSensor
 
 _NAME_OF_CODE = {c: n for c, n in CLASSES}
+#: codes of the classes that switch y_C to the soft sensor
+_POSITION_SENSOR_CODES = frozenset(c for c, n in CLASSES if n in POSITION_SENSOR_CLASSES)
+_ALL_VALID = (False,) * 7
 
 
 def _load_table(path):
@@ -56,6 +59,8 @@ def _load_table(path):
 
 class Manager:
     """Fault management of one hydraulic servo axis (see the package docstring)."""
+
+    _limits_finite = False      # set in __init__ (a state pickled without it takes the per-sensor path)
 
     def __init__(self, params=None):
         p = params if params is not None else Params()
@@ -133,6 +138,8 @@ class Manager:
                         (p.T_P_min, p.T_P_max), (-yvm, yvm), (ymin, ymax))
         self._last = [p.p_S_nom, p.p_S_nom, 0.5 * p.p_S_nom, 0.5 * p.p_S_nom, 313.15, 0.0, 0.5 * p.stroke]
         self._first_valid = [False] * 7
+        # the fast path of the plausibility test needs finite limits (see step)
+        self._limits_finite = all(isfinite(b) for lim in self._limits for b in lim)
         self.invalid = [False] * 7
         self._p_A_prev = None
         self._k = 0
@@ -197,75 +204,103 @@ class Manager:
 
     def step(self, p_S, p_P, p_A, p_B, T_P, y_V, y):
         """Process one sample of the seven sensors (SI units). Updates the output attributes."""
-        # 1. plausibility
-        vals = [p_S, p_P, p_A, p_B, T_P, y_V, y]
+        # 1. plausibility. Fast path: all seven convert to float and lie within their (finite)
+        # limits, which is the per-sensor test below (a NaN fails every comparison, an infinity
+        # the finite bounds); anything else goes through the per-sensor loop.
         invalid_class = None
-        last = self._last
-        lim = self._limits
-        inv = self.invalid
-        for i in range(7):
-            v = vals[i]
-            try:
-                v = float(v)
-                ok = isfinite(v) and lim[i][0] <= v <= lim[i][1]
-            except (TypeError, ValueError):
-                ok = False
-            if ok:
-                last[i] = v
-                vals[i] = v
-                inv[i] = False
-            else:
-                vals[i] = last[i]
-                inv[i] = True
-                if invalid_class is None:
-                    invalid_class = INVALID_CLASS[SENSORS[i]]
-        p_S, p_P, p_A, p_B, T_P, y_V, y = vals
+        try:
+            a0 = float(p_S)
+            a1 = float(p_P)
+            a2 = float(p_A)
+            a3 = float(p_B)
+            a4 = float(T_P)
+            a5 = float(y_V)
+            a6 = float(y)
+            fast = self._limits_finite
+        except (TypeError, ValueError):
+            fast = False
+        if fast:
+            (l0, h0), (l1, h1), (l2, h2), (l3, h3), (l4, h4), (l5, h5), (l6, h6) = self._limits
+            fast = (l0 <= a0 <= h0 and l1 <= a1 <= h1 and l2 <= a2 <= h2 and l3 <= a3 <= h3
+                    and l4 <= a4 <= h4 and l5 <= a5 <= h5 and l6 <= a6 <= h6)
+        if fast:
+            p_S, p_P, p_A, p_B, T_P, y_V, y = a0, a1, a2, a3, a4, a5, a6
+            self._last[:] = (a0, a1, a2, a3, a4, a5, a6)
+            self.invalid[:] = _ALL_VALID
+        else:
+            vals = [p_S, p_P, p_A, p_B, T_P, y_V, y]
+            last = self._last
+            lim = self._limits
+            inv = self.invalid
+            for i in range(7):
+                v = vals[i]
+                try:
+                    v = float(v)
+                    ok = isfinite(v) and lim[i][0] <= v <= lim[i][1]
+                except (TypeError, ValueError):
+                    ok = False
+                if ok:
+                    last[i] = v
+                    vals[i] = v
+                    inv[i] = False
+                else:
+                    vals[i] = last[i]
+                    inv[i] = True
+                    if invalid_class is None:
+                        invalid_class = INVALID_CLASS[SENSORS[i]]
+            p_S, p_P, p_A, p_B, T_P, y_V, y = vals
 
         # 2. detection and diagnosis
-        r = self.parity.step(p_S, p_P, p_A, p_B, T_P, y_V, y)
+        pb = self.parity
+        r = pb.step(p_S, p_P, p_A, p_B, T_P, y_V, y)
         dg = self.diagnoser
+        k = self._k
         # start-up: the plant starts out of equilibrium (pressures not balanced); the
         # residuals are evaluated once their window no longer reaches into that transient
-        pb = self.parity
-        rL = pb.rL if 0 <= self._n_startup_long <= self._k else None
-        dg.step(r if self._k >= self._n_startup else self._zeros, y_V, invalid_class, pb.D, rL, pb.DL)
-        self.fault_detected = dg.detected
-        self.fault_class = dg.fault_class
+        rL = pb.rL if 0 <= self._n_startup_long <= k else None
+        dg.step(r if k >= self._n_startup else self._zeros, y_V, invalid_class, pb.D, rL, pb.DL)
+        detected = dg.detected
+        fault_class = dg.fault_class
+        self.fault_detected = detected
+        self.fault_class = fault_class
 
         # 3. estimation on d-delayed data; stops at the first detection
         est = self.estimator
         if est.active:
-            if dg.detected:
+            if detected:
                 est.stop()
                 self._refresh()
             else:
                 est.push(p_S, p_A, p_B, y_V, y)
-                if self._k % self.params.theta_refresh == 0:
+                if k % self.params.theta_refresh == 0:
                     self._refresh()
 
         # 4. soft sensor
-        if self._p_A_prev is None:
-            self._p_A_prev = p_A
-        dp_A = p_A - self._p_A_prev
+        p_A_prev = self._p_A_prev
+        if p_A_prev is None:
+            p_A_prev = p_A
+        dp_A = p_A - p_A_prev
         self._p_A_prev = p_A
         soft = self.soft
-        y_model = soft.y_hat if self._k > 0 else y
+        y_model = soft.y_hat if k > 0 else y
         v = self._velocity(p_S, p_A, p_B, y_V, y_model, dp_A)
         self.v_hat = v
         soft.step(y, v)
-        if not soft.active and _NAME_OF_CODE.get(self.fault_class) in POSITION_SENSOR_CLASSES:
+        if not soft.active and fault_class in _POSITION_SENSOR_CODES:
             soft.switch()
-        self.soft_sensor_active = soft.active
-        self.y_hat = soft.y_hat
-        self.y_C = soft.y_hat if soft.active else y
-        self._k += 1
+        active = soft.active
+        y_hat = soft.y_hat
+        self.soft_sensor_active = active
+        self.y_hat = y_hat
+        self.y_C = y_hat if active else y
+        self._k = k + 1
 
-        # outputs
-        self.r = r[:]
-        self.r_long = pb.rL[:]
-        self.thr = dg.thr[:]
-        self.symptoms = dg.symptoms[:]
-        self.degrees = dg.degrees[:]
+        # outputs: the same list objects, updated in place (their lengths never change)
+        self.r[:] = r
+        self.r_long[:] = pb.rL
+        self.thr[:] = dg.thr
+        self.symptoms[:] = dg.symptoms
+        self.degrees[:] = dg.degrees
 
     def _refresh(self):
         est = self.estimator

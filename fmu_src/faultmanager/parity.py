@@ -172,7 +172,8 @@ class ParitySet:
             j += 1
         w = (T_P - T[j - 1]) / (T[j] - T[j - 1])
         lo, hi = self.thetas[j - 1], self.thetas[j]
-        return [[(1.0 - w) * a + w * b for a, b in zip(lo[i], hi[i])] for i in range(N_RES)]
+        om = 1.0 - w
+        return [[om * a + w * b for a, b in zip(lo[i], hi[i])] for i in range(N_RES)]
 
 
 def load_commissioning(path):
@@ -219,62 +220,154 @@ class ParityBank:
             self.yringL = None
 
     def step(self, p_S, p_P, p_A, p_B, T_P, y_V, y):
-        if self.T_used is None or abs(T_P - self.T_used) > self.T_step:
+        T_used = self.T_used
+        if T_used is None or abs(T_P - T_used) > self.T_step:
             self.theta = self.set.at(T_P)
             self.T_used = T_P
         W = self.W
-        first = self.prev is None
-        qa = inv_abs(p_A)
-        qb = inv_abs(p_B)
+        prev = self.prev
+        first = prev is None
+        # inv_abs, inlined
+        pa = p_A + P_ATM
+        qa = 1.0 / (pa if pa > 1e4 else 1e4)
+        pa = p_B + P_ATM
+        qb = 1.0 / (pa if pa > 1e4 else 1e4)
         if first:
-            self.prev = (p_A, p_B, qa, qb)
+            prev = (p_A, p_B, qa, qb)
             self.yring = [y] * W
             if self.WL:
                 self.yringL = [y] * self.WL
-        prev = self.prev
         self.prev = (p_A, p_B, qa, qb)
-        off, cols = columns(y_V, p_S, p_P, p_A, p_B, p_A - prev[0], p_B - prev[1], y, self.p, self.x0,
-                            prev[2] - qa, prev[3] - qb)
+        # the columns of columns(), written out: the same operations on the distinct edges
+        p = self.p
+        T0 = p.T_0
+        x0 = self.x0
+        leak = -T0 * (p_A - p_B)
+        V_A = p.V_0A + p.A_A * y
+        V_B = p.V_0B + p.A_B * (p.stroke - y)
+        cA = -V_A * (p_A - prev[0])
+        cB = V_B * (p_B - prev[1])
+        qA = -V_A * (prev[2] - qa)
+        qB = V_B * (prev[3] - qb)
+        ym = p.y_V_max - x0
+        if y_V > 0.0:
+            x = y_V - x0
+            x = 0.0 if x < 0.0 else (ym if x > ym else x)
+        else:
+            x = y_V + x0
+            x = 0.0 if x > 0.0 else (-ym if x < -ym else x)
+        x2 = x * x
+        x3 = x2 * x
+        # g: the valve edge's flow factor of each residual; c, q: its chamber's compressibility columns
+        if y_V > 0.0:
+            off = 0
+            d = p_P - p_A
+            g0 = (sqrt(d) if d >= 0.0 else -sqrt(-d)) * T0
+            d = p_S - p_A
+            g1 = (sqrt(d) if d >= 0.0 else -sqrt(-d)) * T0
+            d = p_B - p.p_T
+            g2 = g3 = g4 = (sqrt(d) if d >= 0.0 else -sqrt(-d)) * T0
+            c0 = c1 = cA
+            q0 = q1 = qA
+            c2 = c3 = c4 = cB
+            q2 = q3 = q4 = qB
+        elif y_V < 0.0:
+            off = N_BRANCH
+            d = p_A - p.p_T
+            g0 = g1 = g4 = (sqrt(d) if d >= 0.0 else -sqrt(-d)) * T0
+            d = p_P - p_B
+            g2 = (sqrt(d) if d >= 0.0 else -sqrt(-d)) * T0
+            d = p_S - p_B
+            g3 = (sqrt(d) if d >= 0.0 else -sqrt(-d)) * T0
+            c0 = c1 = c4 = cA
+            q0 = q1 = q4 = qA
+            c2 = c3 = cB
+            q2 = q3 = qB
+        else:
+            off = 0
+            g0 = g1 = g2 = g3 = g4 = 0.0
+            c0 = c1 = cA
+            q0 = q1 = qA
+            c2 = c3 = c4 = cB
+            q2 = q3 = q4 = qB
+        e = off + N_BRANCH
+        th0, th1, th2, th3, th4 = self.theta
+        a0, a1, a2, a3, aG, aK, aQ = th0[off:e]
+        f0 = a0 * g0 + a1 * (g0 * x) + a2 * (g0 * x2) + a3 * (g0 * x3) + aG * leak
+        k0 = aK * c0
+        l0 = aQ * q0
+        a0, a1, a2, a3, aG, aK, aQ = th1[off:e]
+        f1 = a0 * g1 + a1 * (g1 * x) + a2 * (g1 * x2) + a3 * (g1 * x3) + aG * leak
+        k1 = aK * c1
+        l1 = aQ * q1
+        a0, a1, a2, a3, aG, aK, aQ = th2[off:e]
+        f2 = a0 * g2 + a1 * (g2 * x) + a2 * (g2 * x2) + a3 * (g2 * x3) + aG * leak
+        k2 = aK * c2
+        l2 = aQ * q2
+        a0, a1, a2, a3, aG, aK, aQ = th3[off:e]
+        f3 = a0 * g3 + a1 * (g3 * x) + a2 * (g3 * x2) + a3 * (g3 * x3) + aG * leak
+        k3 = aK * c3
+        l3 = aQ * q3
+        a0, a1, a2, a3, aG, aK, aQ = th4[off:e]
+        f4 = a0 * g4 + a1 * (g4 * x) + a2 * (g4 * x2) + a3 * (g4 * x3) + aG * leak
+        k4 = aK * c4
+        l4 = aQ * q4
+        f_prev = self.f_prev
+        if first:
+            dy0 = dy1 = dy2 = dy3 = dy4 = 0.0
+        else:
+            fp0, fp1, fp2, fp3, fp4 = f_prev
+            dy0 = 0.5 * (f0 + fp0) + k0 + l0
+            dy1 = 0.5 * (f1 + fp1) + k1 + l1
+            dy2 = 0.5 * (f2 + fp2) + k2 + l2
+            dy3 = 0.5 * (f3 + fp3) + k3 + l3
+            dy4 = 0.5 * (f4 + fp4) + k4 + l4
+        f_prev[:] = (f0, f1, f2, f3, f4)
         j = self.k % W
         self.k += 1
-        y_old = self.yring[j]            # y(k - W)
-        self.yring[j] = y
-        theta = self.theta
+        yring = self.yring
+        y_old = yring[j]                 # y(k - W)
+        yring[j] = y
+        dy_old = y - y_old
         sums = self.sums
         inc = self.inc
         r = self.r
-        f_prev = self.f_prev
-        recompute = j == W - 1
-        for i in range(N_RES):
-            th = theta[i]
-            c = cols[i]
-            f = (th[off] * c[0] + th[off + 1] * c[1] + th[off + 2] * c[2] + th[off + 3] * c[3]
-                 + th[off + 4] * c[4])
-            if first:
-                f_prev[i] = f
-            dy = 0.5 * (f + f_prev[i]) + th[off + 5] * c[5] + th[off + 6] * c[6]
-            if first:
-                dy = 0.0
-            f_prev[i] = f
-            ring = inc[i]
-            s = sums[i] - ring[j] + dy
-            ring[j] = dy
-            if recompute:                # no round-off accumulates in the running sum
+        if j == W - 1:                   # no round-off accumulates in the running sum
+            for i, dy in ((0, dy0), (1, dy1), (2, dy2), (3, dy3), (4, dy4)):
+                ring = inc[i]
+                ring[j] = dy
                 s = 0.0
                 for v in ring:
                     s += v
-            sums[i] = s
-            r[i] = y - y_old - s
-            if i == 1:
-                a = dy if dy >= 0.0 else -dy
-                dr = self.dring
-                D = self.D - dr[j] + a
-                dr[j] = a
-                if recompute:
-                    D = 0.0
-                    for v in dr:
-                        D += v
-                self.D = D
+                sums[i] = s
+                r[i] = dy_old - s
+        else:
+            r0, r1, r2, r3, r4 = inc
+            s0, s1, s2, s3, s4 = sums
+            s0 = s0 - r0[j] + dy0
+            r0[j] = dy0
+            s1 = s1 - r1[j] + dy1
+            r1[j] = dy1
+            s2 = s2 - r2[j] + dy2
+            r2[j] = dy2
+            s3 = s3 - r3[j] + dy3
+            r3[j] = dy3
+            s4 = s4 - r4[j] + dy4
+            r4[j] = dy4
+            sums[:] = (s0, s1, s2, s3, s4)
+            r[:] = (dy_old - s0, dy_old - s1, dy_old - s2, dy_old - s3, dy_old - s4)
+        # the travel of the model of r_2 in the window
+        a = dy1 if dy1 >= 0.0 else -dy1
+        dr = self.dring
+        if j == W - 1:
+            dr[j] = a
+            D = 0.0
+            for v in dr:
+                D += v
+        else:
+            D = self.D - dr[j] + a
+            dr[j] = a
+        self.D = D
         WL = self.WL
         if WL:
             jL = (self.k - 1) % WL
