@@ -133,3 +133,29 @@ def test_long_window_from_the_commissioning_file_and_off_without_it():
     assert len(m.long["thresholds"]) == 5 and m.diagnoser.long is not None
     assert Manager(Params(W_long=0)).long is None          # W_long differs from the file's: unused
     assert Manager(Params(W_long=0)).diagnoser.long is None
+
+
+def test_placeholder_inputs_at_start_are_held_not_diagnosed():
+    """fmpy's SSP master hands every connector 0.0 at t = 0: no <sensor>_invalid may latch."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        m = Manager(Params(**WIDE))
+    data = _inputs(400)
+    m.step(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)   # T_P = 0 K is impossible
+    for s in data:
+        m.step(*s)
+        assert math.isfinite(m.y_C)
+    assert not m.fault_detected and m.fault_class == CODE["fault_free"]
+
+
+def test_sensor_invalid_from_the_start_is_diagnosed_after_start_up():
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        p = Params(**WIDE)
+        m = Manager(p)
+    n_startup = int(round(p.t_startup / p.T_0))
+    for k, s in enumerate(_inputs(n_startup + 5)):
+        s = list(s)
+        s[4] = float("nan")
+        m.step(*s)
+        assert (m.fault_class == CODE["T_P_invalid"]) == (k >= n_startup)

@@ -199,3 +199,6 @@ def test_fmpy_simulates_the_closed_loop_ssp(fm, tmp_path):
     res = simulate_ssp(str(ssp), stop_time=2.0, step_size=T0, input={"y_ref": y_ref})
     y_C = res["faultmanager.y_C"] if "faultmanager.y_C" in res.dtype.names else res["y_C"]
     assert np.all(np.isfinite(y_C)) and np.ptp(y_C) > 1e-3
+    # fmpy hands every connector 0.0 at t = 0; that placeholder must not latch a diagnosis
+    cls = res["faultmanager.fault_class"] if "faultmanager.fault_class" in res.dtype.names else res["fault_class"]
+    assert np.all(cls == 0)

@@ -255,6 +255,11 @@ class Manager:
         r = pb.step(p_S, p_P, p_A, p_B, T_P, y_V, y)
         dg = self.diagnoser
         k = self._k
+        if invalid_class is not None and k < self._n_startup:
+            # Held, not yet diagnosed: hosts may hand over placeholder values before the
+            # first real sample (fmpy's SSP master sets every connector to 0.0 at t = 0).
+            # A sensor still invalid after the start-up time is diagnosed then.
+            invalid_class = None
         # start-up: the plant starts out of equilibrium (pressures not balanced); the
         # residuals are evaluated once their window no longer reaches into that transient
         rL = pb.rL if 0 <= self._n_startup_long <= k else None
