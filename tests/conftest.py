@@ -1,4 +1,5 @@
 """Fixtures shared by the test modules."""
+import shutil
 from pathlib import Path
 
 import pytest
@@ -16,3 +17,47 @@ def fmu_paths(tmp_path_factory):
         native.build(out)
         paths = {m: out / f"{m}.fmu" for m in paths}
     return paths
+
+
+class Unzipped:
+    def __init__(self, path: Path):
+        from fmpy import extract, read_model_description
+
+        self.path = path
+        self.md = read_model_description(str(path))
+        self.dir = extract(str(path))
+        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
+        self.var = {v.name: v for v in self.md.modelVariables}
+
+    def slave(self, name="inst", **start_values):
+        from fmpy.fmi2 import FMU2Slave
+
+        s = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir,
+                      modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=name)
+        s.instantiate()
+        s.setupExperiment(startTime=0.0)
+        self.set(s, start_values)
+        s.enterInitializationMode()
+        s.exitInitializationMode()
+        return s
+
+    def set(self, inst, values):
+        for k, v in values.items():
+            if self.var[k].type == "Integer":
+                inst.setInteger([self.vr[k]], [int(v)])
+            else:
+                inst.setReal([self.vr[k]], [float(v)])
+
+
+@pytest.fixture(scope="session")
+def plant(fmu_paths):
+    u = Unzipped(fmu_paths["HydraulicServoAxis"])
+    yield u
+    shutil.rmtree(u.dir, ignore_errors=True)
+
+
+@pytest.fixture(scope="session")
+def controller(fmu_paths):
+    u = Unzipped(fmu_paths["PositionController"])
+    yield u
+    shutil.rmtree(u.dir, ignore_errors=True)

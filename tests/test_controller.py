@@ -14,45 +14,9 @@ T0 = 1e-3
 
 
 
-class FMU:
-    def __init__(self, path):
-        from fmpy import extract, read_model_description
-
-        self.path = path
-        self.md = read_model_description(str(path))
-        self.dir = extract(str(path))
-        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
-        self.var = {v.name: v for v in self.md.modelVariables}
-
-    def slave(self, name, **start_values):
-        from fmpy.fmi2 import FMU2Slave
-
-        s = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir,
-                      modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=name)
-        s.instantiate()
-        s.setupExperiment(startTime=0.0)
-        for k, v in start_values.items():
-            if self.var[k].type == "Integer":
-                s.setInteger([self.vr[k]], [int(v)])
-            else:
-                s.setReal([self.vr[k]], [float(v)])
-        s.enterInitializationMode()
-        s.exitInitializationMode()
-        return s
-
-
 @pytest.fixture(scope="module")
-def plant(fmu_paths):
-    f = FMU(fmu_paths["HydraulicServoAxis"])
-    yield f
-    shutil.rmtree(f.dir, ignore_errors=True)
-
-
-@pytest.fixture(scope="module")
-def ctrl(fmu_paths):
-    f = FMU(fmu_paths["PositionController"])
-    yield f
-    shutil.rmtree(f.dir, ignore_errors=True)
+def ctrl(controller):
+    return controller
 
 
 def closed_loop(plant, ctrl, y_ref, t_end, plant_start=None, F_load=None):

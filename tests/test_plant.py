@@ -27,50 +27,6 @@ TRUE = ["y_true", "v_true", "p_A_true", "p_B_true", "p_S_true", "p_P_true", "y_V
 # ---------------------------------------------------------------------------
 
 
-class Unzipped:
-    def __init__(self, path: Path):
-        from fmpy import extract, read_model_description
-
-        self.path = path
-        self.md = read_model_description(str(path))
-        self.dir = extract(str(path))
-        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
-        self.var = {v.name: v for v in self.md.modelVariables}
-
-    def slave(self, name="inst", **start_values):
-        from fmpy.fmi2 import FMU2Slave
-
-        s = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir,
-                      modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=name)
-        s.instantiate()
-        s.setupExperiment(startTime=0.0)
-        self.set(s, start_values)
-        s.enterInitializationMode()
-        s.exitInitializationMode()
-        return s
-
-    def set(self, inst, values):
-        for k, v in values.items():
-            if self.var[k].type == "Integer":
-                inst.setInteger([self.vr[k]], [int(v)])
-            else:
-                inst.setReal([self.vr[k]], [float(v)])
-
-
-@pytest.fixture(scope="session")
-def plant(fmu_paths):
-    u = Unzipped(fmu_paths["HydraulicServoAxis"])
-    yield u
-    shutil.rmtree(u.dir, ignore_errors=True)
-
-
-@pytest.fixture(scope="session")
-def controller(fmu_paths):
-    u = Unzipped(fmu_paths["PositionController"])
-    yield u
-    shutil.rmtree(u.dir, ignore_errors=True)
-
-
 def run_open_loop(plant, t_end, u_of_t, outputs, F_of_t=None, h=T0, start_values=None, inst=None,
                   t_start=0.0):
     """Open-loop CS run; u and F_load are evaluated at the start of each step.
