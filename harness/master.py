@@ -243,30 +243,19 @@ class CoreFaultManager:
     """
 
     def __init__(self, parameters=None):
-        from faultmanager import Manager, Params
-        from faultmanager.classes import CLASSES
+        from faultmanager import Manager
+        from faultmanager.interface import OUTPUTS, output_getter, params_from_interface
 
-        self.manager = Manager(Params(**_core_parameters(parameters or {})))
-        m = self.manager
-        self.names = (["y_C", "y_hat", "soft_sensor_active", "fault_detected", "fault_class"]
-                      + [f"r_{i}" for i in range(1, 6)] + [f"symptom_{i}" for i in range(1, 6)]
-                      + [f"degree_{name}" for _, name in CLASSES]
-                      + [f"theta_pos_{i}" for i in range(4)] + [f"theta_neg_{i}" for i in range(4)]
-                      + ["G_AB_hat", "kappa_A_hat"])
+        self.manager = Manager(params_from_interface(parameters or {}))
+        self.names = list(OUTPUTS)
+        self._outputs = output_getter(self.names)
         self.buffer = np.zeros(len(self.names))
 
     def step(self, sensors):
         m = self.manager
         m.step(*sensors)
-        self.buffer[:] = ([m.y_C, m.y_hat, m.soft_sensor_active, m.fault_detected, m.fault_class]
-                          + list(m.r) + list(m.symptoms) + list(m.degrees)
-                          + list(m.theta_pos) + list(m.theta_neg) + [m.G_AB_hat, m.kappa_A_hat])
+        self.buffer[:] = self._outputs(m)
         return self.buffer
-
-
-def _core_parameters(parameters):
-    """FMI parameter names to the core's Params fields (``lambda`` is a Python keyword)."""
-    return {("lambda_" if k == "lambda" else k): v for k, v in parameters.items()}
 
 
 @dataclass
