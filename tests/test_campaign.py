@@ -218,13 +218,18 @@ def test_local_run_resume_loses_nothing(tmp_path):
     assert (tmp_path / "r.summary.json").exists() and (tmp_path / "r.summary.md").exists()
 
 
-def test_killed_campaign_resumes(tmp_path):
-    """SIGKILL the whole campaign (parent and workers) mid-way; the restart completes it."""
-    out = tmp_path / "r.csv"
+def _start_campaign(out):
+    """The slow test campaign in a process group of its own, writing to ``out``."""
     code = ("import sys, test_campaign as t; from harness.campaign import run_campaign; "
             "run_campaign(t.SPEC, out=sys.argv[1], run_function=t.slow_run, workers=2, progress=False)")
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
-    proc = subprocess.Popen([sys.executable, "-c", code, str(out)], env=env, start_new_session=True)
+    return subprocess.Popen([sys.executable, "-c", code, str(out)], env=env, start_new_session=True)
+
+
+def test_killed_campaign_resumes(tmp_path):
+    """SIGKILL the whole campaign (parent and workers) mid-way; the restart completes it."""
+    out = tmp_path / "r.csv"
+    proc = _start_campaign(out)
     try:
         deadline = time.monotonic() + 30
         while time.monotonic() < deadline:
@@ -524,10 +529,7 @@ def test_cli_campaign_and_report(tmp_path, capsys):
 def test_sigterm_stops_the_workers(tmp_path):
     """SIGTERM to the campaign: workers are killed at once, finished rows stay, a restart completes."""
     out = tmp_path / "r.csv"
-    code = ("import sys, test_campaign as t; from harness.campaign import run_campaign; "
-            "run_campaign(t.SPEC, out=sys.argv[1], run_function=t.slow_run, workers=2, progress=False)")
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
-    proc = subprocess.Popen([sys.executable, "-c", code, str(out)], env=env, start_new_session=True)
+    proc = _start_campaign(out)
     try:
         deadline = time.monotonic() + 30
         while time.monotonic() < deadline and not (out.exists() and len(out.read_text().splitlines()) >= 3):

@@ -31,6 +31,19 @@ def fm(tmp_path_factory):
     return path, read_model_description(str(path)), extract(str(path))
 
 
+
+def _callbacks(logger):
+    """fmi2CallbackFunctions that route the FMU's messages to ``logger`` (kept alive by the caller)."""
+    from fmpy import calloc, free
+    from fmpy.fmi2 import (fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, fmi2CallbackFunctions,
+                           fmi2CallbackLoggerTYPE)
+
+    cb = fmi2CallbackFunctions()
+    cb.logger = fmi2CallbackLoggerTYPE(logger)
+    cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+    cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+    return cb
+
 class Inst:
     def __init__(self, fm, name="fm", logger=None, logging=False):
         path, md, unz = fm
@@ -41,16 +54,8 @@ class Inst:
             kw["fmiCallLogger"] = None
         self.f = FMU2Slave(guid=md.guid, unzipDirectory=unz, modelIdentifier="FaultManager", instanceName=name)
         if logger is not None:
-            from fmpy.fmi2 import fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2CallbackAllocateMemoryTYPE, \
-                fmi2CallbackFreeMemoryTYPE
-            from fmpy import calloc, free
-
-            cb = fmi2CallbackFunctions()
-            cb.logger = fmi2CallbackLoggerTYPE(logger)
-            cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-            cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-            self._cb = cb
-            self.f.instantiate(callbacks=cb, loggingOn=logging)
+            self._cb = _callbacks(logger)
+            self.f.instantiate(callbacks=self._cb, loggingOn=logging)
         else:
             self.f.instantiate(loggingOn=logging)
         self.inputs = [self.vr[n] for n in INPUTS]
@@ -251,16 +256,8 @@ def probe(p, name, mode=0, logger=None):
     if logger is None:
         f.instantiate()
     else:
-        from fmpy import calloc, free
-        from fmpy.fmi2 import fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, fmi2CallbackFunctions, \
-            fmi2CallbackLoggerTYPE
-
-        cb = fmi2CallbackFunctions()
-        cb.logger = fmi2CallbackLoggerTYPE(logger)
-        cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-        cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-        f._keep = cb
-        f.instantiate(callbacks=cb)
+        f._keep = _callbacks(logger)
+        f.instantiate(callbacks=f._keep)
     f.setupExperiment(startTime=0.0)
     f.enterInitializationMode()
     f.setInteger([0], [mode])
