@@ -11,6 +11,7 @@
 * :func:`instances_step_us` steps N instances side by side.
 """
 import ctypes
+import shutil
 import statistics
 import tempfile
 import time
@@ -18,6 +19,8 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 INPUTS = ("p_S", "p_P", "p_A", "p_B", "T_P", "y_V", "y")
+
+FAULTMANAGER_XML = Path(__file__).resolve().parents[1] / "modelDescription" / "FaultManager.xml"
 
 FLOOR_XML = """<?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="2.0" modelName="BenchFloor" guid="{00000000-0000-0000-0000-000000000000}"
@@ -39,7 +42,7 @@ FLOOR_XML = """<?xml version="1.0" encoding="UTF-8"?>
 
 
 def build_floor(out_dir):
-    """BenchFloor.fmu in ``out_dir`` (same packaging and shim as FaultManager.fmu)."""
+    """BenchFloor.fmu in ``out_dir`` (same packaging and shim as FaultManager.fmu): y = x."""
     from .fmubuild import pyfmu
 
     out_dir = Path(out_dir)
@@ -47,6 +50,25 @@ def build_floor(out_dir):
     xml = out_dir / "BenchFloor.xml"
     xml.write_text(FLOOR_XML)
     return pyfmu.build_python_fmu("BenchFloor", xml, "floor_slave", "FloorSlave", {}, out_dir)
+
+
+def build_interface_floor(out_dir, xml_path=FAULTMANAGER_XML):
+    """BenchFloorFM.fmu in ``out_dir``: FaultManager.fmu's modelDescription (every variable,
+    value reference and type) with the inputs copied to the outputs instead of any fault
+    management, packaged like FaultManager.fmu."""
+    from .fmubuild import pyfmu
+
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    xml = Path(xml_path).read_text(encoding="utf-8")
+    for old, new in (('modelIdentifier="FaultManager"', 'modelIdentifier="BenchFloorFM"'),
+                     ('modelName="FaultManager"', 'modelName="BenchFloorFM"')):
+        if old not in xml:
+            raise ValueError(f"{xml_path}: no {old}")
+        xml = xml.replace(old, new)
+    path = out_dir / "BenchFloorFM.xml"
+    path.write_text(xml, encoding="utf-8")
+    return pyfmu.build_python_fmu("BenchFloorFM", path, "floor_slave", "InterfaceFloorSlave", {}, out_dir)
 
 
 class Instance:
@@ -124,6 +146,7 @@ class Instance:
     def free(self):
         self.f.terminate()
         self.f.freeInstance()
+        shutil.rmtree(self.unzipdir, ignore_errors=True)
 
 
 def round_trip(fmu_path, inputs, rows, api="raw", warmup=500):

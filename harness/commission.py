@@ -28,6 +28,7 @@ import argparse
 import datetime
 import json
 import math
+import shutil
 import sys
 import time
 from pathlib import Path
@@ -126,6 +127,7 @@ def _simulate_p_loop(trajectory, stop_time, plant, fmu_dir, K=40.0, T_0=1e-3):
             fmu.doStep(currentCommunicationPoint=t[k], communicationStepSize=T_0)
     fmu.terminate()
     fmu.freeInstance()
+    shutil.rmtree(unzip, ignore_errors=True)
     res = np.empty(n, dtype=[(nm, "f8") for nm in ["time", "u"] + outs])
     for j, nm in enumerate(["time", "u"] + outs):
         res[nm] = data[:, j]

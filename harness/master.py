@@ -20,9 +20,11 @@ The per-step calls go straight to the FMU's C functions with preallocated
 ctypes buffers: fmpy's convenience methods build new arrays on every call,
 which would cost more than the plant's physics.
 """
+import atexit
 import ctypes
 import math
 import os
+import shutil
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
@@ -45,8 +47,11 @@ def _unzip(path):
     path = Path(path).resolve()
     key = (str(path), path.stat().st_mtime_ns)
     if key not in _extracted:
-        _extracted[key] = (extract(str(path), tempfile.mkdtemp(prefix=path.stem + "_")),
-                           read_model_description(str(path)))
+        unzipdir = extract(str(path), tempfile.mkdtemp(prefix=path.stem + "_"))
+        # Every campaign worker extracts each FMU once; without this, a day of
+        # campaigns leaves gigabytes of copies in /tmp.
+        atexit.register(shutil.rmtree, unzipdir, ignore_errors=True)
+        _extracted[key] = (unzipdir, read_model_description(str(path)))
     return _extracted[key]
 
 
@@ -215,17 +220,18 @@ class _Reader:
                 reads.append((_raw_call(port._slave, "fmi2GetReal", port.names), col * 8))
         return reads
 
-    def int_slices(self, first_column):
-        """[(fill() -> int32 view of the values just read, column slice)] of the non-Real groups."""
+    def raw_int_reads(self, first_column, n_rows):
+        """[(get(address), int32 array [n_rows, group size], column slice)] of the non-Real groups:
+        the loop reads each group straight into row k of its own int32 array (copied into the
+        float64 columns once, after the run)."""
         out = []
         for port, target, view in self._slices:
             if port.values._type_ is not ctypes.c_double:
                 col = first_column + self.names.index(port.names[0])
-
-                def fill(port=port, view=view):
-                    port.get()
-                    return view
-                out.append((fill, slice(col, col + port.n)))
+                getter = {"Integer": "fmi2GetInteger", "Enumeration": "fmi2GetInteger",
+                          "Boolean": "fmi2GetBoolean"}[port._slave.variables[port.names[0]].type]
+                out.append((_raw_call(port._slave, getter, port.names), np.zeros((n_rows, port.n), np.int32),
+                            slice(col, col + port.n)))
         return out
 
     def read(self):
@@ -343,13 +349,16 @@ def simulate(scenario, fmu_dir=None, record=None):
         base = data.ctypes.data
         f8 = data.itemsize
         plant_reads = plant_out.raw_reads(plant_col)
-        plant_ints = plant_out.int_slices(plant_col)
+        int_reads = plant_out.raw_int_reads(plant_col, n)
+        plant_ints = [(get, a.ctypes.data, a.strides[0]) for get, a, _ in int_reads]
         u_off = 2 * f8
         y_off = (plant_col + y_index) * f8
         if mode == "fmu":
             fm_col = 3 + n_plant
             fm_reads = fm_out.raw_reads(fm_col)
-            fm_ints = fm_out.int_slices(fm_col)
+            fm_int_reads = fm_out.raw_int_reads(fm_col, n)
+            int_reads += fm_int_reads
+            fm_ints = [(get, a.ctypes.data, a.strides[0]) for get, a, _ in fm_int_reads]
             fm_set = _raw_set(fm, [SENSORS[i] for i in _concat(idx for _, idx in fm_in)])
             sensor_cols = [plant_col + sensor_index[i] for i in _concat(idx for _, idx in fm_in)]
             contiguous = sensor_cols == list(range(sensor_cols[0], sensor_cols[0] + len(sensor_cols)))
@@ -379,8 +388,8 @@ def simulate(scenario, fmu_dir=None, record=None):
             row = base + k * row_bytes
             for get, off in plant_reads:
                 get(row + off)
-            for fill, cols in plant_ints:
-                data[k, cols] = fill()
+            for get, a_base, a_row in plant_ints:
+                get(a_base + k * a_row)
             if mode == "fmu":
                 if contiguous:
                     fm_set(row + sensor_off)
@@ -392,8 +401,8 @@ def simulate(scenario, fmu_dir=None, record=None):
                 fm_step(tk, T_0)
                 for get, off in fm_reads:
                     get(row + off)
-                for fill, cols in fm_ints:
-                    data[k, cols] = fill()
+                for get, a_base, a_row in fm_ints:
+                    get(a_base + k * a_row)
                 y_off_k = row + yc_off
             elif mode == "core":
                 values = data[k]
@@ -418,6 +427,8 @@ def simulate(scenario, fmu_dir=None, record=None):
             if k < last:
                 plant_set_u(row + u_off)
                 plant_step(tk, T_0)
+        for _get, values, cols in int_reads:
+            data[:, cols] = values
     finally:
         plant.free()
         controller.free()
