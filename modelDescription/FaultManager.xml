@@ -437,6 +437,14 @@
     <ScalarVariable name="W_long" valueReference="75" description="second, longer residual window (samples); its thresholds come from the packaged commissioning data (commissioned with the same W_long), else unused; 0 = off" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" max="1000000" start="400"/>
     </ScalarVariable>
+    <!-- 91 -->
+    <ScalarVariable name="tau_T" valueReference="76" description="time constant of the T_P low-pass that selects the temperature-dependent parity parameters (the fluid warms over minutes; sensor noise must not re-select them every sample); 0 = unfiltered" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.0" max="1000.0" start="1.0"/>
+    </ScalarVariable>
+    <!-- 92 -->
+    <ScalarVariable name="fuzzy_level_alone" valueReference="77" description="least fuzzy degree for a diagnosis when every other class lies at least diagnosis_margin below it (a fault near the detection limit; taken after the longer tie-break dwell)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.0" max="1.0" start="0.3"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>

@@ -139,7 +139,8 @@ class Diagnoser:
     """Symptoms, fuzzy degrees of every class, and the diagnosis."""
 
     def __init__(self, thresholds, table, level=0.5, width=0.15, settle=50, latch=True, y_V_min=2e-5,
-                 slopes=None, margin=0.3, dwell=25, spread=None, long=None, long_table=None):
+                 slopes=None, margin=0.3, dwell=25, spread=None, long=None, long_table=None, tie_dwell=None,
+                 level_alone=None):
         # the long window (parity.py): None, or a dict with thresholds/slopes (thr_L = c0 + c1 D_L),
         # spread (s0, s1) and W_long (the direction must have lasted that long before a long
         # deflection enters the direction memory)
@@ -166,6 +167,8 @@ class Diagnoser:
         self.y_V_min = float(y_V_min)
         self.margin = float(margin)
         self.dwell = int(dwell)
+        self.tie_dwell = int(tie_dwell) if tie_dwell is not None else self.dwell
+        self.level_alone = float(level_alone) if level_alone is not None else self.level
         self.candidate = -1         # class index that has been unambiguous ...
         self.cand_n = 0             # ... for this many consecutive samples
         self.rules = []     # (class index, pos pattern, neg pattern, symmetric, is_position, partner)
@@ -188,6 +191,10 @@ class Diagnoser:
                                               for row in (pos, neg))
             self.strong[INDEX[name]] = tuple(tuple((i, j) for i, j in _compile(row) if j in (0, 2))
                                              for row in (pos, neg))
+        # before a detection only the rules with one pattern for both directions can give a degree
+        # above 0 (the others need the direction memory): the rest is skipped then (see step)
+        self._rules_undetected = [rule for rule in self.rules if rule[3]]
+        self._zero_undetected = [rule[0] for rule in self.rules if not rule[3]]
         # the long-window table compiled like the short one: class index -> (pos, neg), relaxed, strong
         self.patL, self.relaxedL, self.strongL = {}, {}, {}
         if self.long_patterns:
@@ -516,7 +523,13 @@ class Diagnoser:
         strong = self.strong
         level = self.level
         any_seen = self.seen[0] or self.seen[1]
-        for ci, pos, neg, symmetric, is_pos, partner in self.rules:
+        if detected:
+            rules = self.rules
+        else:
+            rules = self._rules_undetected
+            for ci in self._zero_undetected:
+                deg[ci] = 0.0
+        for ci, pos, neg, symmetric, is_pos, partner in rules:
             d = 0.0
             if symmetric:
                 # the position-sensor rules on the short window only (a long-window '+++++' of a
@@ -591,10 +604,23 @@ class Diagnoser:
             clear = best >= self.level and both and best - second >= self.margin
         else:
             clear = best >= self.level and (second < self.level or (both and best - second >= self.margin))
+        dwell = self.dwell
         if not clear and best >= self.level and both and not use_long:
             # both directions seen and still two classes within the margin: the one whose pattern
-            # explains the memorised residuals more specifically (see _fit)
+            # explains the memorised residuals more specifically (see _fit). Weaker evidence, so it
+            # must hold longer: a direction seen for the first time may still be deflecting (a p_A
+            # offset - 2 % on multisine read as supply congestion while r_1/r_2 retracting had
+            # reached only half of their final deflection)
             best_i, clear = self._tie_break(mem_mus, use_long, both_mem)
+            dwell = self.tie_dwell
+        elif not clear and both and best >= self.level_alone and best - second >= self.margin:
+            # a fault near the detection limit: its strong entries sit at their thresholds, so its
+            # degree stays near or below level, while every other class is contradicted by a
+            # crossed threshold (degree <= best - margin). The only consistent explanation under the
+            # single-fault assumption, taken after the longer dwell (position-sensor classes never
+            # get here: they need equal residuals at level, see above)
+            clear = CLASSES[best_i][1] not in POSITION_SENSOR_CLASSES
+            dwell = self.tie_dwell
         if clear:
             if best_i == self.candidate:
                 self.cand_n += 1
@@ -604,7 +630,7 @@ class Diagnoser:
         else:
             self.candidate = -1
             self.cand_n = 0
-        if clear and self.cand_n >= self.dwell:
+        if clear and self.cand_n >= dwell:
             self.fault_class = CLASSES[best_i][0]
             self.latched = self.latch
         else:

@@ -126,7 +126,10 @@ class Manager:
         self.diagnoser = Diagnoser(self.thresholds, table, level=p.fuzzy_level, width=p.fuzzy_width,
                                    settle=p.direction_settle or p.W, latch=p.latch, y_V_min=p.y_V_min,
                                    slopes=self.threshold_slopes, margin=p.diagnosis_margin,
-                                   dwell=p.diagnosis_dwell or p.W, spread=spread, long=long,
+                                   dwell=p.diagnosis_dwell or p.W,
+                                   tie_dwell=p.tie_break_dwell or (p.W_long if long else 0) or p.W,
+                                   level_alone=p.fuzzy_level_alone,
+                                   spread=spread, long=long,
                                    long_table=table_long)
         self.estimator = ValveEstimator(p)
         self.soft = SoftSensor(p.T_0, p.d, p.stroke)

@@ -38,11 +38,16 @@ class Params:
     threshold_margin: float = 1.5  #: margin on the largest fault-free |r_i| (used by commissioning)
     commissioning_file: str = "" #: "" = the packaged data/commissioning.json
     t_startup: float = 0.1       #: no symptoms before the axis has run this long [s] (start transient)
+    tau_T: float = 1.0           #: time constant of the T_P low-pass that selects the temperature-dependent
+                                 #: parity parameters [s] (the fluid warms over minutes; the sensor's noise
+                                 #: of ~0.1 K must not re-select them every sample)
     W_long: int = 400            #: the second, longer residual window [samples]; its thresholds come from
                                  #: the commissioning file (commissioned with the same W_long), else unused
 
     # fault diagnosis
     fuzzy_level: float = 0.5     #: least degree for a diagnosis
+    fuzzy_level_alone: float = 0.3  #: least degree for a diagnosis when every other class is at least
+                                 #: diagnosis_margin below it (after tie_break_dwell)
     fuzzy_width: float = 0.15    #: width of the membership transitions, relative to the threshold
     symptom_table_file: str = "" #: "" = the packaged data/symptom_table.json; "paper" = physics default
     latch: bool = True           #: fault_detected / fault_class stay once set (single-fault assumption)
@@ -50,6 +55,9 @@ class Params:
     diagnosis_margin: float = 0.3  #: lead over the runner-up class (both directions seen) for a decision
     diagnosis_dwell: int = 0     #: samples a class must stay unambiguous before it is latched; 0 = W
                                  #: (a newly seen direction's window has filled)
+    tie_break_dwell: int = 0     #: the same when only the tie-break (best fit) makes it unambiguous;
+                                 #: 0 = W_long (or W without a long window): a direction just seen
+                                 #: has not shown yet how far its residuals will deflect
 
     # plausibility of the inputs (outside: the sensor is invalid)
     p_min: float = -5e5          #: [Pa]

@@ -196,6 +196,10 @@ class ParityBank:
         self.T_step = T_step
         self.T_used = None
         self.theta = None
+        # the temperature that selects the parameter set: T_P low-passed (time constant tau_T)
+        tau = float(getattr(params, "tau_T", 0.0) or 0.0)
+        self.a_T = params.T_0 / (tau + params.T_0)
+        self.T_f = None
         self.inc = [[0.0] * self.W for _ in range(N_RES)]   # ring of increments
         self.sums = [0.0] * N_RES
         self.yring = None
@@ -220,10 +224,13 @@ class ParityBank:
             self.yringL = None
 
     def step(self, p_S, p_P, p_A, p_B, T_P, y_V, y):
+        T_f = self.T_f
+        T_f = T_P if T_f is None or self.a_T == 1.0 else T_f + self.a_T * (T_P - T_f)
+        self.T_f = T_f
         T_used = self.T_used
-        if T_used is None or abs(T_P - T_used) > self.T_step:
-            self.theta = self.set.at(T_P)
-            self.T_used = T_P
+        if T_used is None or abs(T_f - T_used) > self.T_step:
+            self.theta = self.set.at(T_f)
+            self.T_used = T_f
         W = self.W
         prev = self.prev
         first = prev is None
