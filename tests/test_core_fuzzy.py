@@ -206,3 +206,47 @@ def test_short_window_symptoms_keep_the_short_table_and_a_class_must_fit_both_me
     _feed_long(dg, [0.0] * 5, [0.0] * 5, 3e-4, 150)
     _feed_long(dg, r, r, 3e-4, 60)
     assert dg.both_mem and dg.fault_class == CODE["p_P_offset_pos"], dg.degrees
+
+
+def _feed_z(dg, z, y_V, n):
+    """n samples of residuals at z_i times their thresholds."""
+    for _ in range(n):
+        dg.step([zi * t for zi, t in zip(z, THR)], y_V)
+
+
+@pytest.mark.parametrize("level_alone", [0.3, 0.5])
+def test_lone_class_near_its_thresholds_is_taken_after_the_longer_dwell(level_alone):
+    """p_B offset + near the detection limit: r_3 crosses, r_4 stays just below its threshold in
+    both directions (degree mu_dec(-0.95) = 0.42 < level), every other class is contradicted.
+    With fuzzy_level_alone 0.3 it is diagnosed, but only after tie_dwell; at 0.5 it stays unknown."""
+    dg = Diagnoser(THR, physics_table(), settle=20, dwell=10, tie_dwell=150, level_alone=level_alone)
+    _feed_z(dg, (0,) * 5, 3e-4, 30)
+    _feed_z(dg, (0, 0, -1.5, -0.95, -1.5), 3e-4, 60)
+    _feed_z(dg, (0,) * 5, -3e-4, 30)
+    _feed_z(dg, (0, 0, -1.5, -0.95, 0), -3e-4, 100)
+    deg = dg.degrees[INDEX["p_B_offset_pos"]]
+    assert 0.35 < deg < 0.5
+    assert max(d for i, d in enumerate(dg.degrees[1:14], 1) if i != INDEX["p_B_offset_pos"]) < deg - 0.3
+    assert dg.detected and dg.fault_class == 99          # 100 - settle samples < tie_dwell
+    _feed_z(dg, (0, 0, -1.5, -0.95, 0), -3e-4, 100)
+    assert dg.fault_class == (CODE["p_B_offset_pos"] if level_alone < 0.5 else 99)
+
+
+def test_tie_break_waits_for_the_longer_dwell():
+    """Two classes within the margin once both directions are seen: the tie-break (best fit)
+    decides only after tie_dwell samples (a newly seen direction may still be deflecting)."""
+    table = {"supply_line_congestion": {"pos": (-1, -1, 0, 0, 0), "neg": (0, 0, 0, 0, 0)},
+             "p_A_offset_neg": {"pos": (-1, -1, 0, 0, 0), "neg": (-1, -1, 0, 0, -1)}}
+
+    def run(tie_dwell, n):
+        dg = Diagnoser(THR, table, settle=20, dwell=10, tie_dwell=tie_dwell)
+        _feed_z(dg, (0,) * 5, 3e-4, 30)
+        _feed_z(dg, (-1.5, -1.5, 0, 0, 0), 3e-4, 60)     # the same extending pattern
+        _feed_z(dg, (0,) * 5, -3e-4, 20 + n)             # retracting: nothing (yet)
+        return dg
+    quick = run(10, 15)
+    assert quick.fault_class == CODE["supply_line_congestion"]   # the tie-break decided
+    slow = run(200, 150)
+    assert slow.fault_class == 99 and not slow.latched
+    slow = run(200, 205)
+    assert slow.fault_class == CODE["supply_line_congestion"]

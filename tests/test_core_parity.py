@@ -100,3 +100,37 @@ def test_long_window_equals_vectorised_window_and_travel():
     D_vec = window_sums(np.abs(R[:, 1, :] @ th[1]), WL)
     assert np.max(np.abs(np.array(DL) - D_vec)) < 1e-12
     assert not hasattr(ParityBank(Params(W_long=0), ParitySet([313.15], [th.tolist()])), "cumring")
+
+
+class _CountingSet(ParitySet):
+    calls = 0
+
+    def at(self, T_P):
+        _CountingSet.calls += 1
+        self.last_T = T_P
+        return super().at(T_P)
+
+
+@pytest.mark.parametrize("tau_T", [0.0, 1.0])
+def test_temperature_low_pass_selects_the_parameters(tau_T):
+    """The parameter set follows T_P through the low-pass of tau_T: 0.1 K of sensor noise re-selects
+    it in most samples unfiltered, almost never filtered; a 10 K step is followed with the time
+    constant tau_T (63 % after tau_T)."""
+    p = Params(tau_T=tau_T)
+    th = nominal_theta(p)
+    pset = _CountingSet([293.15, 333.15], [th, th])
+    bank = ParityBank(p, pset)
+    rng = np.random.default_rng(3)
+    y_V, p_S, p_P, p_A, p_B, _T, y = _data(N=2000)
+    _CountingSet.calls = 0
+    for k in range(2000):
+        bank.step(p_S[k], p_P[k], p_A[k], p_B[k], 313.15 + 0.1 * rng.normal(), y_V[k], y[k])
+    if tau_T == 0.0:
+        assert _CountingSet.calls > 1000
+        return
+    assert _CountingSet.calls <= 10      # the start value (one noisy sample) settling
+    n = int(round(tau_T / p.T_0))
+    for k in range(n):
+        bank.step(p_S[k], p_P[k], p_A[k], p_B[k], 323.15, y_V[k], y[k])
+    assert bank.T_f - 313.15 == pytest.approx(10.0 * (1 - np.exp(-1.0)), abs=0.05)
+    assert abs(pset.last_T - bank.T_f) <= bank.T_step
