@@ -118,34 +118,48 @@ def run_bench(out, quick=False, fmu_dir=None):
         return value
 
     fm_path = fmu_dir / "FaultManager.fmu"
-    floor_path = bench_fmu.build_floor(out / "floor")
+    # the floor: FaultManager.fmu's own interface with the inputs copied to the outputs, so that
+    # the same call sequence (set 7, doStep, get every output) is timed; and the narrowest floor
+    # (one input, one output) for what a single FMI call of each kind costs
+    floor_path = bench_fmu.build_interface_floor(out / "floor")
+    narrow_path = bench_fmu.build_floor(out / "floor")
     sensors = recorded_sensors(fmu_dir=fmu_dir)
     rows = [tuple(float(x) for x in row) for row in sensors]
-    floor_rows = [(r[-1],) for r in rows]
+    narrow_rows = [(r[-1],) for r in rows]
+    ins = bench_fmu.INPUTS
 
     med("plant_step_us", "us", "HydraulicServoAxis fmi2DoStep (1 ms)", lambda: plant_step_us(fmu_dir))
     med("core_step_us", "us", "FaultManager core, Manager.step, called directly", lambda: core_step_us(sensors))
     med("fmu_raw_us", "us", "FaultManager.fmu set 7 + doStep + get all outputs, raw ctypes on fmpy's FMU2Slave",
-        lambda: bench_fmu.round_trip(fm_path, bench_fmu.INPUTS, rows, "raw"))
+        lambda: bench_fmu.round_trip(fm_path, ins, rows, "raw"))
     med("fmu_fmpy_us", "us", "the same through fmpy's setReal/doStep/getReal/getInteger/getBoolean",
-        lambda: bench_fmu.round_trip(fm_path, bench_fmu.INPUTS, rows, "fmpy"))
-    med("floor_raw_us", "us", "trivial pythonfmu FMU (y = x), same packaging/shim, raw ctypes",
-        lambda: bench_fmu.round_trip(floor_path, ("x",), floor_rows, "raw"))
-    med("floor_fmpy_us", "us", "trivial pythonfmu FMU through fmpy's convenience methods",
-        lambda: bench_fmu.round_trip(floor_path, ("x",), floor_rows, "fmpy"))
-    os.environ["FAULTMANAGER_NO_FASTPATH"] = os.environ["BENCHFLOOR_NO_FASTPATH"] = "1"
+        lambda: bench_fmu.round_trip(fm_path, ins, rows, "fmpy"))
+    med("floor_raw_us", "us", "floor: FaultManager's modelDescription, inputs copied to outputs, same "
+        "packaging/shim, same calls, raw ctypes", lambda: bench_fmu.round_trip(floor_path, ins, rows, "raw"))
+    med("floor_fmpy_us", "us", "the floor through fmpy's convenience methods (the same call sequence as fmu_fmpy_us)",
+        lambda: bench_fmu.round_trip(floor_path, ins, rows, "fmpy"))
+    med("floor_narrow_raw_us", "us", "narrowest floor (y = x: set 1, doStep, get 1), raw ctypes",
+        lambda: bench_fmu.round_trip(narrow_path, ("x",), narrow_rows, "raw"))
+    med("floor_narrow_fmpy_us", "us", "narrowest floor through fmpy",
+        lambda: bench_fmu.round_trip(narrow_path, ("x",), narrow_rows, "fmpy"))
+    slow = ("FAULTMANAGER_NO_FASTPATH", "BENCHFLOORFM_NO_FASTPATH")
+    os.environ.update(dict.fromkeys(slow, "1"))
     try:
         med("fmu_raw_no_fastpath_us", "us", "FaultManager.fmu raw, shim fast path off (every call through pythonfmu)",
-            lambda: bench_fmu.round_trip(fm_path, bench_fmu.INPUTS, rows, "raw"))
-        med("floor_raw_no_fastpath_us", "us", "trivial FMU raw, shim fast path off (pythonfmu's own round trip)",
-            lambda: bench_fmu.round_trip(floor_path, ("x",), floor_rows, "raw"))
+            lambda: bench_fmu.round_trip(fm_path, ins, rows, "raw"))
+        med("floor_raw_no_fastpath_us", "us", "the floor raw, shim fast path off (pythonfmu's own round trip)",
+            lambda: bench_fmu.round_trip(floor_path, ins, rows, "raw"))
     finally:
-        del os.environ["FAULTMANAGER_NO_FASTPATH"], os.environ["BENCHFLOOR_NO_FASTPATH"]
+        for k in slow:
+            del os.environ[k]
     v = lambda k: figures[k]["value"]  # noqa: E731
-    record("fmu_over_floor_raw", v("fmu_raw_us") / v("floor_raw_us"), "x", "FaultManager FMU / floor (raw; target <= 6)")
-    record("fmu_over_floor_fmpy", v("fmu_fmpy_us") / v("floor_fmpy_us"), "x", "FaultManager FMU / floor (fmpy)")
+    record("fmu_over_floor_fmpy", v("fmu_fmpy_us") / v("floor_fmpy_us"), "x",
+           "FaultManager FMU / floor, same fmpy call sequence (target <= 6)")
+    record("fmu_over_floor_raw", v("fmu_raw_us") / v("floor_raw_us"), "x", "FaultManager FMU / floor, raw calls")
+    record("fmu_over_floor_narrow_raw", v("fmu_raw_us") / v("floor_narrow_raw_us"), "x",
+           "FaultManager FMU / narrowest floor (y = x), raw calls")
     record("fmu_over_pythonfmu_floor", v("fmu_raw_us") / v("floor_raw_no_fastpath_us"), "x",
-           "FaultManager FMU (fast path) / pythonfmu's own round trip of the trivial FMU")
+           "FaultManager FMU (fast path) / the floor through pythonfmu's own round trip")
     record("fmu_over_core", v("fmu_raw_us") / v("core_step_us"), "x", "FaultManager FMU raw / core called directly")
 
     stop = 10.0 if quick else 20.0

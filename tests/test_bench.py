@@ -40,6 +40,30 @@ def test_floor_copies_its_input(floor):
         inst.free()
 
 
+@pytest.fixture(scope="module")
+def interface_floor(tmp_path_factory):
+    return bench_fmu.build_interface_floor(tmp_path_factory.mktemp("floor_fm"))
+
+
+def test_interface_floor_has_the_faultmanagers_variables_and_copies_its_inputs(interface_floor, rows):
+    from fmpy import read_model_description
+    from fmpy.validation import validate_fmu
+
+    assert validate_fmu(str(interface_floor)) == []
+    key = lambda v: (v.name, v.valueReference, v.type, v.causality)  # noqa: E731
+    assert ([key(v) for v in read_model_description(str(interface_floor)).modelVariables]
+            == [key(v) for v in read_model_description(str(FM)).modelVariables])
+    inst = bench_fmu.Instance(interface_floor, bench_fmu.INPUTS)
+    try:
+        set_inputs, do_step, get_outputs = inst.raw()
+        set_inputs(rows[5])
+        do_step(0.0, 1e-3)
+        assert inst.f.getReal(inst.outs["Real"])[:7] == list(rows[5])
+        assert bench_fmu.round_trip(interface_floor, bench_fmu.INPUTS, rows, "fmpy", warmup=10) > 0
+    finally:
+        inst.free()
+
+
 def test_fast_path_still_reports_errors(rows):
     inst = bench_fmu.Instance(FM, bench_fmu.INPUTS)
     try:
