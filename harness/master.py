@@ -22,6 +22,7 @@ which would cost more than the plant's physics.
 """
 import atexit
 import ctypes
+import functools
 import math
 import os
 import shutil
@@ -146,17 +147,12 @@ class Slave:
             raise RuntimeError(f"{self.name}: fmi2DoStep at t = {t} failed with status {status}")
 
     def raw_do_step(self):
-        """``do_step(t, h)`` straight on the C function (own ctypes prototype), status checked."""
+        """``do_step(t, h, 1) -> status`` straight on the C function (own ctypes prototype; a
+        ``functools.partial`` in C, no Python frame per call). The caller checks the status."""
         f = self.fmu.dll["fmi2DoStep"]  # a new function object: fmpy's own keeps its argtypes
         f.argtypes = [ctypes.c_void_p, ctypes.c_double, ctypes.c_double, ctypes.c_int]
         f.restype = ctypes.c_int
-        c, name = self._component, self.name
-
-        def do_step(t, h):
-            status = f(c, t, h, 1)
-            if status > 1:
-                raise RuntimeError(f"{name}: fmi2DoStep at t = {t} failed with status {status}")
-        return do_step
+        return functools.partial(f, self._component)
 
     def free(self):
         try:
@@ -166,22 +162,29 @@ class Slave:
 
 
 def _raw_call(slave, function, names):
-    """``call(address)``: fmi2Get/SetReal of ``names`` on the doubles at ``address``.
+    """``call(address) -> status``: fmi2Get/Set<Type> of ``names`` on the values at ``address``.
 
     An own ctypes prototype of the C function taking the values as a plain
-    address, so that the loop can point it into a row of the result array.
+    address, so that the loop can point it into a row of the result array;
+    bound as a ``functools.partial`` (called in C, no Python frame per call).
+    The caller checks the returned status (see :func:`_check`).
     """
     f = slave.fmu.dll[function]  # a new function object: fmpy's own keeps its argtypes
     f.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_size_t, ctypes.c_void_p]
     f.restype = ctypes.c_int
     vrs = (ctypes.c_uint * len(names))(*[slave.variables[n].valueReference for n in names])
-    vr_address, n, c, who = ctypes.addressof(vrs), len(names), slave._component, slave.name
-
-    def call(address, _keep=vrs):
-        status = f(c, vr_address, n, address)
-        if status > 1:
-            raise RuntimeError(f"{who}: {function} failed with status {status}")
+    call = functools.partial(f, slave._component, ctypes.addressof(vrs), len(names))
+    call.keep = vrs     # the value references must outlive the call
     return call
+
+
+def _check(status, slave, t):
+    """Raise if an FMI call of ``slave`` at ``t`` returned more than fmi2Warning. ``status`` is
+    the bitwise OR of one sample's return codes: 0/1 (ok/warning) OR'ed stay <= 1, anything
+    else (discard 2, error 3, fatal 4, pending 5) makes it > 1."""
+    if status > 1:
+        raise RuntimeError(f"{slave.name}: an FMI call at t = {t} failed (status {status}; "
+                           f"run with logging on to see the FMU's message)")
 
 
 def _raw_set(slave, names):
@@ -383,26 +386,32 @@ def simulate(scenario, fmu_dir=None, record=None):
         ctrl_in_buf = (ctypes.c_double * 1)()
         last = n - 1
 
+        # The return codes of one sample are OR'ed per FMU and checked once (see _check).
         for k in range(n):
             tk = times[k]
             row = base + k * row_bytes
+            st = 0
             for get, off in plant_reads:
-                get(row + off)
+                st |= get(row + off)
             for get, a_base, a_row in plant_ints:
-                get(a_base + k * a_row)
+                st |= get(a_base + k * a_row)
+            if st > 1:
+                _check(st, plant, tk)
             if mode == "fmu":
                 if contiguous:
-                    fm_set(row + sensor_off)
+                    st = fm_set(row + sensor_off)
                 else:
                     values = data[k]
                     for j, col in enumerate(sensor_cols):
                         sensor_buf[j] = values[col]
-                    fm_set(ctypes.addressof(sensor_buf))
-                fm_step(tk, T_0)
+                    st = fm_set(ctypes.addressof(sensor_buf))
+                st |= fm_step(tk, T_0, 1)
                 for get, off in fm_reads:
-                    get(row + off)
+                    st |= get(row + off)
                 for get, a_base, a_row in fm_ints:
-                    get(a_base + k * a_row)
+                    st |= get(a_base + k * a_row)
+                if st > 1:
+                    _check(st, fm, tk)
                 y_off_k = row + yc_off
             elif mode == "core":
                 values = data[k]
@@ -412,21 +421,24 @@ def simulate(scenario, fmu_dir=None, record=None):
                 y_C = out[yc_index]
             else:
                 y_off_k = row + y_off
-            # Without a FaultManager a lost sensor (NaN) makes u NaN: close
-            # the valve rather than hand NaN to the plant.
-            ctrl_set_ref(row + 8)
+            st = ctrl_set_ref(row + 8)
             if y_off_k is None:
                 ctrl_in_buf[0] = y_C
-                ctrl_set_yc(ctypes.addressof(ctrl_in_buf))
+                st |= ctrl_set_yc(ctypes.addressof(ctrl_in_buf))
             else:
-                ctrl_set_yc(y_off_k)
-            ctrl_step(tk, T_0)
-            ctrl_get_u(row + u_off)
+                st |= ctrl_set_yc(y_off_k)
+            st |= ctrl_step(tk, T_0, 1)
+            st |= ctrl_get_u(row + u_off)
+            if st > 1:
+                _check(st, controller, tk)
+            # Without a FaultManager a lost sensor (NaN) makes u NaN: close
+            # the valve rather than hand NaN to the plant.
             if not isfinite(data[k, 2]):
                 data[k, 2] = 0.0
             if k < last:
-                plant_set_u(row + u_off)
-                plant_step(tk, T_0)
+                st = plant_set_u(row + u_off) | plant_step(tk, T_0, 1)
+                if st > 1:
+                    _check(st, plant, tk)
         for _get, values, cols in int_reads:
             data[:, cols] = values
     finally:

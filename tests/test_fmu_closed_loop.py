@@ -202,3 +202,14 @@ def test_fmpy_simulates_the_closed_loop_ssp(fm, tmp_path):
     # fmpy hands every connector 0.0 at t = 0; that placeholder must not latch a diagnosis
     cls = res["faultmanager.fault_class"] if "faultmanager.fault_class" in res.dtype.names else res["fault_class"]
     assert np.all(cls == 0)
+
+
+def test_master_stops_at_an_fmi_error_and_names_the_fmu():
+    """The harness's loop checks every return code once per sample and FMU: the FaultManager
+    refuses a communication step that differs from its T_0 (fmi2Error), and the run stops there."""
+    from harness.master import Scenario, simulate
+
+    scenario = Scenario(stop_time=0.01, trajectory={"kind": "constant", "offset": 0.15},
+                        fault_manager={"T_0": 2e-3}, use_fault_manager="fmu")
+    with pytest.raises(RuntimeError, match=r"fault_manager: an FMI call at t = 0\.0 failed \(status 3"):
+        simulate(scenario, fmu_dir=FMUS)
