@@ -175,12 +175,18 @@ def run_bench(out, quick=False, fmu_dir=None):
            "closed loop (fmu) - FaultManager FMU raw - plant doStep: controller + master")
 
     # tail latency over a 10-minute simulated run (quick: 1 minute)
+    # At SCHED_FIFO with memory locked where the system allows it (a test-bed host runs its 1 kHz
+    # loop so); 30 ms untimed pauses every 0.2 s keep the kernel's RT throttling out of the figures
     n_tail = 60000 if quick else 600000
-    times = bench_fmu.step_times(fm_path, bench_fmu.INPUTS, rows, n_tail)
+    pause = {"pause_every_s": 0.2, "pause_s": 0.03}
+    with bench_fmu.realtime() as rt:
+        times = bench_fmu.step_times(fm_path, bench_fmu.INPUTS, rows, n_tail, **pause)
     pc = bench_fmu.percentiles(times)
     for k, val in pc.items():
         record(f"tail_doStep_{k}_us", val, "us", f"FaultManager fmi2DoStep over {n_tail} steps, {k} "
-               f"(targets p999 < 200, max < 1000)")
+               f"({'SCHED_FIFO' if rt.active else 'default scheduling'}; targets p999 < 200, max < 1000)")
+    record("tail_doStep_over_1ms", sum(1 for x in times if x > 1000.0), "steps",
+           f"doSteps longer than 1 ms among the {n_tail}")
     minute = min(60000, n_tail // 2)
     record("first_minute_doStep_median_us", statistics.median(times[:minute]), "us", "median doStep, first minute")
     record("last_minute_doStep_median_us", statistics.median(times[-minute:]), "us", "median doStep, last minute")
@@ -192,7 +198,8 @@ def run_bench(out, quick=False, fmu_dir=None):
     for c in classes:
         c.GC_OFF_IN_STEP = False
     try:
-        pg = bench_fmu.percentiles(bench_fmu.step_times(fm_path, bench_fmu.INPUTS, rows, n_cmp))
+        with bench_fmu.realtime():
+            pg = bench_fmu.percentiles(bench_fmu.step_times(fm_path, bench_fmu.INPUTS, rows, n_cmp, **pause))
     finally:
         for c in classes:
             c.GC_OFF_IN_STEP = True
@@ -224,6 +231,8 @@ def run_bench(out, quick=False, fmu_dir=None):
     machine = {"python": platform.python_version(), "machine": platform.machine(),
                "cpus": os.cpu_count(), "processor": platform.processor(), "loadavg": load}
     notes = {"quick": quick, "wall_s": time.perf_counter() - t_start,
+             "tail_scheduling": ("SCHED_FIFO 50, mlockall" if rt.active else "default (SCHED_FIFO not permitted)")
+             + "; 30 ms untimed pause every 0.2 s",
              "gc": "FaultManager.fmu: collector disabled inside each doStep (re-enabled after; nothing frozen)"}
     (out / "bench.json").write_text(json.dumps({"machine": machine, "repeats": repeats,
                                                 "figures": figures, "notes": notes}, indent=2))

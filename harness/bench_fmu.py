@@ -172,9 +172,14 @@ def round_trip(fmu_path, inputs, rows, api="raw", warmup=500):
         inst.free()
 
 
-def step_times(fmu_path, inputs, rows, n_steps):
+def step_times(fmu_path, inputs, rows, n_steps, pause_every_s=None, pause_s=0.02):
     """Every single fmi2DoStep time [us] of one instance over ``n_steps`` (rows replayed cyclically);
-    inputs set and outputs read each step (raw calls), only the doStep timed."""
+    inputs set and outputs read each step (raw calls), only the doStep timed.
+
+    ``pause_every_s``: sleep ``pause_s`` (untimed) after that much wall time. A test bed's 1 kHz
+    loop idles between its steps; a real-time process (SCHED_FIFO) that never idles is stopped by
+    the kernel's RT throttling (sched_rt_runtime_us: 50 ms in every second) - a stall of the
+    measurement, not of the FMU."""
     inst = Instance(fmu_path, inputs)
     try:
         set_inputs, do_step, get_outputs = inst.raw()
@@ -182,16 +187,57 @@ def step_times(fmu_path, inputs, rows, n_steps):
         out = [0] * n_steps
         m = len(rows)
         t = 0.0
+        pause_ns = int(pause_every_s * 1e9) if pause_every_s else 0
+        next_pause = clock() + pause_ns
         for k in range(n_steps):
             set_inputs(rows[k % m])
             t0 = clock()
             do_step(t, 1e-3)
-            out[k] = clock() - t0
+            t1 = clock()
+            out[k] = t1 - t0
             get_outputs()
             t += 1e-3
+            if pause_ns and t1 > next_pause:
+                time.sleep(pause_s)
+                next_pause = clock() + pause_ns
         return [x * 1e-3 for x in out]
     finally:
         inst.free()
+
+
+class realtime:
+    """Context: this process at SCHED_FIFO priority ``priority`` with its memory locked
+    (mlockall), as a test-bed host would run a 1 kHz loop; ``self.active`` tells whether the
+    system allowed it (root or CAP_SYS_NICE). Restores the previous policy on exit."""
+
+    def __init__(self, priority=50):
+        self.priority = priority
+        self.active = False
+
+    def __enter__(self):
+        import os
+
+        try:
+            self._old = (os.sched_getscheduler(0), os.sched_getparam(0))
+            os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(self.priority))
+            self.active = True
+        except (AttributeError, OSError):
+            return self
+        try:
+            libc = ctypes.CDLL(None, use_errno=True)
+            self._locked = libc.mlockall(3) == 0     # MCL_CURRENT | MCL_FUTURE
+        except (OSError, AttributeError):
+            self._locked = False
+        return self
+
+    def __exit__(self, *exc):
+        import os
+
+        if self.active:
+            if self._locked:
+                ctypes.CDLL(None).munlockall()
+            os.sched_setscheduler(0, *self._old)
+        return False
 
 
 def instances_step_us(fmu_path, inputs, rows, n_instances, n_steps):
