@@ -314,7 +314,7 @@
       <Real unit="Hz" min="0.1" max="1000.0" start="40.0"/>
     </ScalarVariable>
     <!-- 60 -->
-    <ScalarVariable name="y_V_min" valueReference="49" description="spool displacement below which the estimators are frozen" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="y_V_min" valueReference="49" description="spool near null: below this displacement the estimators take their data without forgetting (axis at rest) and the diagnosis sees no valve direction" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="mm" min="0.0" max="0.001" start="2e-05"/>
     </ScalarVariable>
     <!-- 61 -->

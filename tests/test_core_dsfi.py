@@ -94,8 +94,28 @@ def test_update6_is_bit_identical_to_update():
         if k % 501 == 0:
             psi = [0.0] * 6           # no information: skipped by both
         y = rng.gauss(0, 1)
-        assert f.update(psi, y) == g.update6(*psi, y)
+        forget = k % 3 != 0           # both with and without forgetting
+        assert f.update(psi, y, forget) == g.update6(*psi, y, forget)
         assert f.S == g.S and f.b == g.b and f.loss == g.loss and f.count == g.count
     assert f.theta == g.theta and f.ready and g.ready
     with pytest.raises(ValueError):
         DSFI(5).update6(1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 1.0)
+
+
+def test_update_without_forgetting_keeps_the_past():
+    """forget=False enters a pair with weight 1 and discounts nothing: the batch LS with the
+    weights lambda^(number of later forgetting updates)."""
+    rng = np.random.default_rng(7)
+    n, lam, N = 4, 0.995, 1500
+    Psi = rng.normal(size=(N, n))
+    Y = Psi @ rng.normal(size=n) + 0.1 * rng.normal(size=N)
+    forget = rng.uniform(size=N) < 0.5
+    f = DSFI(n, lam)
+    for psi, y, fg in zip(Psi.tolist(), Y.tolist(), forget.tolist()):
+        f.update(psi, y, fg)
+    later = np.concatenate((np.cumsum(forget[::-1])[::-1][1:], [0]))   # forgetting updates after k
+    w = lam ** later
+    M = (Psi * w[:, None]).T @ Psi
+    th_ref = np.linalg.solve(M, (Psi * w[:, None]).T @ Y)
+    assert np.max(np.abs(np.array(f.theta) - th_ref)) <= 1e-9 * np.max(np.abs(th_ref))
+    assert np.max(np.abs(np.array(f.information()) - M)) <= 1e-9 * np.max(np.abs(M))

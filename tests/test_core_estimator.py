@@ -106,3 +106,22 @@ def test_stop_freezes():
     for k in range(N // 2, N):
         est.push(*(float(a[k]) for a in data))
     assert est.pos.S == S
+
+
+def test_data_at_rest_enter_without_forgetting():
+    """Spool near null (|y_V| <= y_V_min, the axis at rest): the samples update the branch (the rest
+    point is where the soft sensor's loop parks the spool) but discount nothing, so the information
+    the motions gave about the open valve stays (M_after - M_before positive semi-definite)."""
+    p = Params(d=3, n_min=50)
+    est = ValveEstimator(p)
+    data = synthetic(T=2.0)
+    for k in range(len(data[0])):
+        est.push(*(float(a[k]) for a in data))
+    M0 = np.array(est.neg.information())
+    c0 = est.neg.count
+    y = 0.15
+    for k in range(3000):                    # 3 s at rest on the negative side, just beyond null
+        est.push(80e5, 30e5, 50e5, -0.9 * p.y_V_min, y)
+    assert est.neg.count > c0 + 2500         # they entered
+    dM = np.array(est.neg.information()) - M0
+    assert np.min(np.linalg.eigvalsh(dM)) >= -1e-9 * np.max(np.abs(M0))

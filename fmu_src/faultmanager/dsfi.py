@@ -19,7 +19,11 @@ come from back substitution of ``S theta = b``, done only when asked for.
 Start: S = 0; no estimate (zeros, as the paper's Fig. 7) until ``n_min``
 data pairs have entered and S has full rank. Updates whose regressor carries
 no information (``|psi|^2 <= min_info``) are skipped, so S does not decay
-while the axis stands still (estimator wind-up).
+while the axis stands still (estimator wind-up). An update with
+``forget=False`` adds its data pair without discounting the past
+(``S'^T S' = S^T S + psi psi^T``, ``V' = V + w^2``): data that excite only
+one direction of theta (the axis at rest) then refine that direction without
+ageing out what earlier data taught about the others.
 
 Pure Python floats in fixed-size lists: this runs every sample.
 """
@@ -61,15 +65,17 @@ class DSFI:
         self._theta = [0.0] * n
         self._dirty = False
 
-    def update(self, psi, y):
-        """One data pair. Returns False (and changes nothing) if psi carries no information."""
+    def update(self, psi, y, forget=True):
+        """One data pair. Returns False (and changes nothing) if psi carries no information.
+
+        ``forget=False``: this pair enters with lambda = 1 (the past is not discounted)."""
         n = self.n
         info = 0.0
         for v in psi:
             info += v * v
         if not info > self.min_info:     # also catches NaN
             return False
-        sl = self._sl
+        sl = self._sl if forget else 1.0
         S = self.S
         b = self.b
         r = list(psi)
@@ -97,12 +103,12 @@ class DSFI:
             bi = b[i] * sl
             b[i] = c * bi + s * ry
             ry = c * ry - s * bi
-        self.loss = self.lambda_ * self.loss + ry * ry
+        self.loss = (self.lambda_ if forget else 1.0) * self.loss + ry * ry
         self.count += 1
         self._dirty = True
         return True
 
-    def update6(self, r0, r1, r2, r3, r4, r5, ry):
+    def update6(self, r0, r1, r2, r3, r4, r5, ry, forget=True):
         """:meth:`update` for n = 6 with the regressor as six floats and ``y`` a float.
 
         The same floating-point operations in the same order as :meth:`update` (so the
@@ -115,7 +121,7 @@ class DSFI:
         info = r0 * r0 + r1 * r1 + r2 * r2 + r3 * r3 + r4 * r4 + r5 * r5
         if not info > self.min_info:     # also catches NaN
             return False
-        sl = self._sl
+        sl = self._sl if forget else 1.0
         S0, S1, S2, S3, S4, S5 = self.S
         b = self.b
         b0, b1, b2, b3, b4, b5 = b
@@ -263,7 +269,7 @@ class DSFI:
         b[3] = b3
         b[4] = b4
         b[5] = b5
-        self.loss = self.lambda_ * self.loss + ry * ry
+        self.loss = (self.lambda_ if forget else 1.0) * self.loss + ry * ry
         self.count += 1
         self._dirty = True
         return True

@@ -16,9 +16,21 @@ to the slow variation of V_A within the filter's memory).
 The filter has memory: right after the spool changes sign its output still
 carries the other branch. A branch is updated only once ``y_V`` has kept its
 sign for ``settle = ceil(8 / (w0 T_0))`` samples (the filter's impulse
-response has decayed to < 0.3 %), and only while ``|y_V| > y_V_min``: a
-spool near null carries no information about the valve characteristic
-(freeze against wind-up).
+response has decayed to < 0.3 %).
+
+Near null, ``|y_V| <= y_V_min``, the samples enter without forgetting
+(``DSFI.update6(..., forget=False)``). There the axis rests: the spool sits
+just beyond its overlap (15-20 um from centre), where the edge flow balances
+the null leakage and ydot = 0. This is the one operating point these data
+show, and the one that matters most to the soft sensor: on a position-sensor
+fault the closed loop parks the spool wherever eq. (4) gives zero velocity,
+so the axis creeps at the true velocity of that point. Leaving these samples
+out (the former freeze) left the rest point to the cubic's extrapolation from
+larger openings, about 1 mm/s off, and y_C drifted by mm in every hold of a
+step trajectory. They carry no information about the open valve, though, so
+they must not age out what the motions taught: forgetting is applied only to
+samples with the valve open (excitation-dependent forgetting, the standard
+guard against estimator wind-up at standstill).
 
 The data reach the estimator delayed by ``d`` samples (a shift register), so
 that a fault detected within ``d`` samples of its onset never enters the
@@ -181,16 +193,18 @@ class ValveEstimator:
         xs[21] = p21 * a10 + p22 * b10 + g2 * u10
 
         settle = self.settle
-        if run >= settle and y_V > self.y_V_min:
+        if run >= settle:
             est, off = self.pos, 0
-        elif -run >= settle and y_V < -self.y_V_min:
+        elif -run >= settle:
             est, off = self.neg, 8
         else:
             return
+        # at rest (spool near null) the data refine the rest point but do not discount the past
+        forget = y_V > self.y_V_min or y_V < -self.y_V_min
         A_A = self.A_A
         V_A = self.V_0A + A_A * xs[20]
         est.update6(xs[off], xs[off + 2], xs[off + 4], xs[off + 6], xs[16],
-                    -V_A * xs[19] * self.kappa_ref / Q_ref, A_A * xs[21] / Q_ref)
+                    -V_A * xs[19] * self.kappa_ref / Q_ref, A_A * xs[21] / Q_ref, forget)
 
     # -- results -----------------------------------------------------------
     def _unscale(self, th):

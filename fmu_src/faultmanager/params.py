@@ -14,7 +14,8 @@ class Params:
     lambda_: float = 0.9995      #: forgetting factor of the DSFI estimators
     n_min: int = 200             #: data pairs per branch before the first estimate (Fig. 7: zeros until then)
     f_svf: float = 40.0          #: corner frequency of the state-variable filters [Hz]
-    y_V_min: float = 2e-5        #: |y_V| below this carries no information: no estimator update [m]
+    y_V_min: float = 2e-5        #: spool near null [m]: below it the estimator's data enter without forgetting
+                                 #: (axis at rest) and the diagnoser sees no direction
     theta_refresh: int = 10      #: samples between back substitutions for the soft sensor
 
     # geometry (DEVELOPERS.md, nominal)
