@@ -925,6 +925,22 @@ def _stats(values):
             "p95": float(np.percentile(v, 95)), "max": float(v.max())}
 
 
+def _max_by_trajectory(rows, key):
+    """{trajectory kind: largest value of ``key``} over the rows where it was evaluated."""
+    out = {}
+    for r in rows:
+        v = _num(r.get(key))
+        if v is None:
+            continue
+        traj = r.get("trajectory")
+        try:
+            kind = json.loads(traj).get("kind", "?") if isinstance(traj, str) else "?"
+        except ValueError:
+            kind = "?"
+        out[kind] = max(out.get(kind, v), v)
+    return dict(sorted(out.items()))
+
+
 def isolation_correct(expected, diagnosed, strict=False):
     """Is ``diagnosed`` right for ``expected``?
 
@@ -1076,7 +1092,8 @@ def summarize(results, rate_threshold=0.95, headline_fs=0.01):
         "y_fault_runs": len(y_faults), "switched": len(y_runs),
         "spurious_switches": len(other), "spurious_switch_runs": [r["run_id"] for r in other][:20],
         **{k + "_m": _stats(r.get(k) for r in y_runs) for k in keys},
-        "rms_10s_under_1mm": sum(v < 1e-3 for v in rms), "rms_10s_evaluated": len(rms)}
+        "rms_10s_under_1mm": sum(v < 1e-3 for v in rms), "rms_10s_evaluated": len(rms),
+        "rms_10s_max_by_trajectory_m": _max_by_trajectory(y_runs, "y_C_rms_10s")}
 
     # the issue's acceptance criteria
     ffr = s["false_alarms"]["fault_free_runs"]
@@ -1106,7 +1123,10 @@ def summarize(results, rate_threshold=0.95, headline_fs=0.01):
     mx = s["soft_sensor"]["y_C_rms_10s_m"]["max"]
     crit.append({"criterion": "soft-sensor error RMS over 10 s after the switch < 1 mm (worst run)",
                  "value": mx, "target": "< 0.001 m", "pass": None if mx is None else mx < 1e-3,
-                 "note": f"{s['soft_sensor']['rms_10s_under_1mm']}/{s['soft_sensor']['rms_10s_evaluated']} runs under 1 mm"})
+                 "note": f"{s['soft_sensor']['rms_10s_under_1mm']}/{s['soft_sensor']['rms_10s_evaluated']} runs under 1 mm"
+                         + (f"; {s['soft_sensor']['switched'] - s['soft_sensor']['rms_10s_evaluated']} switches "
+                            "less than 10 s before the run's end not evaluated"
+                            if s['soft_sensor']['switched'] > s['soft_sensor']['rms_10s_evaluated'] else "")})
     s["criteria"] = crit
     return s
 
@@ -1200,6 +1220,10 @@ def summary_markdown(s, title="Campaign summary"):
     md.append(_md_table(["figure", "runs", "mean", "median", "95th pct", "max"],
                         [[k, ss[k + "_m"]["n"]] + [_mm(ss[k + "_m"][q]) for q in ("mean", "median", "p95", "max")]
                          for k in ("y_C_error_1s", "y_C_error_10s", "y_C_error_60s", "y_C_rms_10s")]))
+    by_traj = ss.get("rms_10s_max_by_trajectory_m") or {}
+    if by_traj:
+        md += ["", "Worst RMS over the 10 s after the switch, per trajectory: "
+               + ", ".join(f"{k} {_mm(v)} mm" for k, v in by_traj.items()) + "."]
     if s["failed_runs"]:
         md += ["", "## Failed runs", ""]
         md.append(_md_table(["run_id", "run", "error"],
