@@ -3,8 +3,10 @@
 The loop of one sample k (time t_k = k T_0):
 
 1. read the plant's measured outputs at t_k;
-2. the FaultManager (FMU, or the core called directly) takes them and does its
-   step, giving y_C(t_k);
+2. the FaultManager (FMU, or the core called directly) takes them and the
+   valve command u(t_{k-1}) that acted over the sample just ended (its spool
+   residual; ``u_available`` is set unless the scenario says otherwise) and
+   does its step, giving y_C(t_k);
 3. the controller takes y_ref(t_k) and y_C(t_k) and gives u(t_k);
 4. the plant holds u over [t_k, t_k + T_0) and integrates to t_{k+1}.
 
@@ -260,9 +262,9 @@ class CoreFaultManager:
         self._outputs = output_getter(self.names)
         self.buffer = np.zeros(len(self.names))
 
-    def step(self, sensors):
+    def step(self, sensors, u=0.0):
         m = self.manager
-        m.step(*sensors)
+        m.step(*sensors, u)
         self.buffer[:] = self._outputs(m)
         return self.buffer
 
@@ -318,12 +320,13 @@ def simulate(scenario, fmu_dir=None, record=None):
         if mode == "fmu":
             fm_params = dict(scenario.fault_manager or {})
             fm_params.setdefault("T_0", T_0)
+            fm_params.setdefault("u_available", True)    # the loop hands it u(k-1), see below
             fm = Slave(fmu_dir / "FaultManager.fmu", "fault_manager", fm_params)
             fm_in = fm.ports(list(SENSORS))
             fm_out = _Reader(fm, fm.outputs())
             fm_names = fm_out.names
         elif mode == "core":
-            fm = CoreFaultManager(dict(scenario.fault_manager or {}, T_0=T_0))
+            fm = CoreFaultManager(dict({"u_available": True}, **(scenario.fault_manager or {}), T_0=T_0))
             fm_names = fm.names
         elif mode != "none":
             raise ValueError(f"use_fault_manager must be 'fmu', 'core' or 'none', not {mode!r}")
@@ -369,6 +372,8 @@ def simulate(scenario, fmu_dir=None, record=None):
             sensor_buf = (ctypes.c_double * len(sensor_cols))()
             yc_off = (fm_col + yc_index) * f8
             fm_step = fm.raw_do_step()
+            fm_set_u = _raw_set(fm, ["u"])
+            u_zero = (ctypes.c_double * 1)()   # u(-1): the valve starts closed
         elif mode == "core":
             fm_cols = slice(3 + n_plant, len(names))
             sensor_cols = [plant_col + i for i in sensor_index]
@@ -405,6 +410,7 @@ def simulate(scenario, fmu_dir=None, record=None):
                     for j, col in enumerate(sensor_cols):
                         sensor_buf[j] = values[col]
                     st = fm_set(ctypes.addressof(sensor_buf))
+                st |= fm_set_u(row - row_bytes + u_off if k else ctypes.addressof(u_zero))
                 st |= fm_step(tk, T_0, 1)
                 for get, off in fm_reads:
                     st |= get(row + off)
@@ -415,7 +421,7 @@ def simulate(scenario, fmu_dir=None, record=None):
                 y_off_k = row + yc_off
             elif mode == "core":
                 values = data[k]
-                out = fm.step([values[c] for c in sensor_cols])
+                out = fm.step([values[c] for c in sensor_cols], data[k - 1, 2] if k else 0.0)
                 data[k, fm_cols] = out
                 y_off_k = None
                 y_C = out[yc_index]

@@ -250,200 +250,240 @@
       <Real unit="1" min="0.0" max="1.0"/>
     </ScalarVariable>
     <!-- 44 -->
-    <ScalarVariable name="degree_unknown" valueReference="35" description="fuzzy degree of fault class 99 (unknown)" causality="output" variability="discrete">
+    <ScalarVariable name="degree_y_V_offset_pos" valueReference="80" description="fuzzy degree of fault class 21 (y_V offset +, from the spool residual)" causality="output" variability="discrete">
       <Real unit="1" min="0.0" max="1.0"/>
     </ScalarVariable>
     <!-- 45 -->
+    <ScalarVariable name="degree_y_V_offset_neg" valueReference="81" description="fuzzy degree of fault class 22 (y_V offset -, from the spool residual)" causality="output" variability="discrete">
+      <Real unit="1" min="0.0" max="1.0"/>
+    </ScalarVariable>
+    <!-- 46 -->
+    <ScalarVariable name="degree_unknown" valueReference="35" description="fuzzy degree of fault class 99 (unknown)" causality="output" variability="discrete">
+      <Real unit="1" min="0.0" max="1.0"/>
+    </ScalarVariable>
+    <!-- 47 -->
     <ScalarVariable name="theta_pos_0" valueReference="36" description="estimated valve flow coefficient a_0 (of y_V^0), branch y_V &gt; 0 (P-&gt;A, eq. 10)" causality="output" variability="discrete">
       <Real unit="m3/(s.Pa0.5)"/>
     </ScalarVariable>
-    <!-- 46 -->
+    <!-- 48 -->
     <ScalarVariable name="theta_pos_1" valueReference="37" description="estimated valve flow coefficient a_1 (of y_V^1), branch y_V &gt; 0 (P-&gt;A, eq. 10)" causality="output" variability="discrete">
       <Real unit="m2/(s.Pa0.5)"/>
     </ScalarVariable>
-    <!-- 47 -->
+    <!-- 49 -->
     <ScalarVariable name="theta_pos_2" valueReference="38" description="estimated valve flow coefficient a_2 (of y_V^2), branch y_V &gt; 0 (P-&gt;A, eq. 10)" causality="output" variability="discrete">
       <Real unit="m/(s.Pa0.5)"/>
     </ScalarVariable>
-    <!-- 48 -->
+    <!-- 50 -->
     <ScalarVariable name="theta_pos_3" valueReference="39" description="estimated valve flow coefficient a_3 (of y_V^3), branch y_V &gt; 0 (P-&gt;A, eq. 10)" causality="output" variability="discrete">
       <Real unit="1/(s.Pa0.5)"/>
     </ScalarVariable>
-    <!-- 49 -->
+    <!-- 51 -->
     <ScalarVariable name="theta_neg_0" valueReference="40" description="estimated valve flow coefficient a_0 (of y_V^0), branch y_V &lt; 0 (A-&gt;T, eq. 11)" causality="output" variability="discrete">
       <Real unit="m3/(s.Pa0.5)"/>
     </ScalarVariable>
-    <!-- 50 -->
+    <!-- 52 -->
     <ScalarVariable name="theta_neg_1" valueReference="41" description="estimated valve flow coefficient a_1 (of y_V^1), branch y_V &lt; 0 (A-&gt;T, eq. 11)" causality="output" variability="discrete">
       <Real unit="m2/(s.Pa0.5)"/>
     </ScalarVariable>
-    <!-- 51 -->
+    <!-- 53 -->
     <ScalarVariable name="theta_neg_2" valueReference="42" description="estimated valve flow coefficient a_2 (of y_V^2), branch y_V &lt; 0 (A-&gt;T, eq. 11)" causality="output" variability="discrete">
       <Real unit="m/(s.Pa0.5)"/>
     </ScalarVariable>
-    <!-- 52 -->
+    <!-- 54 -->
     <ScalarVariable name="theta_neg_3" valueReference="43" description="estimated valve flow coefficient a_3 (of y_V^3), branch y_V &lt; 0 (A-&gt;T, eq. 11)" causality="output" variability="discrete">
       <Real unit="1/(s.Pa0.5)"/>
     </ScalarVariable>
-    <!-- 53 -->
+    <!-- 55 -->
     <ScalarVariable name="G_AB_hat" valueReference="44" description="estimated laminar leakage coefficient between chambers A and B" causality="output" variability="discrete">
       <Real unit="m3/(s.Pa)"/>
     </ScalarVariable>
-    <!-- 54 -->
+    <!-- 56 -->
     <ScalarVariable name="kappa_A_hat" valueReference="45" description="estimated inverse bulk modulus of the oil in chamber A" causality="output" variability="discrete">
       <Real unit="1/Pa"/>
     </ScalarVariable>
-    <!-- 55 -->
+    <!-- 57 -->
     <ScalarVariable name="T_0" valueReference="46" description="sample time; the communication step size must equal it" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" displayUnit="ms" min="1e-05" max="1.0" start="0.001"/>
     </ScalarVariable>
-    <!-- 56 -->
+    <!-- 58 -->
     <ScalarVariable name="d" valueReference="6" description="delay of the estimator's data and of the soft sensor's start (samples)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" max="10000" start="20"/>
     </ScalarVariable>
-    <!-- 57 -->
+    <!-- 59 -->
     <ScalarVariable name="lambda" valueReference="47" description="forgetting factor of the recursive DSFI estimators" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.9" max="1.0" start="0.9995"/>
     </ScalarVariable>
-    <!-- 58 -->
+    <!-- 60 -->
     <ScalarVariable name="n_min" valueReference="7" description="data pairs per spool branch before the first estimate" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="10000000" start="200"/>
     </ScalarVariable>
-    <!-- 59 -->
+    <!-- 61 -->
     <ScalarVariable name="f_svf" valueReference="48" description="corner frequency of the state-variable filters" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Hz" min="0.1" max="1000.0" start="40.0"/>
     </ScalarVariable>
-    <!-- 60 -->
+    <!-- 62 -->
     <ScalarVariable name="y_V_min" valueReference="49" description="spool near null: below this displacement the estimators take their data without forgetting (axis at rest) and the diagnosis sees no valve direction" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="mm" min="0.0" max="0.001" start="2e-05"/>
     </ScalarVariable>
-    <!-- 61 -->
+    <!-- 63 -->
     <ScalarVariable name="theta_refresh" valueReference="8" description="samples between back substitutions of the estimates for the soft sensor" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="100000" start="10"/>
     </ScalarVariable>
-    <!-- 62 -->
+    <!-- 64 -->
     <ScalarVariable name="A_A" valueReference="50" description="piston area, chamber A" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m2" min="1e-06" max="1.0" start="0.001963495408493621"/>
     </ScalarVariable>
-    <!-- 63 -->
+    <!-- 65 -->
     <ScalarVariable name="A_B" valueReference="51" description="annulus area, chamber B" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m2" min="1e-06" max="1.0" start="0.001159247689174634"/>
     </ScalarVariable>
-    <!-- 64 -->
+    <!-- 66 -->
     <ScalarVariable name="V_0A" valueReference="52" description="dead volume of chamber A incl. hoses (at y = 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m3" min="1e-08" max="1.0" start="0.0001"/>
     </ScalarVariable>
-    <!-- 65 -->
+    <!-- 67 -->
     <ScalarVariable name="V_0B" valueReference="53" description="dead volume of chamber B incl. hoses (at y = stroke)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m3" min="1e-08" max="1.0" start="0.00012"/>
     </ScalarVariable>
-    <!-- 66 -->
+    <!-- 68 -->
     <ScalarVariable name="stroke" valueReference="54" description="cylinder stroke" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="mm" min="0.001" max="10.0" start="0.3"/>
     </ScalarVariable>
-    <!-- 67 -->
+    <!-- 69 -->
     <ScalarVariable name="p_S_nom" valueReference="55" description="supply pressure set point (scaling only)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Pa" displayUnit="bar" min="100000.0" max="100000000.0" start="8000000.0"/>
     </ScalarVariable>
-    <!-- 68 -->
+    <!-- 70 -->
     <ScalarVariable name="y_V_max" valueReference="56" description="spool travel at full valve command (scaling, plausibility)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="mm" min="1e-05" max="0.01" start="0.001"/>
     </ScalarVariable>
-    <!-- 69 -->
+    <!-- 71 -->
     <ScalarVariable name="p_T" valueReference="57" description="tank pressure assumed by the models" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Pa" displayUnit="bar" min="-100000.0" max="10000000.0" start="0.0"/>
     </ScalarVariable>
-    <!-- 70 -->
+    <!-- 72 -->
     <ScalarVariable name="p_sensor_range" valueReference="58" description="full-scale reading of the pressure sensors" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Pa" displayUnit="bar" min="100000.0" max="100000000.0" start="16000000.0"/>
     </ScalarVariable>
-    <!-- 71 -->
+    <!-- 73 -->
     <ScalarVariable name="W" valueReference="9" description="window of the bounded output-error residuals (samples)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="1000000" start="50"/>
     </ScalarVariable>
-    <!-- 72 -->
+    <!-- 74 -->
     <ScalarVariable name="threshold_1" valueReference="59" description="threshold of residual r_1; 0 = from the commissioning data packaged with the FMU" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="mm" min="0.0" max="1.0" start="0.0"/>
     </ScalarVariable>
-    <!-- 73 -->
+    <!-- 75 -->
     <ScalarVariable name="threshold_2" valueReference="60" description="threshold of residual r_2; 0 = from the commissioning data packaged with the FMU" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="mm" min="0.0" max="1.0" start="0.0"/>
     </ScalarVariable>
-    <!-- 74 -->
+    <!-- 76 -->
     <ScalarVariable name="threshold_3" valueReference="61" description="threshold of residual r_3; 0 = from the commissioning data packaged with the FMU" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="mm" min="0.0" max="1.0" start="0.0"/>
     </ScalarVariable>
-    <!-- 75 -->
+    <!-- 77 -->
     <ScalarVariable name="threshold_4" valueReference="62" description="threshold of residual r_4; 0 = from the commissioning data packaged with the FMU" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="mm" min="0.0" max="1.0" start="0.0"/>
     </ScalarVariable>
-    <!-- 76 -->
+    <!-- 78 -->
     <ScalarVariable name="threshold_5" valueReference="63" description="threshold of residual r_5; 0 = from the commissioning data packaged with the FMU" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="mm" min="0.0" max="1.0" start="0.0"/>
     </ScalarVariable>
-    <!-- 77 -->
+    <!-- 79 -->
     <ScalarVariable name="threshold_margin" valueReference="64" description="margin on the largest fault-free residual (commissioning)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="1.0" max="100.0" start="1.5"/>
     </ScalarVariable>
-    <!-- 78 -->
+    <!-- 80 -->
     <ScalarVariable name="fuzzy_level" valueReference="65" description="least fuzzy degree for a diagnosis" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.0" max="1.0" start="0.5"/>
     </ScalarVariable>
-    <!-- 79 -->
+    <!-- 81 -->
     <ScalarVariable name="fuzzy_width" valueReference="66" description="width of the membership transitions, relative to the threshold" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.001" max="10.0" start="0.15"/>
     </ScalarVariable>
-    <!-- 80 -->
+    <!-- 82 -->
     <ScalarVariable name="latch" valueReference="2" description="fault_detected and fault_class stay once set (single-fault assumption)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <!-- 81 -->
+    <!-- 83 -->
     <ScalarVariable name="direction_settle" valueReference="10" description="samples a spool direction must last before its symptoms are memorised; 0 = W" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" max="1000000" start="0"/>
     </ScalarVariable>
-    <!-- 82 -->
+    <!-- 84 -->
     <ScalarVariable name="p_min" valueReference="67" description="lowest plausible pressure reading" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Pa" displayUnit="bar" min="-10000000.0" max="0.0" start="-500000.0"/>
     </ScalarVariable>
-    <!-- 83 -->
+    <!-- 85 -->
     <ScalarVariable name="p_max_factor" valueReference="68" description="highest plausible pressure reading, relative to p_sensor_range" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="1.0" max="10.0" start="1.1"/>
     </ScalarVariable>
-    <!-- 84 -->
+    <!-- 86 -->
     <ScalarVariable name="T_P_min" valueReference="69" description="lowest plausible fluid temperature" causality="parameter" variability="fixed" initial="exact">
       <Real unit="K" displayUnit="degC" min="173.15" max="373.15" start="233.15"/>
     </ScalarVariable>
-    <!-- 85 -->
+    <!-- 87 -->
     <ScalarVariable name="T_P_max" valueReference="70" description="highest plausible fluid temperature" causality="parameter" variability="fixed" initial="exact">
       <Real unit="K" displayUnit="degC" min="273.15" max="573.15" start="423.15"/>
     </ScalarVariable>
-    <!-- 86 -->
+    <!-- 88 -->
     <ScalarVariable name="y_margin" valueReference="71" description="distance by which y may leave [0, stroke] and still be plausible" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="mm" min="0.0" max="1.0" start="0.02"/>
     </ScalarVariable>
-    <!-- 87 -->
+    <!-- 89 -->
     <ScalarVariable name="y_V_factor" valueReference="72" description="largest plausible |y_V|, relative to y_V_max" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="1.0" max="10.0" start="1.5"/>
     </ScalarVariable>
-    <!-- 88 -->
+    <!-- 90 -->
     <ScalarVariable name="spread_threshold" valueReference="73" description="bound of the residual spread max(r)-min(r) for the position-sensor rules; 0 = from the commissioning data packaged with the FMU" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="mm" min="0.0" max="1.0" start="0.0"/>
     </ScalarVariable>
-    <!-- 89 -->
+    <!-- 91 -->
     <ScalarVariable name="spread_slope" valueReference="74" description="slope of the spread bound per metre of model travel in the window (used when spread_threshold &gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.0" max="10.0" start="0.0"/>
     </ScalarVariable>
-    <!-- 90 -->
+    <!-- 92 -->
     <ScalarVariable name="W_long" valueReference="75" description="second, longer residual window (samples); its thresholds come from the packaged commissioning data (commissioned with the same W_long), else unused; 0 = off" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" max="1000000" start="400"/>
     </ScalarVariable>
-    <!-- 91 -->
+    <!-- 93 -->
     <ScalarVariable name="tau_T" valueReference="76" description="time constant of the T_P low-pass that selects the temperature-dependent parity parameters (the fluid warms over minutes; sensor noise must not re-select them every sample); 0 = unfiltered" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0" max="1000.0" start="1.0"/>
     </ScalarVariable>
-    <!-- 92 -->
+    <!-- 94 -->
     <ScalarVariable name="fuzzy_level_alone" valueReference="77" description="least fuzzy degree for a diagnosis when every other class lies at least diagnosis_margin below it (a fault near the detection limit; taken after the longer tie-break dwell)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.0" max="1.0" start="0.3"/>
+    </ScalarVariable>
+    <!-- 95 -->
+    <ScalarVariable name="u" valueReference="78" description="valve command u(k-1) that acted over the sample just ended (the controller's output of the previous step); used only with u_available = true (spool residual)" causality="input" variability="continuous">
+      <Real unit="1" start="0.0"/>
+    </ScalarVariable>
+    <!-- 96 -->
+    <ScalarVariable name="r_V" valueReference="79" description="spool residual: mean over W samples of y_V minus the valve-drive model driven by u (0 without u_available)" causality="output" variability="discrete">
+      <Real unit="m" displayUnit="mm"/>
+    </ScalarVariable>
+    <!-- 97 -->
+    <ScalarVariable name="symptom_V" valueReference="76" description="symptom of the spool residual r_V: -1 decreased, 0 normal, +1 increased" causality="output" variability="discrete">
+      <Integer min="-1" max="1"/>
+    </ScalarVariable>
+    <!-- 98 -->
+    <ScalarVariable name="u_available" valueReference="3" description="the host connects input u (the valve command of the previous step): enables the spool residual r_V and the classes y_V_offset_pos/neg" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <!-- 99 -->
+    <ScalarVariable name="f_V" valueReference="82" description="natural frequency of the valve drive (second-order lag from u to y_V)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Hz" min="1.0" max="1000.0" start="80.0"/>
+    </ScalarVariable>
+    <!-- 100 -->
+    <ScalarVariable name="zeta_V" valueReference="83" description="damping of the valve drive" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.05" max="5.0" start="0.7"/>
+    </ScalarVariable>
+    <!-- 101 -->
+    <ScalarVariable name="y_V_threshold" valueReference="84" description="threshold floor of the spool residual r_V" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" min="0.0" max="0.001" start="3e-06"/>
+    </ScalarVariable>
+    <!-- 102 -->
+    <ScalarVariable name="y_V_threshold_slope" valueReference="85" description="slope of the spool residual's threshold per metre of model spool travel in the window" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.0" max="1.0" start="0.02"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
@@ -495,55 +535,63 @@
       <Unknown index="52" dependencies=""/>
       <Unknown index="53" dependencies=""/>
       <Unknown index="54" dependencies=""/>
+      <Unknown index="55" dependencies=""/>
+      <Unknown index="56" dependencies=""/>
+      <Unknown index="96" dependencies=""/>
+      <Unknown index="97" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="8" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="9" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="10" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="11" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="12" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="13" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="14" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="15" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="16" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="17" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="18" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="19" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="20" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="21" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="22" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="23" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="24" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="25" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="26" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="27" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="28" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="29" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="30" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="31" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="32" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="33" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="34" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="35" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="36" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="37" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="38" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="39" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="40" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="41" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="42" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="43" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="44" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="45" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="46" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="47" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="48" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="49" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="50" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="51" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="52" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="53" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
-      <Unknown index="54" dependencies="55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
+      <Unknown index="8" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="9" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="10" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="11" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="12" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="13" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="14" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="15" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="16" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="17" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="18" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="19" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="20" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="21" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="22" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="23" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="24" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="25" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="26" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="27" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="28" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="29" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="30" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="31" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="32" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="33" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="34" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="35" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="36" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="37" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="38" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="39" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="40" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="41" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="42" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="43" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="44" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="45" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="46" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="47" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="48" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="49" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="50" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="51" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="52" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="53" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="54" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="55" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="56" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="96" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="97" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -93,7 +93,7 @@ def test_paper_table_reproduces_its_rows():
 
 def test_invalid_sensor_class():
     dg = Diagnoser(THR, physics_table())
-    dg.step([0.0] * 5, 0.0, invalid_class="p_B_invalid")
+    dg.step([0.0] * 5, 0.0, direct_class="p_B_invalid")
     assert dg.detected and dg.fault_class == CODE["p_B_invalid"]
     assert dg.degrees[INDEX["p_B_invalid"]] == 1.0
 

@@ -1,10 +1,13 @@
 """Fault classes of the diagnosis, in output order.
 
 Codes 0-13 and 99 are the rows of the paper's Table 1 (INTERFACE.md). Codes
-14-20 go beyond the paper: a sensor whose value is non-finite (NaN, inf) or
-physically impossible (outside the plausibility range of ``Params``) is
-diagnosed directly, without the parity equations, as ``<sensor>_invalid``.
-``y_invalid`` is a position-sensor fault and switches to the soft sensor.
+14-22 go beyond the paper and are diagnosed directly, without the parity
+equations' rules: a sensor whose value is non-finite (NaN, inf) or
+physically impossible (outside the plausibility range of ``Params``) as
+``<sensor>_invalid`` (``y_invalid`` is a position-sensor fault and switches
+to the soft sensor); a spool-sensor fault, seen by the spool residual of
+:mod:`.spool` when the host gives the valve command u, as
+``y_V_offset_pos`` / ``y_V_offset_neg`` (sign of the windowed y_V error).
 
 Faults of kinds the paper does not treat (drift, gain, stuck, added noise) are
 not separate classes: their residual pattern is the pattern of an offset of
@@ -35,6 +38,8 @@ CLASSES = [
     (18, "T_P_invalid"),
     (19, "y_V_invalid"),
     (20, "y_invalid"),
+    (21, "y_V_offset_pos"),
+    (22, "y_V_offset_neg"),
     (99, "unknown"),
 ]
 
@@ -49,6 +54,9 @@ TABLE_CLASSES = NAMES[1:14]
 #: Sensor order of Manager.step and the ``<sensor>_invalid`` classes.
 SENSORS = ("p_S", "p_P", "p_A", "p_B", "T_P", "y_V", "y")
 INVALID_CLASS = {s: s + "_invalid" for s in SENSORS}
+
+#: Classes decided without the fault-symptom rules (Diagnoser.step's ``direct_class``).
+DIRECT_CLASSES = tuple(n for n in NAMES if n.endswith("_invalid") or n.startswith("y_V_offset_"))
 
 #: Classes that mean "the piston position sensor is faulty": switch to the soft sensor.
 POSITION_SENSOR_CLASSES = frozenset({"y_offset_pos", "y_offset_neg", "y_invalid"})

@@ -59,7 +59,7 @@ class once both memories hold a symptom (see docs/core.md).
 """
 from math import exp
 
-from .classes import CLASSES, INDEX, PAPER_TABLE, POSITION_SENSOR_CLASSES, TABLE_CLASSES
+from .classes import CLASSES, DIRECT_CLASSES, INDEX, PAPER_TABLE, POSITION_SENSOR_CLASSES, TABLE_CLASSES
 
 N_RES = 5
 
@@ -235,7 +235,8 @@ class Diagnoser:
         self._mem_mus = None
         self._r_prev = [0.0] * N_RES
         self.jump = False           # this sample: every residual stepped by more than its threshold
-        self._invalid_idx = [i for i, (c, n) in enumerate(CLASSES) if n.endswith("_invalid")]
+        # the classes diagnosed without the rules (Manager.step): invalid sensors, the spool sensor
+        self._direct_idx = [INDEX[n] for n in DIRECT_CLASSES]
 
     @staticmethod
     def _rule(pattern, mus):
@@ -334,8 +335,9 @@ class Diagnoser:
                 break
         return c0, f0 - f1 >= self.margin / 3.0
 
-    def step(self, r, y_V, invalid_class=None, D=0.0, rL=None, DL=0.0):
-        """One sample: residuals r, spool travel y_V, an invalid sensor's class (or None),
+    def step(self, r, y_V, direct_class=None, D=0.0, rL=None, DL=0.0):
+        """One sample: residuals r, spool travel y_V, a class diagnosed without the rules (an
+        invalid sensor, the spool sensor's own residual; None: none),
         and D, the distance travelled in the residual window (adaptive thresholds); rL, DL: the
         long window's residuals and travel (None: not evaluated this sample)."""
         thr = self.thr
@@ -427,7 +429,7 @@ class Diagnoser:
                 any_sym = True
             else:
                 sym[i] = 0
-        detected_now = any_sym or invalid_class is not None
+        detected_now = any_sym or direct_class is not None
         if self.latch:
             detected = self.detected or detected_now
         else:
@@ -568,19 +570,19 @@ class Diagnoser:
             elif d > second and ci != best_partner:
                 second = d
         # the invalid-sensor classes
-        for ci in self._invalid_idx:
+        for ci in self._direct_idx:
             deg[ci] = 0.0
-        if invalid_class is not None:
-            deg[INDEX[invalid_class]] = 1.0
+        if direct_class is not None:
+            deg[INDEX[direct_class]] = 1.0
         if best > 1.0:
             best -= 1.0
             second = 0.0
-        deg[-1] = (1.0 - best) if detected and invalid_class is None else 0.0
+        deg[-1] = (1.0 - best) if detected and direct_class is None else 0.0
         # decision
         if self.latched:
             return
-        if invalid_class is not None:
-            self.fault_class = CLASSES[INDEX[invalid_class]][0]
+        if direct_class is not None:
+            self.fault_class = CLASSES[INDEX[direct_class]][0]
             self.latched = self.latch
             return
         if not detected:

@@ -35,6 +35,7 @@ from .model import ssqrt
 from .parity import ParityBank, ParitySet, load_commissioning, nominal_theta
 from .params import Params
 from .softsensor import SoftSensor
+from .spool import SpoolResidual
 
 _NAME_OF_CODE = {c: n for c, n in CLASSES}
 #: codes of the classes that switch y_C to the soft sensor
@@ -133,6 +134,7 @@ class Manager:
                                    long_table=table_long)
         self.estimator = ValveEstimator(p)
         self.soft = SoftSensor(p.T_0, p.d, p.stroke)
+        self.spool = SpoolResidual(p) if p.u_available else None
         # plausibility limits and last valid values
         pmax = p.p_max_factor * p.p_sensor_range
         ymin, ymax = -p.y_margin, p.stroke + p.y_margin
@@ -166,6 +168,8 @@ class Manager:
         self.G_AB_hat = 0.0
         self.kappa_A_hat = 0.0
         self.v_hat = 0.0
+        self.r_V = 0.0
+        self.symptom_V = 0
 
     @property
     def fault_name(self):
@@ -205,8 +209,9 @@ class Manager:
         q = (th[off] + y_V * (th[off + 1] + y_V * (th[off + 2] + y_V * th[off + 3]))) * g
         return q - th[off + 4] * (p_A - p_B) - th[off + 5] * (p.V_0A + p.A_A * y) * dp_A / p.T_0
 
-    def step(self, p_S, p_P, p_A, p_B, T_P, y_V, y):
-        """Process one sample of the seven sensors (SI units). Updates the output attributes."""
+    def step(self, p_S, p_P, p_A, p_B, T_P, y_V, y, u=0.0):
+        """Process one sample of the seven sensors (SI units) and, with ``Params.u_available``, the
+        valve command ``u`` of the previous sample (spool residual). Updates the output attributes."""
         # 1. plausibility. Fast path: all seven convert to float and lie within their (finite)
         # limits, which is the per-sensor test below (a NaN fails every comparison, an infinity
         # the finite bounds); anything else goes through the per-sensor loop.
@@ -266,7 +271,18 @@ class Manager:
         # start-up: the plant starts out of equilibrium (pressures not balanced); the
         # residuals are evaluated once their window no longer reaches into that transient
         rL = pb.rL if 0 <= self._n_startup_long <= k else None
-        dg.step(r if k >= self._n_startup else self._zeros, y_V, invalid_class, pb.D, rL, pb.DL)
+        # the spool sensor against the valve drive: a y_V fault moves the five residuals like a
+        # y fault (every model uses y_V), so its own residual decides it, before the rules could
+        # switch y_C to a soft sensor that itself integrates a model of y_V
+        direct = invalid_class
+        sp = self.spool
+        if sp is not None:
+            sym_V = sp.update(y_V, u)
+            self.r_V = sp.r
+            self.symptom_V = sym_V
+            if sym_V and direct is None and k >= self._n_startup:
+                direct = "y_V_offset_pos" if sym_V > 0 else "y_V_offset_neg"
+        dg.step(r if k >= self._n_startup else self._zeros, y_V, direct, pb.D, rL, pb.DL)
         detected = dg.detected
         fault_class = dg.fault_class
         self.fault_detected = detected

@@ -45,6 +45,15 @@ class Params:
     W_long: int = 400            #: the second, longer residual window [samples]; its thresholds come from
                                  #: the commissioning file (commissioned with the same W_long), else unused
 
+    # spool residual (spool.py; beyond the paper): needs the valve command u from the host
+    u_available: bool = False    #: the host gives u(k-1) at Manager.step (FMU input u connected)
+    f_V: float = 80.0            #: natural frequency of the valve drive [Hz] (data sheet)
+    zeta_V: float = 0.7          #: its damping
+    y_V_threshold: float = 3e-6  #: threshold floor of the windowed y_V - model error [m] (sensor noise
+                                 #: 1 um averages to 0.14 um over W = 50; a 1 % offset is 10 um)
+    y_V_threshold_slope: float = 0.02  #: its slope per metre of model spool travel in the window (a
+                                 #: drive 10 % off its data-sheet bandwidth lags by ~0.6 % of the travel)
+
     # fault diagnosis
     fuzzy_level: float = 0.5     #: least degree for a diagnosis
     fuzzy_level_alone: float = 0.3  #: least degree for a diagnosis when every other class is at least
