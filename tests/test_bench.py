@@ -90,3 +90,23 @@ def test_plant_core_closed_loop_campaign(rows, tmp_path):
     assert bench.campaign_runs_per_min(FMU_DIR, 1, 1, 0.2) > 0
     assert "plant_step_us" in bench.format_table({"plant_step_us": {"value": 1.0, "unit": "us", "what": "x"}})
     assert math.isfinite(bench_fmu.percentiles([1.0, 2.0])["max"])
+
+
+def test_a_second_extraction_runs_the_same_after_the_first_was_deleted(rows):
+    """Instances of one build share the core's module in a Python host; the first extraction's
+    directory is deleted when it is freed (Instance.free). A later instance from a new extraction
+    must still read its own packaged data (it fell back to nominal parameters once)."""
+    def run():
+        inst = bench_fmu.Instance(FM, bench_fmu.INPUTS)
+        try:
+            set_inputs, do_step, get_outputs = inst.raw()
+            out = []
+            for k, row in enumerate(rows):
+                set_inputs(row)
+                do_step(k * 1e-3, 1e-3)
+                out.append(tuple(inst.f.getReal(inst.outs["Real"])))
+            return out
+        finally:
+            inst.free()
+    first = run()
+    assert first == run()

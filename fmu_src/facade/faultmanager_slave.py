@@ -4,11 +4,13 @@ Nothing but the mapping lives here (the FMI machinery is :mod:`.xmlslave`,
 the fault management is the ``faultmanager`` core, shipped in the FMU's
 private package next to this file):
 
-* inputs ``p_S, p_P, p_A, p_B, T_P, y_V, y`` -> ``Manager.step`` arguments;
+* inputs ``p_S, p_P, p_A, p_B, T_P, y_V, y`` and ``u`` -> ``Manager.step`` arguments;
 * outputs and parameters -> attributes of :class:`faultmanager.Manager` and
   fields of :class:`faultmanager.Params`, through the core's own table
   :mod:`faultmanager.interface` (which the harness's direct mode uses too).
 """
+from pathlib import Path
+
 from .faultmanager import Manager
 from .faultmanager.interface import OUTPUTS, params_from_interface
 from .xmlslave import XmlSlave
@@ -17,12 +19,22 @@ from .xmlslave import XmlSlave
 class FaultManagerSlave(XmlSlave):
     """FMI facade of :class:`faultmanager.Manager`."""
 
-    INPUT_ARGS = ("p_S", "p_P", "p_A", "p_B", "T_P", "y_V", "y")
+    INPUT_ARGS = ("p_S", "p_P", "p_A", "p_B", "T_P", "y_V", "y", "u")
     OUTPUTS = OUTPUTS
     SAMPLE_TIME = "T_0"
 
     def make_core(self, params):
-        return Manager(params_from_interface(params))
+        p = params_from_interface(params)
+        # the packaged commissioning data and symptom table from this instance's own resources
+        # location: the core's module (shared by every instance of this build in a process) may
+        # have been imported from another extraction of the FMU, since deleted - its default path
+        # would then silently fall back to nominal parameters
+        data = Path(self.resources) / __package__ / "faultmanager" / "data"
+        if not p.commissioning_file:
+            p.commissioning_file = str(data / "commissioning.json")
+        if not p.symptom_table_file:
+            p.symptom_table_file = str(data / "symptom_table.json")
+        return Manager(p)
 
     def do_step(self, current_time, step_size):
         m = self._core
