@@ -119,3 +119,45 @@ def test_update_without_forgetting_keeps_the_past():
     th_ref = np.linalg.solve(M, (Psi * w[:, None]).T @ Y)
     assert np.max(np.abs(np.array(f.theta) - th_ref)) <= 1e-9 * np.max(np.abs(th_ref))
     assert np.max(np.abs(np.array(f.information()) - M)) <= 1e-9 * np.max(np.abs(M))
+
+
+def test_prior_equals_regularised_forgetting_and_batch():
+    """theta with a prior (R_0, c_0) = the recursion P^-1 <- lambda P^-1 + psi psi^T + (1 - lambda) P_0
+    started at P_0 (pairs without forgetting: + psi psi^T only), and = the batch solution of the
+    forgotten data plus the prior rows."""
+    rng = np.random.default_rng(7)
+    n, lam, N = 6, 0.995, 1500
+    theta0 = rng.normal(size=n)
+    # data that excite three directions well and three hardly (wind-up): columns 3..5 are
+    # nearly combinations of 0..2 (full rank, so the DSFI is ready, but ill-conditioned)
+    base = rng.normal(size=(N, 3))
+    Psi = np.hstack([base, base @ rng.normal(size=(3, 3)) + 1e-4 * rng.normal(size=(N, 3))])
+    Y = Psi @ rng.normal(size=n) + 0.01 * rng.normal(size=N)
+    forget = rng.uniform(size=N) > 0.2
+    R0 = np.triu(rng.normal(size=(n, n))) + 3.0 * np.eye(n)
+    P0 = R0.T @ R0
+    c0 = R0 @ theta0
+    f = DSFI(n, lam)
+    f.set_prior(R0.tolist(), c0.tolist())
+    I, v = P0.copy(), P0 @ theta0
+    w = np.ones(N)
+    for k, (psi, y, fg) in enumerate(zip(Psi, Y, forget)):
+        f.update(psi.tolist(), float(y), forget=bool(fg))
+        if fg:
+            I = lam * I + np.outer(psi, psi) + (1 - lam) * P0
+            v = lam * v + psi * y + (1 - lam) * P0 @ theta0
+            w[:k] *= lam
+        else:
+            I = I + np.outer(psi, psi)
+            v = v + psi * y
+    th = np.array(f.theta)
+    th_rec = np.linalg.solve(I, v)
+    th_batch = np.linalg.solve((Psi * w[:, None]).T @ Psi + P0, (Psi * w[:, None]).T @ Y + P0 @ theta0)
+    assert np.max(np.abs(th - th_rec)) <= 1e-8 * np.max(np.abs(th_rec))
+    assert np.max(np.abs(th - th_batch)) <= 1e-8 * np.max(np.abs(th_batch))
+    # the running S, b are the data's alone: without the prior the same DSFI gives the data-only LS,
+    # which winds up (noise amplified 1e4 in the weak directions); with it the prior holds there
+    f.set_prior(None, None)
+    th_data = np.linalg.solve((Psi * w[:, None]).T @ Psi, (Psi * w[:, None]).T @ Y)
+    assert np.max(np.abs(np.array(f.theta) - th_data)) <= 1e-6 * np.max(np.abs(th_data))
+    assert np.linalg.norm(th - theta0) < 0.1 * np.linalg.norm(th_data - theta0)

@@ -49,3 +49,19 @@ def test_clipped_to_stroke():
     for _ in range(100):
         s.step(0.0, 1.0)
     assert s.y_hat == 0.3
+
+
+def test_hold_after_detection_takes_no_new_position():
+    """From the sample after a detection, y_0 = y(k_det - d) + T_0 sum v(k_det - d .. k-1)."""
+    T0, d, k_det = 1e-3, 5, 100
+    s = SoftSensor(T0, d)
+    ys, vs = [], []
+    for k in range(200):
+        y = 0.1 + 0.05 * k * T0 if k < k_det + 2 else 0.777      # y stuck (wrong) after the detection
+        v = 0.05
+        out = s.step(y, v, hold=k >= k_det)
+        ys.append(y)
+        vs.append(v)
+        if k >= d:
+            direct = ys[min(k, k_det) - d] + T0 * sum(vs[min(k, k_det) - d:k])
+            assert out == pytest.approx(direct, abs=1e-12)

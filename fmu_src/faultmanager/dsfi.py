@@ -25,9 +25,57 @@ while the axis stands still (estimator wind-up). An update with
 one direction of theta (the axis at rest) then refine that direction without
 ageing out what earlier data taught about the others.
 
+Regularised forgetting (prior information). With forgetting, a direction of
+theta that the data stop exciting loses its information as lambda^N, and its
+estimate follows the noise (wind-up: a constant-speed motion shows the valve
+one opening only, and the cubic through it is undetermined). The standard
+remedy keeps a minimum information P_0 = R_0^T R_0 about a prior theta_0
+(``R_0 theta_0 = c_0``):
+
+    P^-1(N) = lambda P^-1(N-1) + psi psi^T + (1 - lambda) P_0,   P^-1(0) = P_0
+    P^-1(N) theta(N) = lambda (...)(N-1) + psi y + (1 - lambda) P_0 theta_0
+
+(updates without forgetting: ``+ psi psi^T`` only). Started from the prior,
+this is exactly the forgotten data plus the constant prior,
+
+    P^-1(N) = S^T S + R_0^T R_0,   theta(N) = argmin |S theta - b|^2 + |R_0 theta - c_0|^2,
+
+so :meth:`set_prior` stores (R_0, c_0) and :attr:`theta` rotates its rows into a
+copy of [S, b] before the back substitution (the running S, b, loss stay those
+of the data alone). Where the data excite theta they outweigh the prior; in the
+directions they do not, the prior holds.
+
 Pure Python floats in fixed-size lists: this runs every sample.
 """
 from math import sqrt
+
+
+def _rotate_in(S, b, r, ry, sl, n):
+    """Zero the row [r, ry] under [sl S, sl b] with n Givens rotations (in place); returns w."""
+    for i in range(n):
+        Si = S[i]
+        sii = Si[i] * sl
+        ri = r[i]
+        if ri == 0.0:
+            # no rotation: only the forgetting scale of row i
+            Si[i] = sii
+            for j in range(i + 1, n):
+                Si[j] *= sl
+            b[i] *= sl
+            continue
+        rho = sqrt(sii * sii + ri * ri)
+        c = sii / rho
+        s = ri / rho
+        Si[i] = rho
+        for j in range(i + 1, n):
+            sij = Si[j] * sl
+            rj = r[j]
+            Si[j] = c * sij + s * rj
+            r[j] = c * rj - s * sij
+        bi = b[i] * sl
+        b[i] = c * bi + s * ry
+        ry = c * ry - s * bi
+    return ry
 
 
 class DSFI:
@@ -42,6 +90,8 @@ class DSFI:
     rank_tol : S counts as full rank when every diagonal element exceeds
         ``rank_tol`` times the largest one.
     """
+
+    prior = None                 # class default: states pickled before the prior existed
 
     def __init__(self, n, lambda_=1.0, n_min=None, min_info=0.0, rank_tol=1e-10):
         if n < 1:
@@ -64,6 +114,15 @@ class DSFI:
         self.count = 0           # data pairs used
         self._theta = [0.0] * n
         self._dirty = False
+        self.prior = None        # (rows of R_0, c_0), see set_prior
+
+    def set_prior(self, rows, targets):
+        """Prior information: theta minimises ``|S theta - b|^2 + sum_i (rows_i . theta - targets_i)^2``.
+
+        ``rows`` (each n floats) and ``targets`` are R_0 and c_0 of the module docstring (any
+        number of rows; None clears the prior). Takes effect at the next :attr:`theta`."""
+        self.prior = None if rows is None else ([list(map(float, r)) for r in rows], [float(c) for c in targets])
+        self._dirty = True
 
     def update(self, psi, y, forget=True):
         """One data pair. Returns False (and changes nothing) if psi carries no information.
@@ -78,31 +137,7 @@ class DSFI:
         sl = self._sl if forget else 1.0
         S = self.S
         b = self.b
-        r = list(psi)
-        ry = float(y)
-        for i in range(n):
-            Si = S[i]
-            sii = Si[i] * sl
-            ri = r[i]
-            if ri == 0.0:
-                # no rotation: only the forgetting scale of row i
-                Si[i] = sii
-                for j in range(i + 1, n):
-                    Si[j] *= sl
-                b[i] *= sl
-                continue
-            rho = sqrt(sii * sii + ri * ri)
-            c = sii / rho
-            s = ri / rho
-            Si[i] = rho
-            for j in range(i + 1, n):
-                sij = Si[j] * sl
-                rj = r[j]
-                Si[j] = c * sij + s * rj
-                r[j] = c * rj - s * sij
-            bi = b[i] * sl
-            b[i] = c * bi + s * ry
-            ry = c * ry - s * bi
+        ry = _rotate_in(S, b, list(psi), float(y), sl, n)
         self.loss = (self.lambda_ if forget else 1.0) * self.loss + ry * ry
         self.count += 1
         self._dirty = True
@@ -301,6 +336,12 @@ class DSFI:
             if self.ready:
                 S = self.S
                 b = self.b
+                if self.prior is not None:
+                    # the constant prior of regularised forgetting, rotated into a copy
+                    S = [row[:] for row in S]
+                    b = b[:]
+                    for r, c in zip(*self.prior):
+                        _rotate_in(S, b, r[:], c, 1.0, n)
                 th = [0.0] * n
                 for i in range(n - 1, -1, -1):
                     Si = S[i]

@@ -32,6 +32,36 @@ they must not age out what the motions taught: forgetting is applied only to
 samples with the valve open (excitation-dependent forgetting, the standard
 guard against estimator wind-up at standstill).
 
+Prior (regularised forgetting, :mod:`.dsfi`): the commissioned fault-free
+chamber-A model with p_S (the parity model of r_2, the same equation at the
+current fluid temperature) enters each branch as pseudo-measurements of its
+valve curve: b_V,0(y_V) at ``N_PRIOR`` = 20 openings evenly over the branch
+(y_V = +-i/N_PRIOR y_V_max, i = 1..N_PRIOR), pseudo-measurements of the size of a
+data pair at the nominal pressure drop p_S/2, each with weight 1/N_PRIOR: the
+whole prior weighs ONE data pair against the 1/(1 - lambda) = 2000 of the
+forgetting memory. Minimum information, not a second data set: its job is only
+to keep the directions the data do not excite from winding up (any P_0 > 0
+does), and the commissioned curve has its own error against the running plant
+(~20 % at 40 um where the overlap kink is, ~4 % mid-range and up to 13 % at full
+opening of the retracting branch), which shows wherever the data are weak.
+Measured: the triangle held equally (0.16-0.25 mm RMS) with a prior of 1 ... 200
+data pairs; from 20 on the rest point of the steps trajectory moved (soft-sensor
+error up to 3.7 x) and on multisine the weakly excited curvature (a_2, a_3; data
+eigenvalue 0.04 against O(100) of a 20-pair prior) took the prior's shape (neg
+branch 3.9 % off the plant's curve at 5 s, 1.3 % with one pair, 1.0 % without).
+Why a prior: with forgetting the information decays in every
+direction the data stop exciting. On a constant-speed motion each branch sees
+essentially one opening (triangle: 137 um extending, 168 um retracting): the
+value of the curve there is determined, its shape is not, and the cubic came
+out wild (a_3 ~ 2e5, not monotonic: 50 mm/s at 75 um where the plant gives
+22 mm/s); the soft sensor's loop then found that second solution and y_C ran
+away by tens of mm. With the prior the data still set the curve where they
+excite it (they outweigh the prior there by orders) and the commissioned shape
+holds elsewhere (at switch on triangle, 20 degC: b_V(75 um) 1.62e-8 against the
+plant's 1.66e-8, was 3.6e-8). G_AB and kappa_A get no prior (the pressure transients excite
+them; the parity model's kappa is split with an entrained-air term the
+estimator does not have).
+
 The data reach the estimator delayed by ``d`` samples (a shift register), so
 that a fault detected within ``d`` samples of its onset never enters the
 estimates; the manager stops the estimator once a fault is detected.
@@ -62,6 +92,7 @@ def svf_design(f0, T_0):
 
 
 N_CH = 11   # filter channels: 4 pos valve columns, 4 neg, leakage, p_A, y
+N_PRIOR = 20  # openings per branch at which the commissioned valve curve enters as a prior
 
 
 class ValveEstimator:
@@ -89,6 +120,7 @@ class ValveEstimator:
         self._g1, self._g2 = svf_design(p.f_svf, p.T_0)[1]
         self.pos = DSFI(6, p.lambda_, n_min=p.n_min)
         self.neg = DSFI(6, p.lambda_, n_min=p.n_min)
+        self._prior_design(p)
         self.x = [0.0] * (2 * N_CH)      # filter states, channel c at 2c, 2c+1
         self.started = False
         self.delay = [None] * max(self.d, 1)   # shift register of the last d raw samples
@@ -205,6 +237,50 @@ class ValveEstimator:
         V_A = self.V_0A + A_A * xs[20]
         est.update6(xs[off], xs[off + 2], xs[off + 4], xs[off + 6], xs[16],
                     -V_A * xs[19] * self.kappa_ref / Q_ref, A_A * xs[21] / Q_ref, forget)
+
+    # -- prior ------------------------------------------------------------
+    def _prior_design(self, p):
+        """Pseudo-measurement rows of the valve prior, compressed once by QR.
+
+        Row i (opening x_i = y_V,i / y_V_max, weight w = 1/N_PRIOR, scaled as the data):
+        sqrt(w) g [1, x_i, x_i^2, x_i^3, 0, 0] theta = sqrt(w) g b_V,0(y_V,i) / b_ref
+        with g = sqrt(p_S/2) b_ref / Q_ref: a data pair of eq. (10)/(11) without the leakage
+        and compressibility terms. Psi = Q R_0: the DSFI gets the 4 rows of R_0 and
+        c_0 = Q^T y (the rest of the pseudo-residual does not depend on theta), so the
+        prior costs 4 rotations per branch and refresh instead of N_PRIOR."""
+        import numpy as np
+
+        sw = sqrt(1.0 / N_PRIOR)                 # all N_PRIOR rows together: one data pair
+        g = sw * sqrt(0.5 * p.p_S_nom) * self._k_valve
+        self._prior_scale = sw * sqrt(0.5 * p.p_S_nom) / self.Q_ref    # b_V [SI] -> target
+        self._prior_y = [(i + 1) / N_PRIOR * p.y_V_max for i in range(N_PRIOR)]
+        self._prior = {}
+        for sign in (1.0, -1.0):
+            x = sign * np.array(self._prior_y) / p.y_V_max
+            Psi = g * np.vander(x, 4, increasing=True)
+            Q, R = np.linalg.qr(Psi)
+            rows = [[float(v) for v in R[i]] + [0.0, 0.0] for i in range(4)]
+            self._prior[sign] = (rows, [[float(v) for v in Q[:, i]] for i in range(4)])
+        self._prior_src = None
+
+    def set_prior(self, theta, x0=0.0):
+        """The valve prior from a parity parameter vector of chamber A (r_2: 14 values, divided by
+        A_A, polynomial in the opening beyond the overlap x0; parity.py) for both branches."""
+        if theta is self._prior_src:     # parity re-selects its parameters only when T_P moves
+            return
+        self._prior_src = theta
+        A = self.A_A
+        ym = self.y_V_max
+        xm = ym - x0
+        sc = self._prior_scale
+        for sign, est, off in ((1.0, self.pos, 0), (-1.0, self.neg, 7)):
+            a0, a1, a2, a3 = theta[off:off + 4]
+            y = []
+            for yv in self._prior_y:
+                x = min(max(yv - x0, 0.0), xm) * sign
+                y.append((a0 + x * (a1 + x * (a2 + x * a3))) * A * sc)
+            rows, Qt = self._prior[sign]
+            est.set_prior(rows, [sum(q * v for q, v in zip(col, y)) for col in Qt])
 
     # -- results -----------------------------------------------------------
     def _unscale(self, th):

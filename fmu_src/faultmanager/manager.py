@@ -19,8 +19,9 @@ Order within a sample:
 4. the soft sensor (:mod:`.softsensor`): velocity of eq. (4) with the
    current estimates (before the estimators of a branch are ready, with the
    commissioned r_2 model: chamber A with p_S, as eq. 10), the shift
-   register of eq. (13), and on a diagnosed position-sensor fault the
-   permanent switch y_C = y_hat.
+   register of eq. (13) (which takes no new position once a fault is
+   detected), and on a diagnosed position-sensor fault the permanent switch
+   y_C = y_hat.
 
 The whole state is plain Python objects: ``pickle`` round trips restore it
 bit-identically (the FMU's get/set FMU state relies on this).
@@ -309,7 +310,7 @@ class Manager:
         y_model = soft.y_hat if k > 0 else y
         v = self._velocity(p_S, p_A, p_B, y_V, y_model, dp_A)
         self.v_hat = v
-        soft.step(y, v)
+        soft.step(y, v, detected)      # after a detection, eq. (13) takes no new (suspect) position
         if not soft.active and fault_class in _POSITION_SENSOR_CODES:
             soft.switch()
         active = soft.active
@@ -328,6 +329,9 @@ class Manager:
 
     def _refresh(self):
         est = self.estimator
+        # the commissioned fault-free chamber-A model (r_2, eq. 10) at the current temperature
+        # is the estimators' prior: it holds the valve curve where the data do not excite it
+        est.set_prior(self.parity.theta[1], self.parity.x0)
         est.refresh()
         self.theta_pos = list(est.a_pos)
         self.theta_neg = list(est.a_neg)

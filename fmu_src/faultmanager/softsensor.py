@@ -18,13 +18,29 @@ kept in a shift register (ring of the last d v_hat and the last d+1 y). The
 paper's index ``yhat(t - i T_0)`` with ``i = -d ... -1`` reads ``t + i T_0``:
 the samples t - d T_0 ... t - T_0. Before the switch ``y_hat`` is this y_0 at
 every sample (what the soft sensor would give if it took over now); after it
-the integrator runs free and y_C = y_hat for good. The estimate is kept inside
+the integrator runs free and y_C = y_hat for good.
+
+Hold at detection (beyond the paper): eq. (13) assumes the switch comes within
+d samples of the fault's onset. A fault that does not step (stuck y) is
+detected at once but diagnosed only after a dwell (tens of ms), and by then
+y(k - d) is itself faulty: on the triangle trajectory (50 mm/s) y_C started
+1-2 mm off and kept that offset. So from the sample after a detection
+(``step(..., hold=True)``) the shift register takes no new position; y_0
+continues from its last fault-free value with the velocity estimates,
+
+    y_0(k) = y_0(k-1) + T_0 v_hat(k-1) = y(k_det - d) + T_0 sum_{m=k_det-d}^{k-1} v_hat(m),
+
+the same data cut as the estimator's (it stops at the first detection). When
+the detection clears (no latch) before a switch, y_0 is eq. (13) again.
+The estimate is kept inside
 the stroke [0, stroke] (the piston cannot leave it; the paper resets the
 integrator at the end stops).
 """
 
 
 class SoftSensor:
+    _held = False                          # class default: states pickled before the hold existed
+
     def __init__(self, T_0, d, stroke=None):
         self.T_0 = float(T_0)
         self.d = int(d)
@@ -54,8 +70,10 @@ class SoftSensor:
         """Eq. (13) for the current sample k (after :meth:`step` of k): y(k - d) + T_0 sum v_hat(k-d ... k-1)."""
         return self._y0
 
-    def step(self, y, v_hat):
-        """One sample: y(k) measured, v_hat(k) from eq. (4). Returns y_hat(k)."""
+    def step(self, y, v_hat, hold=False):
+        """One sample: y(k) measured, v_hat(k) from eq. (4). Returns y_hat(k).
+
+        ``hold``: a fault is detected; from the next sample on y_0 no longer takes y (see above)."""
         d = self.d
         k = self.k
         self.k = k + 1
@@ -71,6 +89,9 @@ class SoftSensor:
             y0 = yr[(k + 1) % n] + self.T_0 * self.vsum       # y(k - d) + T_0 sum v(k-d .. k-1)
         else:
             y0 = yr[0] + self.T_0 * self.vsum                 # y(0) + T_0 sum v(0 .. k-1)
+        if self._held:
+            y0 = self._y0 + self.T_0 * self._v_last           # held since a detection: y(k_det - d) + ...
+        self._held = bool(hold)
         self._y0 = y0
         self.y_hat = self._clip(y0)
         if d > 0:
