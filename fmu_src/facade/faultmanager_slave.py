@@ -22,6 +22,7 @@ class FaultManagerSlave(XmlSlave):
     INPUT_ARGS = ("p_S", "p_P", "p_A", "p_B", "T_P", "y_V", "y", "u")
     OUTPUTS = OUTPUTS
     SAMPLE_TIME = "T_0"
+    EVENTS = ("m.fault_detected", "m.fault_class", "m.soft_sensor_active")
 
     def make_core(self, params):
         p = params_from_interface(params)
@@ -35,13 +36,3 @@ class FaultManagerSlave(XmlSlave):
         if not p.symptom_table_file:
             p.symptom_table_file = str(data / "symptom_table.json")
         return Manager(p)
-
-    def do_step(self, current_time, step_size):
-        m = self._core
-        before = (m.fault_detected, m.fault_class, m.soft_sensor_active)
-        ok = XmlSlave.do_step(self, current_time, step_size)
-        after = (m.fault_detected, m.fault_class, m.soft_sensor_active)
-        if after != before:
-            self.log_event(f"t = {current_time + step_size:.6f} s: fault_detected = {after[0]}, "
-                           f"fault_class = {after[1]}, soft_sensor_active = {after[2]}")
-        return ok

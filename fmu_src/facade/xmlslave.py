@@ -131,6 +131,8 @@ class XmlSlave(Fmi2Slave):
     INPUT_ARGS = ()
     #: output name -> Python expression on the core ``m`` (e.g. ``"m.r[0]"``)
     OUTPUTS = {}
+    #: expressions on the core ``m`` whose change is logged after a step (category logEvents)
+    EVENTS = ()
     #: name of the parameter that is the sample time (the step size must equal it)
     SAMPLE_TIME = "T_0"
     #: relative tolerance on step size == sample time
@@ -212,19 +214,35 @@ class XmlSlave(Fmi2Slave):
                 lines.append(f"    {arr[t]}[{vr}] = {expr}")
                 j = i + 1
             i = j
-        lines.append("def _step(m, rv, iv, bv, sv):")
+        # the step returns the values of the EVENTS expressions if one of them changed (the
+        # facade logs it), else None: one comparison per step instead of an extra Python frame
+        lines.append("def _step(m, rv, iv, bv, sv, last):")
         lines.append(f"    m.step({', '.join(args)})")
         lines.append("    _out(m, rv, iv, bv, sv)")
+        lines.append("def _events(m):")
+        lines.append(f"    return ({''.join(e + ', ' for e in self.EVENTS)})")
+        if self.EVENTS:
+            now = ", ".join(self.EVENTS)
+            lines.append(f"    now = ({now},)")
+            lines.append("    if now != last[0]:")
+            lines.append("        last[0] = now")
+            lines.append("        return now")
         ns = {}
         exec(compile("\n".join(lines) + "\n", f"<{iface.model_name} facade>", "exec"), ns)
         self._out_fn = ns["_out"]
         self._step_fn = ns["_step"]
+        self._events_fn = ns["_events"]
+        self._events = [None]
         self._source = "\n".join(lines)
 
     # --------------------------------------------------------- to override
     def make_core(self, params):
         """The core object for parameter values ``{xml name: value}``."""
         raise NotImplementedError
+
+    def event_message(self, time, values):
+        """The log text when the EVENTS values changed at ``time``."""
+        return f"t = {time:.6f} s: " + ", ".join(f"{e.removeprefix('m.')} = {v}" for e, v in zip(self.EVENTS, values))
 
     # ---------------------------------------------------------------- logging
     def log(self, msg, status=Fmi2Status.ok, category=None, debug=None):
@@ -257,6 +275,7 @@ class XmlSlave(Fmi2Slave):
                 self.log(f"{w.category.__name__}: {w.message}", Fmi2Status.warning, "logStatusWarning")
             self._core_params = params
             self._T0 = float(params[self.SAMPLE_TIME]) if self.SAMPLE_TIME in params else None
+            self._events[0] = self._events_fn(self._core)
         self._out_fn(self._core, self._rv, self._iv, self._bv, self._sv)
 
     # ------------------------------------------------------ FMI: lifecycle
@@ -313,8 +332,10 @@ class XmlSlave(Fmi2Slave):
                         f"set the master's step size to T_0)")
             return True
         try:
-            self._step_fn(self._core, self._rv, self._iv, self._bv, self._sv)
+            changed = self._step_fn(self._core, self._rv, self._iv, self._bv, self._sv, self._events)
             self._time = current_time + step_size
+            if changed is not None:
+                self.log_event(self.event_message(current_time + step_size, changed))
         except BaseException as exc:  # noqa: BLE001
             self._error(f"doStep at t = {current_time!r}: {_describe(exc)}")
         return True

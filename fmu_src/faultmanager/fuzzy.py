@@ -341,14 +341,9 @@ class Diagnoser:
         and D, the distance travelled in the residual window (adaptive thresholds); rL, DL: the
         long window's residuals and travel (None: not evaluated this sample)."""
         thr = self.thr
-        t0 = self.thr0
-        t1 = self.thr1
-        tmax = 0.0
-        for i in range(N_RES):
-            t = t0[i] + t1[i] * D
-            thr[i] = t
-            if t > tmax:
-                tmax = t
+        a0, a1, a2, a3, a4 = self.thr0
+        b0, b1, b2, b3, b4 = self.thr1
+        thr[:] = (a0 + b0 * D, a1 + b1 * D, a2 + b2 * D, a3 + b3 * D, a4 + b4 * D)
         # one-sample jump of all five residuals, same sign, each beyond its threshold: the signature
         # of a step of y (an offset shows its whole size within one sample; a process fault or a
         # pressure offset builds up over the window at the rate of the flow error)
@@ -362,8 +357,7 @@ class Diagnoser:
                     jump = False
                     break
         self.jump = jump
-        for i in range(N_RES):
-            rp[i] = r[i]
+        rp[:] = r
         # direction of the spool, and how long it has kept it
         run = self.run
         if y_V > self.y_V_min:
@@ -380,15 +374,14 @@ class Diagnoser:
         lg = self.long
         zL = None
         if lg is not None and rL is not None:
-            l0 = lg["thr0"]
-            l1 = lg["thr1"]
+            a0, a1, a2, a3, a4 = lg["thr0"]
+            b0, b1, b2, b3, b4 = lg["thr1"]
             thrL = self.thrL
+            thrL[:] = t = (a0 + b0 * DL, a1 + b1 * DL, a2 + b2 * DL, a3 + b3 * DL, a4 + b4 * DL)
             zL = self._zL
-            for i in range(N_RES):
-                t = l0[i] + l1[i] * DL
-                thrL[i] = t
-                zL[i] = rL[i] / t
-            one_dir = run >= lg["W"] or -run >= lg["W"]
+            zL[:] = (rL[0] / t[0], rL[1] / t[1], rL[2] / t[2], rL[3] / t[3], rL[4] / t[4])
+            W_long = lg["W"]
+            one_dir = run >= W_long or -run >= W_long
         iw = 1.0 / self.w
         mus = self._mus
         sym = self.symptoms
@@ -507,7 +500,7 @@ class Diagnoser:
         # fault-free bound (a y fault leaves the spread alone, a process or pressure fault moves the
         # chamber-A and chamber-B models apart)
         sp = self.spread
-        smax = (sp[0] + sp[1] * D) if sp is not None else 2.0 * tmax
+        smax = (sp[0] + sp[1] * D) if sp is not None else 2.0 * max(max(thr), 0.0)
         a = (1.0 - (max(r) - min(r)) / smax) * iw
         if zL is not None:      # and the long window's spread against its own bound
             sp = lg["spread"]
@@ -569,7 +562,7 @@ class Diagnoser:
                 best, best_i, best_partner = d, ci, partner
             elif d > second and ci != best_partner:
                 second = d
-        # the invalid-sensor classes
+        # the classes diagnosed without the rules
         for ci in self._direct_idx:
             deg[ci] = 0.0
         if direct_class is not None:
