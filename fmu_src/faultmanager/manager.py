@@ -159,11 +159,12 @@ class Manager:
         self.soft_sensor_active = False
         self.fault_detected = False
         self.fault_class = 0
-        self.r = [0.0] * 5
-        self.r_long = [0.0] * 5             # the long window's residuals (Params.W_long)
-        self.symptoms = [0] * 5
-        self.thr = list(self.thresholds)      # the current (adaptive) thresholds of r_1..r_5
-        self.degrees = list(self.diagnoser.degrees)
+        # the producers' own lists (updated in place every sample; nothing to copy per step)
+        self.r = self.parity.r
+        self.r_long = self.parity.rL          # the long window's residuals (Params.W_long)
+        self.symptoms = self.diagnoser.symptoms
+        self.thr = self.diagnoser.thr         # the current (adaptive) thresholds of r_1..r_5
+        self.degrees = self.diagnoser.degrees
         self.theta_pos = [0.0] * 4
         self.theta_neg = [0.0] * 4
         self.G_AB_hat = 0.0
@@ -320,12 +321,6 @@ class Manager:
         self.y_C = y_hat if active else y
         self._k = k + 1
 
-        # outputs: the same list objects, updated in place (their lengths never change)
-        self.r[:] = r
-        self.r_long[:] = pb.rL
-        self.thr[:] = dg.thr
-        self.symptoms[:] = dg.symptoms
-        self.degrees[:] = dg.degrees
 
     def _refresh(self):
         est = self.estimator
