@@ -478,8 +478,9 @@ HAVE_SMOKE = HAVE_PLANT and (SMOKE_FM != "fmu" or (FMU_DIR / "FaultManager.fmu")
 
 @pytest.mark.skipif(not HAVE_SMOKE, reason="build/fmus not built yet (make test builds them)")
 def test_smoke_campaign_guards_the_headline_figures(tmp_path):
-    """campaigns/smoke.toml (24 runs): no false alarm; every 1 %-of-FS offset on p_A, p_B, p_P,
-    p_S and y, both signs, detected and isolated as its class.
+    """campaigns/smoke.toml (26 runs): no false alarm; every 1 %-of-FS offset on p_A, p_B, p_P,
+    p_S, y and y_V, both signs, detected and isolated as its class; no switch to the soft sensor
+    but for the y offsets.
 
     Runs the fault-management core in the master (the FMU computes the same, see its own
     tests) to stay fast; SERVOAXIS_SMOKE_FM=fmu runs it through FaultManager.fmu."""
@@ -494,11 +495,13 @@ def test_smoke_campaign_guards_the_headline_figures(tmp_path):
     assert s["false_alarms"]["fault_free_runs"]["runs"] >= 4
     assert s["false_alarms"]["all_runs_before_onset"]["count"] == 0, report
     faulty = df[df["expected"] != "fault_free"]
-    assert len(faulty) == 20
+    assert len(faulty) == 22
     missed = faulty[faulty["detected"] != 1]
     assert missed.empty, missed[["label", "noise_seed"]].to_string()
     wrong = faulty[faulty["diagnosed"] != faulty["expected"]]
     assert wrong.empty, wrong[["label", "noise_seed", "diagnosed"]].to_string()
+    switched = df[df["switch_time"].notna()]
+    assert set(switched["expected"]) == {"y_offset_pos", "y_offset_neg"}, switched[["label", "diagnosed"]]
 
 
 def test_one_writer_per_results_file(tmp_path):
