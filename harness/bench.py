@@ -187,6 +187,12 @@ def run_bench(out, quick=False, fmu_dir=None):
                f"({'SCHED_FIFO' if rt.active else 'default scheduling'}; targets p999 < 200, max < 1000)")
     record("tail_doStep_over_1ms", sum(1 for x in times if x > 1000.0), "steps",
            f"doSteps longer than 1 ms among the {n_tail}")
+    gap_s = 5.0 if quick else 30.0
+    with bench_fmu.realtime():
+        gap, gaps_over = bench_fmu.machine_gaps(gap_s, **pause)
+    record("machine_gap_max_us", gap, "us", f"longest stall of a busy loop over {gap_s:g} s, same scheduling "
+           "(the machine's own jitter floor)")
+    record("machine_gaps_over_1ms", gaps_over, "gaps", f"stalls > 1 ms of that loop in {gap_s:g} s")
     minute = min(60000, n_tail // 2)
     record("first_minute_doStep_median_us", statistics.median(times[:minute]), "us", "median doStep, first minute")
     record("last_minute_doStep_median_us", statistics.median(times[-minute:]), "us", "median doStep, last minute")

@@ -205,6 +205,32 @@ def step_times(fmu_path, inputs, rows, n_steps, pause_every_s=None, pause_s=0.02
         inst.free()
 
 
+def machine_gaps(seconds, pause_every_s=0.2, pause_s=0.03):
+    """The machine's own jitter floor: (longest gap [us], gaps > 1 ms) between consecutive clock
+    readings of a Python busy loop over ``seconds`` (untimed pauses as in :func:`step_times`).
+    Whatever stalls this loop (hypervisor, interrupts, other real-time work) stalls any step."""
+    clock = time.perf_counter_ns
+    last = clock()
+    end = last + int(seconds * 1e9)
+    pause_ns = int(pause_every_s * 1e9)
+    next_pause = last + pause_ns
+    longest = 0
+    over = 0
+    while last < end:
+        now = clock()
+        gap = now - last
+        if gap > longest:
+            longest = gap
+        if gap > 1_000_000:
+            over += 1
+        last = now
+        if now > next_pause:
+            time.sleep(pause_s)
+            last = clock()
+            next_pause = last + pause_ns
+    return longest * 1e-3, over
+
+
 class realtime:
     """Context: this process at SCHED_FIFO priority ``priority`` with its memory locked
     (mlockall), as a test-bed host would run a 1 kHz loop; ``self.active`` tells whether the

@@ -80,6 +80,20 @@ def test_step_times_percentiles_instances(rows):
     pc = bench_fmu.percentiles(times)
     assert pc["median"] <= pc["p99"] <= pc["p999"] <= pc["max"]
     assert bench_fmu.instances_step_us(FM, bench_fmu.INPUTS, rows, 2, 20) > 0
+    paused = bench_fmu.step_times(FM, bench_fmu.INPUTS, rows, 200, pause_every_s=0.001, pause_s=0.001)
+    assert len(paused) == 200
+    longest, over = bench_fmu.machine_gaps(0.05, pause_every_s=0.01, pause_s=0.001)
+    assert 0 < longest and over >= 0
+
+
+def test_realtime_context_restores_the_scheduling_policy():
+    import os
+
+    before = os.sched_getscheduler(0)
+    with bench_fmu.realtime() as rt:
+        if rt.active:
+            assert os.sched_getscheduler(0) == os.SCHED_FIFO
+    assert os.sched_getscheduler(0) == before
 
 
 def test_plant_core_closed_loop_campaign(rows, tmp_path):
