@@ -326,8 +326,8 @@
       <Real unit="m" displayUnit="mm" min="0.0" max="0.001" start="2e-05"/>
     </ScalarVariable>
     <!-- 63 -->
-    <ScalarVariable name="theta_refresh" valueReference="8" description="samples between back substitutions of the estimates for the soft sensor" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="1" max="100000" start="10"/>
+    <ScalarVariable name="theta_refresh" valueReference="8" description="samples between back substitutions of the estimates for the soft sensor (and the estimate outputs); at a detection they are refreshed at once" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="100000" start="50"/>
     </ScalarVariable>
     <!-- 64 -->
     <ScalarVariable name="A_A" valueReference="50" description="piston area, chamber A" causality="parameter" variability="fixed" initial="exact">

@@ -16,7 +16,8 @@ class Params:
     f_svf: float = 40.0          #: corner frequency of the state-variable filters [Hz]
     y_V_min: float = 2e-5        #: spool near null [m]: below it the estimator's data enter without forgetting
                                  #: (axis at rest) and the diagnoser sees no direction
-    theta_refresh: int = 10      #: samples between back substitutions for the soft sensor
+    theta_refresh: int = 50      #: samples between back substitutions for the soft sensor (50 ms against the
+                                 #: estimator's 2 s memory; at a detection the estimate is refreshed at once)
 
     # geometry (DEVELOPERS.md, nominal)
     A_A: float = pi / 4 * 0.050 ** 2
