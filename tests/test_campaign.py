@@ -167,7 +167,7 @@ def test_shipped_campaign_specs():
     assert sum(r.params["fault_sensor"] == 0 and r.params["process_fault"] == 0 for r in smoke) >= 2
     offsets = {(r.params["fault_sensor_name"], r.params["fault_sign"]) for r in smoke
                if r.params["fault_kind"] == 1 and r.params["fault_fs"] == 0.01}
-    assert offsets == {(s, sign) for s in c.TABLE1_SENSORS for sign in (1, -1)}
+    assert offsets == {(s, sign) for s in (*c.TABLE1_SENSORS, "y_V") for sign in (1, -1)}
 
     full = c.expand(ROOT / "campaigns" / "full.toml")
     assert len(full) >= 500
