@@ -193,6 +193,13 @@ def run_bench(out, quick=False, fmu_dir=None):
     record("machine_gap_max_us", gap, "us", f"longest stall of a busy loop over {gap_s:g} s, same scheduling "
            "(the machine's own jitter floor)")
     record("machine_gaps_over_1ms", gaps_over, "gaps", f"stalls > 1 ms of that loop in {gap_s:g} s")
+    n_ref = 20000 if quick else 200000
+    with bench_fmu.realtime():
+        ref = bench_fmu.percentiles(bench_fmu.machine_work_times(n_ref, pc["median"], **pause))
+    record("machine_work_median_us", ref["median"], "us", f"a fixed pure-Python workload sized to the doStep "
+           f"median, {n_ref} times, same scheduling: median")
+    record("machine_work_p999_us", ref["p999"], "us", "... its p99.9 (the machine's tail for a step of that length)")
+    record("machine_work_max_us", ref["max"], "us", "... its max")
     minute = min(60000, n_tail // 2)
     record("first_minute_doStep_median_us", statistics.median(times[:minute]), "us", "median doStep, first minute")
     record("last_minute_doStep_median_us", statistics.median(times[-minute:]), "us", "median doStep, last minute")

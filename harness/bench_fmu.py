@@ -15,6 +15,7 @@ import shutil
 import statistics
 import tempfile
 import time
+from math import exp, sqrt
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -229,6 +230,36 @@ def machine_gaps(seconds, pause_every_s=0.2, pause_s=0.03):
             last = clock()
             next_pause = last + pause_ns
     return longest * 1e-3, over
+
+
+def _fixed_work(n):
+    """A fixed pure-Python workload (floats, calls, a loop), like a fault-management step."""
+    s = 0.0
+    for i in range(n):
+        s += exp(-1e-3 * i) * sqrt(i + 0.5)
+    return s
+
+
+def machine_work_times(n_steps, median_us, pause_every_s=0.2, pause_s=0.03):
+    """Times [us] of a fixed pure-Python workload sized to about ``median_us``, run and paused like
+    :func:`step_times`: the tail the machine gives any Python step of that length."""
+    clock = time.perf_counter_ns
+    t0 = clock()
+    _fixed_work(1000)
+    per_iter = (clock() - t0) / 1000 * 1e-3
+    n = max(1, int(median_us / per_iter))
+    out = [0] * n_steps
+    pause_ns = int(pause_every_s * 1e9)
+    next_pause = clock() + pause_ns
+    for k in range(n_steps):
+        t0 = clock()
+        _fixed_work(n)
+        t1 = clock()
+        out[k] = t1 - t0
+        if t1 > next_pause:
+            time.sleep(pause_s)
+            next_pause = clock() + pause_ns
+    return [x * 1e-3 for x in out]
 
 
 class realtime:

@@ -84,6 +84,8 @@ def test_step_times_percentiles_instances(rows):
     assert len(paused) == 200
     longest, over = bench_fmu.machine_gaps(0.05, pause_every_s=0.01, pause_s=0.001)
     assert 0 < longest and over >= 0
+    work = bench_fmu.machine_work_times(200, 30.0)
+    assert len(work) == 200 and 10.0 < sorted(work)[100] < 300.0
 
 
 def test_realtime_context_restores_the_scheduling_policy():
