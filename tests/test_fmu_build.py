@@ -183,3 +183,22 @@ def test_build_writes_the_closed_loop_ssp(tmp_path):
 
     ssd = read_ssd(str(paths[1]))
     assert {c.name for c in ssd.system.elements} == {"plant", "faultmanager", "controller"}
+
+
+def test_closed_loop_ssd_is_valid_ssp_and_hands_the_valve_command_to_the_faultmanager():
+    import os
+
+    import pyssp_standard
+    from lxml import etree
+
+    xsd = Path(os.path.dirname(pyssp_standard.__file__)) / "resources" / "SystemStructureDescription.xsd"
+    schema = etree.XMLSchema(etree.parse(str(xsd)))
+    doc = etree.fromstring(pyfmu.closed_loop_ssd().encode())
+    assert schema.validate(doc), schema.error_log
+    ns = {"ssd": pyfmu.SSD_NS, "ssv": pyfmu.SSV_NS}
+    conns = {(c.get("startElement"), c.get("startConnector"), c.get("endElement"), c.get("endConnector"))
+             for c in doc.iterfind(".//ssd:Connection", ns)}
+    assert ("controller", "u", "faultmanager", "u") in conns
+    fm = doc.find(".//ssd:Component[@name='faultmanager']", ns)
+    p = fm.find(".//ssv:Parameter[@name='u_available']/ssv:Boolean", ns)
+    assert p is not None and p.get("value") == "true"

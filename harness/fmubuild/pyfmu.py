@@ -267,6 +267,7 @@ def build_faultmanager(out):
 
 SSD_NS = "http://ssp-standard.org/SSP1/SystemStructureDescription"
 SSC_NS = "http://ssp-standard.org/SSP1/SystemStructureCommon"
+SSV_NS = "http://ssp-standard.org/SSP1/SystemStructureParameterValues"
 
 #: (element name, FMU, [(connector, kind, type)])
 CLOSED_LOOP = [
@@ -274,7 +275,8 @@ CLOSED_LOOP = [
      [("u", "input", "Real"), ("F_load", "input", "Real")]
      + [(n, "output", "Real") for n in ("p_S", "p_P", "p_A", "p_B", "T_P", "y_V", "y", "y_true")]),
     ("faultmanager", "FaultManager.fmu",
-     [(n, "input", "Real") for n in ("p_S", "p_P", "p_A", "p_B", "T_P", "y_V", "y")]
+     [(n, "input", "Real") for n in ("p_S", "p_P", "p_A", "p_B", "T_P", "y_V", "y", "u")]
+     + [("u_available", "parameter", "Boolean")]
      + [("y_C", "output", "Real"), ("y_hat", "output", "Real"), ("soft_sensor_active", "output", "Boolean"),
         ("fault_detected", "output", "Boolean"), ("fault_class", "output", "Integer")]),
     ("controller", "PositionController.fmu",
@@ -284,9 +286,14 @@ CLOSED_LOOP = [
 SYSTEM_CONNECTORS = [("y_ref", "input", "Real"), ("F_load", "input", "Real"), ("y_C", "output", "Real"),
                      ("y_true", "output", "Real"), ("soft_sensor_active", "output", "Boolean"),
                      ("fault_class", "output", "Integer")]
+#: parameter values bound to an element: {element: [(name, type, value)]}. The FaultManager gets the
+#: valve command (its spool residual); the SSP 1.0 master applies this binding (fmpy's simulate_ssp
+#: does not: there the FaultManager runs as without u)
+PARAMETERS = {"faultmanager": [("u_available", "Boolean", "true")]}
 CONNECTIONS = (
     [(("plant", n), ("faultmanager", n)) for n in ("p_S", "p_P", "p_A", "p_B", "T_P", "y_V", "y")]
     + [(("faultmanager", "y_C"), ("controller", "y_C")), (("controller", "u"), ("plant", "u")),
+       (("controller", "u"), ("faultmanager", "u")),
        (("", "y_ref"), ("controller", "y_ref")), (("", "F_load"), ("plant", "F_load")),
        (("faultmanager", "y_C"), ("", "y_C")), (("plant", "y_true"), ("", "y_true")),
        (("faultmanager", "soft_sensor_active"), ("", "soft_sensor_active")),
@@ -305,7 +312,7 @@ def closed_loop_ssd(stop_time=20.0):
         return lines
 
     L = ['<?xml version="1.0" encoding="UTF-8"?>',
-         f'<ssd:SystemStructureDescription xmlns:ssd="{SSD_NS}" xmlns:ssc="{SSC_NS}" version="1.0" '
+         f'<ssd:SystemStructureDescription xmlns:ssd="{SSD_NS}" xmlns:ssc="{SSC_NS}" xmlns:ssv="{SSV_NS}" version="1.0" '
          f'name="ClosedLoop" generationTool="servoaxis harness/fmubuild/pyfmu.py">',
          '  <ssd:System name="ClosedLoop" description="Position-controlled hydraulic servo axis with fault-tolerant '
          'position sensing: plant -> FaultManager (y_C) -> PositionController -> plant">']
@@ -314,6 +321,14 @@ def closed_loop_ssd(stop_time=20.0):
     for name, fmu, items in CLOSED_LOOP:
         L.append(f'      <ssd:Component name="{name}" type="application/x-fmu-sharedlibrary" source="resources/{fmu}">')
         L += connectors(items, 8)
+        if name in PARAMETERS:
+            L += ["        <ssd:ParameterBindings>", "          <ssd:ParameterBinding>",
+                  "            <ssd:ParameterValues>",
+                  f'              <ssv:ParameterSet version="1.0" name="{name}">', "                <ssv:Parameters>"]
+            for pname, ptype, value in PARAMETERS[name]:
+                L.append(f'                  <ssv:Parameter name="{pname}"><ssv:{ptype} value="{value}"/></ssv:Parameter>')
+            L += ["                </ssv:Parameters>", "              </ssv:ParameterSet>", "            </ssd:ParameterValues>",
+                  "          </ssd:ParameterBinding>", "        </ssd:ParameterBindings>"]
         L.append("      </ssd:Component>")
     L.append("    </ssd:Elements>")
     L.append("    <ssd:Connections>")
