@@ -233,8 +233,7 @@ class _Reader:
         for port, target, view in self._slices:
             if port.values._type_ is not ctypes.c_double:
                 col = first_column + self.names.index(port.names[0])
-                getter = {"Integer": "fmi2GetInteger", "Enumeration": "fmi2GetInteger",
-                          "Boolean": "fmi2GetBoolean"}[port._slave.variables[port.names[0]].type]
+                getter = _TYPES[port._slave.variables[port.names[0]].type][1]
                 out.append((_raw_call(port._slave, getter, port.names), np.zeros((n_rows, port.n), np.int32),
                             slice(col, col + port.n)))
         return out

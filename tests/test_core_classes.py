@@ -1,5 +1,5 @@
 """The class list keeps the codes and names of INTERFACE.md."""
-from faultmanager.classes import CLASSES, PAPER_TABLE, TABLE_CLASSES
+from faultmanager.classes import CLASSES, DIRECT_CLASSES, INDEX, PAPER_TABLE, TABLE_CLASSES
 
 INTERFACE = ["fault_free", "supply_line_congestion", "return_line_congestion", "internal_leakage",
              "p_A_offset_pos", "p_A_offset_neg", "p_B_offset_pos", "p_B_offset_neg",
@@ -22,3 +22,10 @@ def test_paper_table_rows():
     assert TABLE_CLASSES == INTERFACE[1:]
     # the paper's two indistinguishable rows
     assert PAPER_TABLE["supply_line_congestion"] == PAPER_TABLE["internal_leakage"]
+
+
+def test_directly_diagnosed_classes_are_consecutive():
+    """Diagnoser zeroes their degrees in one slice store every sample."""
+    idx = [INDEX[n] for n in DIRECT_CLASSES]
+    assert idx == list(range(idx[0], idx[0] + len(idx)))
+    assert {n for n in DIRECT_CLASSES} == {n for _, n in CLASSES if n.endswith("_invalid") or n.startswith("y_V_offset_")}

@@ -219,11 +219,11 @@ class XmlSlave(Fmi2Slave):
         lines.append("def _step(m, rv, iv, bv, sv, last):")
         lines.append(f"    m.step({', '.join(args)})")
         lines.append("    _out(m, rv, iv, bv, sv)")
+        events = "(" + "".join(e + ", " for e in self.EVENTS) + ")"
         lines.append("def _events(m):")
-        lines.append(f"    return ({''.join(e + ', ' for e in self.EVENTS)})")
+        lines.append(f"    return {events}")
         if self.EVENTS:
-            now = ", ".join(self.EVENTS)
-            lines.append(f"    now = ({now},)")
+            lines.append(f"    now = {events}")
             lines.append("    if now != last[0]:")
             lines.append("        last[0] = now")
             lines.append("        return now")

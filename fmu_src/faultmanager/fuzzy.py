@@ -235,11 +235,11 @@ class Diagnoser:
         self._mem_mus = None
         self._r_prev = [0.0] * N_RES
         self.jump = False           # this sample: every residual stepped by more than its threshold
-        # the classes diagnosed without the rules (Manager.step): invalid sensors, the spool sensor
-        self._direct_idx = [INDEX[n] for n in DIRECT_CLASSES]
-        lo, hi = min(self._direct_idx), max(self._direct_idx) + 1
-        # zeroed every sample: one slice store where they are consecutive (they are, in CLASSES)
-        self._direct_slice = (lo, hi, [0.0] * (hi - lo)) if hi - lo == len(self._direct_idx) else None
+        # the classes diagnosed without the rules (Manager.step): invalid sensors, the spool sensor;
+        # consecutive in CLASSES (tests/test_core_classes.py), zeroed every sample in one store
+        lo = INDEX[DIRECT_CLASSES[0]]
+        self._direct = slice(lo, lo + len(DIRECT_CLASSES))
+        self._direct_zeros = [0.0] * len(DIRECT_CLASSES)
 
     @staticmethod
     def _rule(pattern, mus):
@@ -566,12 +566,7 @@ class Diagnoser:
             elif d > second and ci != best_partner:
                 second = d
         # the classes diagnosed without the rules
-        ds = self._direct_slice
-        if ds is not None:
-            deg[ds[0]:ds[1]] = ds[2]
-        else:
-            for ci in self._direct_idx:
-                deg[ci] = 0.0
+        deg[self._direct] = self._direct_zeros
         if direct_class is not None:
             deg[INDEX[direct_class]] = 1.0
         if best > 1.0:

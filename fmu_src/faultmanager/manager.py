@@ -321,7 +321,6 @@ class Manager:
         self.y_C = y_hat if active else y
         self._k = k + 1
 
-
     def _refresh(self):
         est = self.estimator
         # the commissioned fault-free chamber-A model (r_2, eq. 10) at the current temperature
