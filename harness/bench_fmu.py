@@ -173,6 +173,24 @@ def round_trip(fmu_path, inputs, rows, api="raw", warmup=500):
         inst.free()
 
 
+class _Pauses:
+    """Untimed pauses: :meth:`due` (called with the clock in ns) sleeps ``pause_s`` once
+    ``every_s`` of wall time has passed since the last pause and returns True if it slept.
+    ``every_s`` None or 0: never."""
+
+    def __init__(self, every_s, pause_s):
+        self.every_ns = int(every_s * 1e9) if every_s else 0
+        self.pause_s = pause_s
+        self.next = time.perf_counter_ns() + self.every_ns
+
+    def due(self, now):
+        if not self.every_ns or now <= self.next:
+            return False
+        time.sleep(self.pause_s)
+        self.next = time.perf_counter_ns() + self.every_ns
+        return True
+
+
 def step_times(fmu_path, inputs, rows, n_steps, pause_every_s=None, pause_s=0.02):
     """Every single fmi2DoStep time [us] of one instance over ``n_steps`` (rows replayed cyclically);
     inputs set and outputs read each step (raw calls), only the doStep timed.
@@ -188,8 +206,7 @@ def step_times(fmu_path, inputs, rows, n_steps, pause_every_s=None, pause_s=0.02
         out = [0] * n_steps
         m = len(rows)
         t = 0.0
-        pause_ns = int(pause_every_s * 1e9) if pause_every_s else 0
-        next_pause = clock() + pause_ns
+        pauses = _Pauses(pause_every_s, pause_s)
         for k in range(n_steps):
             set_inputs(rows[k % m])
             t0 = clock()
@@ -198,9 +215,7 @@ def step_times(fmu_path, inputs, rows, n_steps, pause_every_s=None, pause_s=0.02
             out[k] = t1 - t0
             get_outputs()
             t += 1e-3
-            if pause_ns and t1 > next_pause:
-                time.sleep(pause_s)
-                next_pause = clock() + pause_ns
+            pauses.due(t1)
         return [x * 1e-3 for x in out]
     finally:
         inst.free()
@@ -211,10 +226,9 @@ def machine_gaps(seconds, pause_every_s=0.2, pause_s=0.03):
     readings of a Python busy loop over ``seconds`` (untimed pauses as in :func:`step_times`).
     Whatever stalls this loop (hypervisor, interrupts, other real-time work) stalls any step."""
     clock = time.perf_counter_ns
+    pauses = _Pauses(pause_every_s, pause_s)
     last = clock()
     end = last + int(seconds * 1e9)
-    pause_ns = int(pause_every_s * 1e9)
-    next_pause = last + pause_ns
     longest = 0
     over = 0
     while last < end:
@@ -224,11 +238,7 @@ def machine_gaps(seconds, pause_every_s=0.2, pause_s=0.03):
             longest = gap
         if gap > 1_000_000:
             over += 1
-        last = now
-        if now > next_pause:
-            time.sleep(pause_s)
-            last = clock()
-            next_pause = last + pause_ns
+        last = clock() if pauses.due(now) else now
     return longest * 1e-3, over
 
 
@@ -249,16 +259,13 @@ def machine_work_times(n_steps, median_us, pause_every_s=0.2, pause_s=0.03):
     per_iter = (clock() - t0) / 1000 * 1e-3
     n = max(1, int(median_us / per_iter))
     out = [0] * n_steps
-    pause_ns = int(pause_every_s * 1e9)
-    next_pause = clock() + pause_ns
+    pauses = _Pauses(pause_every_s, pause_s)
     for k in range(n_steps):
         t0 = clock()
         _fixed_work(n)
         t1 = clock()
         out[k] = t1 - t0
-        if t1 > next_pause:
-            time.sleep(pause_s)
-            next_pause = clock() + pause_ns
+        pauses.due(t1)
     return [x * 1e-3 for x in out]
 
 
