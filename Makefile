@@ -5,7 +5,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 FMUS   := build/fmus/HydraulicServoAxis.fmu build/fmus/PositionController.fmu build/fmus/FaultManager.fmu
-FMU_SOURCES := $(shell find plant_models fmu_src modelDescription -type f -not -name '*.pyc' 2>/dev/null) build_fmu.py $(wildcard harness/fmubuild/*.py)
+FMU_SOURCES := $(shell find fmus src/faultmanager src/servoaxis/fmubuild -type f -not -name "*.pyc" 2>/dev/null) build_fmu.py
 
 .PHONY: all venv fmus demo test bench clean
 

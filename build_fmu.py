@@ -1,17 +1,18 @@
 #!/usr/bin/env python3
 """Build every FMU of the project into build/fmus/ (or --out DIR).
 
-Native FMUs (the plant, the controller) are compiled from plant_models/ with
-fmpy's source-FMU build; the FaultManager is packaged from fmu_src/ on
-pythonfmu's runtime. The modelDescription of each comes from modelDescription/.
+Each FMU's sources are in fmus/<Model>/ (model code, authored modelDescription.xml,
+reference result). The native FMUs (the plant, the controller) are compiled with
+fmpy's source-FMU build; FaultManager.fmu packages the core (src/faultmanager) with
+its facade. Same as ``servoaxis build``.
 """
 import argparse
 import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
+sys.path.insert(0, str(Path(__file__).resolve().parent / "src"))
 
-from harness.fmubuild import build_all  # noqa: E402
+from servoaxis.fmubuild import build_all  # noqa: E402
 
 
 def main(argv=None):

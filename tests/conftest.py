@@ -11,7 +11,7 @@ FMU_DIR = Path(__file__).resolve().parents[1] / "build" / "fmus"
 def fmu_paths(tmp_path_factory):
     paths = {m: FMU_DIR / f"{m}.fmu" for m in ("HydraulicServoAxis", "PositionController")}
     if not all(p.exists() for p in paths.values()):
-        from harness.fmubuild import native
+        from servoaxis.fmubuild import native
 
         out = tmp_path_factory.mktemp("fmus")
         native.build(out)

@@ -4,8 +4,9 @@ import math
 import pytest
 from fmpy.fmi1 import FMICallException
 
-from harness import bench, bench_fmu
-from harness.master import FMU_DIR
+from servoaxis.bench import fmu as bench_fmu
+from servoaxis.bench import run as bench
+from servoaxis.paths import FMU_DIR
 
 FM = FMU_DIR / "FaultManager.fmu"
 pytestmark = pytest.mark.skipif(not FM.exists(), reason="FMUs not built")

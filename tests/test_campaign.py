@@ -1,4 +1,4 @@
-"""harness.campaign: expansion, resume, retry after a worker death, dask, summary figures.
+"""servoaxis.campaigns: expansion, resume, retry after a worker death, dask, summary figures.
 
 Most tests inject fake run functions (module-level here so the spawned
 workers can import them); the tests marked by the FMUs run real closed-loop
@@ -18,10 +18,11 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from harness import campaign as c
-from harness.metrics import expected_class
+from servoaxis.campaigns import campaign as c
+from servoaxis.sim.metrics import expected_class
+from servoaxis import paths
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = paths.ROOT
 FMU_DIR = ROOT / "build" / "fmus"
 HAVE_PLANT = (FMU_DIR / "HydraulicServoAxis.fmu").exists() and (FMU_DIR / "PositionController.fmu").exists()
 
@@ -153,7 +154,7 @@ def test_expand_is_deterministic_complete_and_converts_units():
 
 def test_run_ids_do_not_depend_on_the_process():
     """Same ids in a fresh interpreter with another hash seed (no use of hash())."""
-    code = ("import json,sys; from harness import campaign as c; "
+    code = ("import json,sys; from servoaxis.campaigns import campaign as c; "
             "print(json.dumps([r.run_id for r in c.expand(json.loads(sys.argv[1]))]))")
     env = dict(os.environ, PYTHONHASHSEED="12345", PYTHONPATH=os.pathsep.join(sys.path))
     out = subprocess.run([sys.executable, "-c", code, json.dumps(SPEC)], env=env, capture_output=True,
@@ -220,7 +221,7 @@ def test_local_run_resume_loses_nothing(tmp_path):
 
 def _start_campaign(out):
     """The slow test campaign in a process group of its own, writing to ``out``."""
-    code = ("import sys, test_campaign as t; from harness.campaign import run_campaign; "
+    code = ("import sys, test_campaign as t; from servoaxis.campaigns.campaign import run_campaign; "
             "run_campaign(t.SPEC, out=sys.argv[1], run_function=t.slow_run, workers=2, progress=False)")
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
     return subprocess.Popen([sys.executable, "-c", code, str(out)], env=env, start_new_session=True)
@@ -515,7 +516,7 @@ def test_one_writer_per_results_file(tmp_path):
 
 
 def test_cli_campaign_and_report(tmp_path, capsys):
-    from harness.cli import main
+    from servoaxis.cli import main
 
     spec = tmp_path / "cli.toml"
     spec.write_text('run_function = "test_campaign:fake_run"\n[[group]]\nname = "g"\nsensors = ["p_A", "y"]\n'

@@ -1,11 +1,11 @@
-"""harness.campaign_report: the HTML page of a campaign results file."""
+"""servoaxis.reports.campaign: the HTML page of a campaign results file."""
 import json
 import re
 
 import pandas as pd
 
-from harness import campaign_report as cr
-from harness.report import write_campaign_report
+from servoaxis.reports import campaign as cr
+from servoaxis.reports.campaign import write_campaign_report
 
 
 def _results(path):

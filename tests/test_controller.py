@@ -1,14 +1,13 @@
-"""Tests of PositionController.fmu and of its design (harness/controller_design.py)."""
+"""Tests of PositionController.fmu and of its design (servoaxis/design/controller_design.py)."""
 from __future__ import annotations
 
 import math
-import shutil
-from pathlib import Path
 
 import numpy as np
 import pytest
+from servoaxis import paths
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = paths.ROOT
 FMU_DIR = ROOT / "build" / "fmus"
 T0 = 1e-3
 
@@ -20,7 +19,7 @@ def ctrl(controller):
 
 
 def closed_loop(plant, ctrl, y_ref, t_end, plant_start=None, F_load=None):
-    """Plant and controller at 1 ms in the order of harness/master.py: the
+    """Plant and controller at 1 ms in the order of servoaxis/sim/master.py: the
     controller samples y_ref(t_k) and the plant's measured y(t_k) in its
     fmi2DoStep(t_k), the command acts on the plant over [t_k, t_k+1) (one sample
     from measurement to effect)."""
@@ -66,7 +65,7 @@ def _same_last_digit(a: float, b: float, digits: int) -> bool:
 
 
 def test_xml_holds_the_designed_gains_and_margins(fmu_paths):
-    from harness import controller_design as cd
+    from servoaxis.design import controller_design as cd
 
     d = cd.design(fmu_paths["HydraulicServoAxis"])
     xml = cd.read_xml_values()

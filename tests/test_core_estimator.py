@@ -1,5 +1,4 @@
 """Estimation of eqs. (10)/(11): recovers a known valve characteristic from model-generated data."""
-import math
 
 import numpy as np
 import pytest

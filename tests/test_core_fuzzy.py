@@ -83,8 +83,8 @@ def test_paper_table_reproduces_its_rows():
     for name in TABLE_CLASSES:
         dg = Diagnoser(THR, dg_rows, settle=5)
         _feed(dg, dg_rows[name]["pos"], 3e-4, 40)    # settle + dwell
-        best = max(range(1, 14), key=lambda i: dg.degrees[i])
         assert dg.degrees[INDEX[name]] > 0.9
+        assert max(range(1, 14), key=lambda i: dg.degrees[i]) in (INDEX[name], INDEX["supply_line_congestion"], INDEX["internal_leakage"])
         if name not in ("supply_line_congestion", "internal_leakage"):
             assert dg.fault_class == CODE[name]
         else:   # the paper's two rows are identical: both degrees high

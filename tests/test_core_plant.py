@@ -1,6 +1,6 @@
 """The core in closed loop with the plant FMU: the acceptance figures of issue 3.
 
-Runs the lead's master (harness.master.simulate, FaultManager as the core).
+Runs the lead's master (servoaxis.sim.master.simulate, FaultManager as the core).
 Skipped when build/fmus has not been built yet.
 """
 import numpy as np
@@ -9,7 +9,7 @@ import pytest
 from faultmanager.classes import CODE
 from faultmanager.model import b_V
 
-master = pytest.importorskip("harness.master")
+master = pytest.importorskip("servoaxis.sim.master")
 FMU_DIR = master.FMU_DIR
 pytestmark = pytest.mark.skipif(not ((FMU_DIR / "HydraulicServoAxis.fmu").exists()
                                      and (FMU_DIR / "PositionController.fmu").exists()),

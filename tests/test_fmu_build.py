@@ -1,20 +1,18 @@
 """FaultManager.fmu: authored modelDescription, validation, reproducible build, unique module names."""
 import json
 import re
-import sys
 import xml.etree.ElementTree as ET
 import zipfile
 from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "fmu_src"))
-sys.path.insert(0, str(ROOT))
+from servoaxis import paths  # noqa: E402
+ROOT = paths.ROOT
 
-from harness.fmubuild import pyfmu  # noqa: E402
+from servoaxis.fmubuild import pyfmu  # noqa: E402
 
-XML = ROOT / "modelDescription" / "FaultManager.xml"
+XML = ROOT / "fmus" / "FaultManager" / "modelDescription.xml"
 INTERFACE = ROOT.parent / "shared" / "INTERFACE.md"
 
 
@@ -99,8 +97,6 @@ def test_parameters_are_params_fields_with_the_same_defaults():
     from dataclasses import fields
 
     from faultmanager import Params
-
-    sys.path.insert(0, str(ROOT / "fmu_src" / "facade"))
     root = ET.parse(XML).getroot()
     defaults = Params()
     names = {f.name for f in fields(Params)}
@@ -160,7 +156,7 @@ def test_module_name_changes_with_the_sources(tmp_path):
     xml.write_text(XML.read_text().replace('version="0.1.0"', 'version="0.1.0-test"'))
     a = pyfmu.build_faultmanager(tmp_path / "a")
     b = pyfmu.build_python_fmu("FaultManager", xml, "faultmanager_slave", "FaultManagerSlave",
-                               {"faultmanager": ROOT / "fmu_src" / "faultmanager"}, tmp_path / "b")
+                               {"faultmanager": ROOT / "src" / "faultmanager"}, tmp_path / "b")
     ma = zipfile.ZipFile(a).read("resources/slavemodule.txt")
     mb = zipfile.ZipFile(b).read("resources/slavemodule.txt")
     assert ma != mb

@@ -1,20 +1,19 @@
-"""FaultManager.fmu in a plain C host (fmu_src/runtime/fmu_c_host.c), run under ``env -i``.
+"""FaultManager.fmu in a plain C host (fmus/pyruntime/fmu_c_host.c), run under ``env -i``.
 
 No LD_PRELOAD, PYTHONPATH, PYTHONHOME, not even PATH: the FMU must start the
 Python of the environment it was built from by itself (resources/python.cfg).
 """
 import shutil
 import subprocess
-import sys
 import zipfile
 from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
+from servoaxis import paths  # noqa: E402
+ROOT = paths.ROOT
 
-from harness.fmubuild import pyfmu  # noqa: E402
+from servoaxis.fmubuild import pyfmu  # noqa: E402
 
 CC = shutil.which("cc") or shutil.which("gcc")
 pytestmark = pytest.mark.skipif(CC is None, reason="no C compiler")
@@ -27,7 +26,7 @@ def host(tmp_path_factory):
     d = tmp_path_factory.mktemp("c_host")
     exe = d / "fmu_c_host"
     subprocess.run([CC, "-std=gnu11", "-O2", "-Wall", f"-I{Path(fmpy.__file__).parent / 'c-code'}",
-                    str(ROOT / "fmu_src" / "runtime" / "fmu_c_host.c"), "-o", str(exe), "-ldl", "-lm"],
+                    str(ROOT / "fmus" / "pyruntime" / "fmu_c_host.c"), "-o", str(exe), "-ldl", "-lm"],
                    check=True)
     return exe
 

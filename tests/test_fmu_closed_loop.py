@@ -9,20 +9,18 @@
 * fmpy.ssp simulates build's ClosedLoop.ssp.
 """
 import math
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-sys.path.insert(0, str(ROOT / "fmu_src"))
+from servoaxis import paths  # noqa: E402
+ROOT = paths.ROOT
 
 from fmpy import extract, read_model_description  # noqa: E402
 from fmpy.fmi2 import FMU2Slave  # noqa: E402
 
-from harness.fmubuild import pyfmu  # noqa: E402
+from servoaxis.fmubuild import pyfmu  # noqa: E402
 
 FMUS = ROOT / "build" / "fmus"
 INPUTS = ("p_S", "p_P", "p_A", "p_B", "T_P", "y_V", "y")
@@ -142,7 +140,7 @@ def test_simulate_fmu_gives_the_same_y_c(fm, paper):
 
 
 def test_libcosim_master_with_the_plant_connected(fm):
-    libcosimpy = pytest.importorskip("libcosimpy")
+    pytest.importorskip("libcosimpy")
     from libcosimpy.CosimEnums import CosimVariableType
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
     from libcosimpy.CosimExecution import CosimExecution
@@ -207,7 +205,7 @@ def test_fmpy_simulates_the_closed_loop_ssp(fm, tmp_path):
 def test_master_stops_at_an_fmi_error_and_names_the_fmu():
     """The harness's loop checks every return code once per sample and FMU: the FaultManager
     refuses a communication step that differs from its T_0 (fmi2Error), and the run stops there."""
-    from harness.master import Scenario, simulate
+    from servoaxis.sim.master import Scenario, simulate
 
     scenario = Scenario(stop_time=0.01, trajectory={"kind": "constant", "offset": 0.15},
                         fault_manager={"T_0": 2e-3}, use_fault_manager="fmu")

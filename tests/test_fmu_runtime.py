@@ -9,18 +9,17 @@ import math
 import sys
 import textwrap
 import zipfile
-from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
+from servoaxis import paths  # noqa: E402
+ROOT = paths.ROOT
 
 from fmpy import extract, read_model_description  # noqa: E402
 from fmpy.fmi2 import FMU2Slave  # noqa: E402
 from fmpy.fmi1 import FMICallException  # noqa: E402
 
-from harness.fmubuild import pyfmu  # noqa: E402
+from servoaxis.fmubuild import pyfmu  # noqa: E402
 
 INPUTS = ("p_S", "p_P", "p_A", "p_B", "T_P", "y_V", "y")
 
@@ -114,7 +113,6 @@ def test_get_set_state_rolls_back_exactly(fm):
 
 def test_state_holds_the_whole_core():
     # the FMU state is the pickled core: every attribute the core holds is in it
-    sys.path.insert(0, str(ROOT / "fmu_src"))
     import pickle
 
     from faultmanager import Manager, Params

@@ -1,4 +1,4 @@
-"""Tests of HydraulicServoAxis.fmu (plant_models/HydraulicServoAxis).
+"""Tests of HydraulicServoAxis.fmu (fmus/HydraulicServoAxis).
 
 The FMUs are taken from build/fmus/ (``make test`` builds them first); if they
 are missing they are built into a temporary folder.
@@ -7,14 +7,13 @@ from __future__ import annotations
 
 import importlib.util
 import math
-import shutil
 import zipfile
-from pathlib import Path
 
 import numpy as np
 import pytest
+from servoaxis import paths
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = paths.ROOT
 FMU_DIR = ROOT / "build" / "fmus"
 T0 = 1e-3
 
@@ -141,7 +140,7 @@ def test_start_values_in_binary_equal_xml(plant):
 
 
 def test_guid_is_hash_of_sources_and_zip_is_deterministic(fmu_paths, tmp_path):
-    from harness.fmubuild import native
+    from servoaxis.fmubuild import native
 
     with zipfile.ZipFile(fmu_paths["HydraulicServoAxis"]) as zf:
         names = zf.namelist()
@@ -149,7 +148,7 @@ def test_guid_is_hash_of_sources_and_zip_is_deterministic(fmu_paths, tmp_path):
         assert all(i.date_time == (1980, 1, 1, 0, 0, 0) for i in zf.infolist())
         assert "sources/model.c" in names and "sources/fmi2Functions.c" in names
         assert "binaries/linux64/HydraulicServoAxis.so" in names
-    md_xml = (ROOT / "modelDescription" / "HydraulicServoAxis.xml").read_text()
+    md_xml = (ROOT / "fmus" / "HydraulicServoAxis" / "modelDescription.xml").read_text()
     sources = native._sources("HydraulicServoAxis")
     sources["fmu_variables.h"] = native.variables_header(md_xml, "HydraulicServoAxis").encode()
     guid = native.guid_of(md_xml, sources)
@@ -245,7 +244,7 @@ def test_end_stops_hold(plant):
 
 def test_valve_curve_matches_true_coefficient(plant):
     spec = importlib.util.spec_from_file_location(
-        "valve_curve", ROOT / "plant_models" / "HydraulicServoAxis" / "valve_curve.py")
+        "valve_curve", ROOT / "fmus" / "HydraulicServoAxis" / "valve_curve.py")
     vc = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(vc)
     p = vc.load_params()
@@ -414,7 +413,7 @@ def test_internal_leakage_closed_loop_hold(plant, controller):
         p = plant.slave(name="p", y_start=0.15, **pf)
         c = controller.slave(name="c")
         e = []
-        for k in range(1500):            # the loop order of harness/master.py
+        for k in range(1500):            # the loop order of servoaxis/sim/master.py
             t = k * T0
             y = p.getReal([plant.vr["y"]])[0]
             c.setReal([controller.vr["y_ref"], controller.vr["y_C"]], [0.15, y])
@@ -509,10 +508,10 @@ def test_model_exchange_state_roll_back(plant):
 
 def test_reference_result(plant):
     """The FMU reproduces the reference result beside the model (regenerate with
-    plant_models/HydraulicServoAxis/make_reference.py after a change of the physics)."""
+    fmus/HydraulicServoAxis/make_reference.py after a change of the physics)."""
     from fmpy.util import read_csv
 
-    here = ROOT / "plant_models" / "HydraulicServoAxis"
+    here = ROOT / "fmus" / "HydraulicServoAxis"
     spec = importlib.util.spec_from_file_location("make_reference", here / "make_reference.py")
     mr = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mr)

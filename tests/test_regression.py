@@ -1,10 +1,10 @@
 """Co-simulation regression: the reference scenarios through the three FMUs match
-their committed results in a tight tube (harness/regression.py states the band)."""
+their committed results in a tight tube (servoaxis/regression.py states the band)."""
 import numpy as np
 import pytest
 from fmpy.util import validate_result
 
-from harness import regression
+from servoaxis import regression
 
 SCENARIOS = regression.scenarios()
 

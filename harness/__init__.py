@@ -1,1 +1,0 @@
-"""servoaxis harness: builds the FMUs, runs them in closed loop, measures the fault management."""

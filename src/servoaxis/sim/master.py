@@ -1,0 +1,471 @@
+"""Co-simulation master: plant -> FaultManager -> controller -> plant at T_0.
+
+The loop of one sample k (time t_k = k T_0):
+
+1. read the plant's measured outputs at t_k;
+2. the FaultManager (FMU, or the core called directly) takes them and the
+   valve command u(t_{k-1}) that acted over the sample just ended (its spool
+   residual; ``u_available`` is set unless the scenario says otherwise) and
+   does its step, giving y_C(t_k);
+3. the controller takes y_ref(t_k) and y_C(t_k) and gives u(t_k);
+4. the plant holds u over [t_k, t_k + T_0) and integrates to t_{k+1}.
+
+So u acts one sample after the measurement it is computed from, as on a
+digital controller with zero-order hold. Without a FaultManager, y_C = y.
+
+Variables are wired by name: the plant's outputs p_S ... y are the
+FaultManager's inputs of the same names. Every output of every FMU is
+recorded; :func:`simulate` returns a numpy structured array (field ``time``
+first) that ``fmpy.util.write_csv`` writes as CSV.
+
+The per-step calls go straight to the FMU's C functions with preallocated
+ctypes buffers: fmpy's convenience methods build new arrays on every call,
+which would cost more than the plant's physics.
+"""
+import atexit
+import ctypes
+import functools
+import math
+import shutil
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+
+from . import trajectories
+
+from ..paths import FMU_DIR
+
+SENSORS = ("p_S", "p_P", "p_A", "p_B", "T_P", "y_V", "y")
+
+_extracted = {}
+
+
+def _unzip(path):
+    """Extract an FMU once per process (campaign workers run many simulations)."""
+    path = Path(path).resolve()
+    key = (str(path), path.stat().st_mtime_ns)
+    if key not in _extracted:
+        unzipdir = extract(str(path), tempfile.mkdtemp(prefix=path.stem + "_"))
+        # Every campaign worker extracts each FMU once; without this, a day of
+        # campaigns leaves gigabytes of copies in /tmp.
+        atexit.register(shutil.rmtree, unzipdir, ignore_errors=True)
+        _extracted[key] = (unzipdir, read_model_description(str(path)))
+    return _extracted[key]
+
+
+class _Port:
+    """A fixed list of variables of one FMI type with preallocated buffers."""
+
+    def __init__(self, slave, variables, ctype, getter, setter):
+        self.names = [v.name for v in variables]
+        n = len(variables)
+        self.n = n
+        self.vr = (ctypes.c_uint * n)(*[v.valueReference for v in variables])
+        self.values = (ctype * n)()
+        self._get = slave._functions[getter]
+        self._set = slave._functions[setter]
+        self._c = slave.component
+        self._slave = None   # the Slave, set by Slave.ports (for raw calls)
+
+    def get(self):
+        status = self._get(self._c, self.vr, self.n, self.values)
+        if status > 1:
+            raise RuntimeError(f"{self._get.__name__} failed with status {status}")
+        return self.values
+
+    def set(self, values):
+        self.values[:] = values
+        status = self._set(self._c, self.vr, self.n, self.values)
+        if status > 1:
+            raise RuntimeError(f"{self._set.__name__} failed with status {status}")
+
+
+_TYPES = {
+    "Real": (ctypes.c_double, "fmi2GetReal", "fmi2SetReal"),
+    "Integer": (ctypes.c_int, "fmi2GetInteger", "fmi2SetInteger"),
+    "Boolean": (ctypes.c_int, "fmi2GetBoolean", "fmi2SetBoolean"),
+    "Enumeration": (ctypes.c_int, "fmi2GetInteger", "fmi2SetInteger"),
+}
+
+
+class Slave:
+    """One instantiated co-simulation FMU with fast access to its inputs and outputs."""
+
+    def __init__(self, path, instance_name=None, parameters=None, logging_on=False):
+        unzipdir, md = _unzip(path)
+        self.model_description = md
+        self.variables = {v.name: v for v in md.modelVariables}
+        self.name = instance_name or md.coSimulation.modelIdentifier
+        self.fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir,
+                             modelIdentifier=md.coSimulation.modelIdentifier,
+                             instanceName=self.name)
+        self.fmu.instantiate(loggingOn=logging_on)
+        self.fmu.setupExperiment(startTime=0.0)
+        self.fmu.enterInitializationMode()
+        for name, value in (parameters or {}).items():
+            self.set_value(name, value)
+        self.fmu.exitInitializationMode()
+        self._do_step = self.fmu._functions["fmi2DoStep"]
+        self._component = self.fmu.component
+
+    def set_value(self, name, value):
+        try:
+            v = self.variables[name]
+        except KeyError:
+            raise KeyError(f"{self.name} has no variable {name!r}") from None
+        if v.type == "Real":
+            self.fmu.setReal([v.valueReference], [float(value)])
+        elif v.type in ("Integer", "Enumeration"):
+            self.fmu.setInteger([v.valueReference], [int(value)])
+        elif v.type == "Boolean":
+            self.fmu.setBoolean([v.valueReference], [bool(value)])
+        else:
+            self.fmu.setString([v.valueReference], [str(value)])
+
+    def ports(self, names):
+        """Group ``names`` by FMI type: list of (_Port, positions of its names in ``names``)."""
+        groups = {}
+        for i, name in enumerate(names):
+            groups.setdefault(self.variables[name].type, []).append(i)
+        result = []
+        for typ, idx in groups.items():
+            ctype, getter, setter = _TYPES[typ]
+            port = _Port(self.fmu, [self.variables[names[i]] for i in idx], ctype, getter, setter)
+            port._slave = self
+            result.append((port, idx))
+        return result
+
+    def outputs(self):
+        return [v.name for v in self.model_description.modelVariables if v.causality == "output"]
+
+    def do_step(self, t, h):
+        status = self._do_step(self._component, t, h, 1)
+        if status > 1:
+            raise RuntimeError(f"{self.name}: fmi2DoStep at t = {t} failed with status {status}")
+
+    def raw_do_step(self):
+        """``do_step(t, h, 1) -> status`` straight on the C function (own ctypes prototype; a
+        ``functools.partial`` in C, no Python frame per call). The caller checks the status."""
+        f = self.fmu.dll["fmi2DoStep"]  # a new function object: fmpy's own keeps its argtypes
+        f.argtypes = [ctypes.c_void_p, ctypes.c_double, ctypes.c_double, ctypes.c_int]
+        f.restype = ctypes.c_int
+        return functools.partial(f, self._component)
+
+    def free(self):
+        try:
+            self.fmu.terminate()
+        finally:
+            self.fmu.freeInstance()
+
+
+def _raw_call(slave, function, names):
+    """``call(address) -> status``: fmi2Get/Set<Type> of ``names`` on the values at ``address``.
+
+    An own ctypes prototype of the C function taking the values as a plain
+    address, so that the loop can point it into a row of the result array;
+    bound as a ``functools.partial`` (called in C, no Python frame per call).
+    The caller checks the returned status (see :func:`_check`).
+    """
+    f = slave.fmu.dll[function]  # a new function object: fmpy's own keeps its argtypes
+    f.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_size_t, ctypes.c_void_p]
+    f.restype = ctypes.c_int
+    vrs = (ctypes.c_uint * len(names))(*[slave.variables[n].valueReference for n in names])
+    call = functools.partial(f, slave._component, ctypes.addressof(vrs), len(names))
+    call.keep = vrs     # the value references must outlive the call
+    return call
+
+
+def _check(status, slave, t):
+    """Raise if an FMI call of ``slave`` at ``t`` returned more than fmi2Warning. ``status`` is
+    the bitwise OR of one sample's return codes: 0/1 (ok/warning) OR'ed stay <= 1, anything
+    else (discard 2, error 3, fatal 4, pending 5) makes it > 1."""
+    if status > 1:
+        raise RuntimeError(f"{slave.name}: an FMI call at t = {t} failed (status {status}; "
+                           f"run with logging on to see the FMU's message)")
+
+
+def _raw_set(slave, names):
+    return _raw_call(slave, "fmi2SetReal", names)
+
+
+def _raw_get(slave, names):
+    return _raw_call(slave, "fmi2GetReal", names)
+
+
+def _concat(lists):
+    return [x for xs in lists for x in xs]
+
+
+class _Reader:
+    """Reads a list of variables of mixed types; ``names`` are ordered by FMI type
+    so that each type's values land in one contiguous slice of ``buffer``."""
+
+    def __init__(self, slave, names):
+        order = {"Real": 0, "Integer": 1, "Enumeration": 1, "Boolean": 2, "String": 3}
+        self.names = sorted(names, key=lambda n: order[slave.variables[n].type])
+        self.buffer = np.zeros(len(self.names))
+        self._slices = []
+        for port, idx in slave.ports(self.names):
+            dtype = np.float64 if port.values._type_ is ctypes.c_double else np.int32
+            view = np.frombuffer(port.values, dtype=dtype)
+            self._slices.append((port, self.buffer[idx[0]:idx[-1] + 1], view))
+
+    def raw_reads(self, first_column):
+        """[(get(address), byte offset)]: each Real group read straight into a row of float64
+        whose column ``first_column`` holds ``names[0]``."""
+        reads = []
+        for port, target, view in self._slices:
+            if port.values._type_ is ctypes.c_double:
+                col = first_column + self.names.index(port.names[0])
+                reads.append((_raw_call(port._slave, "fmi2GetReal", port.names), col * 8))
+        return reads
+
+    def raw_int_reads(self, first_column, n_rows):
+        """[(get(address), int32 array [n_rows, group size], column slice)] of the non-Real groups:
+        the loop reads each group straight into row k of its own int32 array (copied into the
+        float64 columns once, after the run)."""
+        out = []
+        for port, target, view in self._slices:
+            if port.values._type_ is not ctypes.c_double:
+                col = first_column + self.names.index(port.names[0])
+                getter = _TYPES[port._slave.variables[port.names[0]].type][1]
+                out.append((_raw_call(port._slave, getter, port.names), np.zeros((n_rows, port.n), np.int32),
+                            slice(col, col + port.n)))
+        return out
+
+    def read(self):
+        for port, target, view in self._slices:
+            port.get()
+            target[:] = view
+        return self.buffer
+
+
+class CoreFaultManager:
+    """The fault-management core behind the same calls as the FaultManager FMU.
+
+    Lets a scenario run with the core called directly (for speed, debugging,
+    and to show the FMU computes the same thing).
+    """
+
+    def __init__(self, parameters=None):
+        from faultmanager import Manager
+        from faultmanager.interface import OUTPUTS, output_getter, params_from_interface
+
+        self.manager = Manager(params_from_interface(parameters or {}))
+        self.names = list(OUTPUTS)
+        self._outputs = output_getter(self.names)
+        self.buffer = np.zeros(len(self.names))
+
+    def step(self, sensors, u=0.0):
+        m = self.manager
+        m.step(*sensors, u)
+        self.buffer[:] = self._outputs(m)
+        return self.buffer
+
+
+@dataclass
+class Scenario:
+    """One closed-loop run: trajectory, plant faults and parameters, stop time."""
+
+    name: str = "scenario"
+    stop_time: float = 20.0
+    T_0: float = 1e-3
+    trajectory: dict = None
+    plant: dict = None
+    fault_manager: dict = None
+    controller: dict = None
+    use_fault_manager: str = "fmu"   # "fmu", "core" or "none"
+
+    @classmethod
+    def from_dict(cls, data):
+        known = {k: data[k] for k in cls.__dataclass_fields__ if k in data}
+        unknown = set(data) - set(cls.__dataclass_fields__)
+        if unknown:
+            raise ValueError(f"unknown scenario keys: {', '.join(sorted(unknown))}")
+        return cls(**known)
+
+    @classmethod
+    def from_toml(cls, path):
+        import tomllib
+
+        with open(path, "rb") as f:
+            data = tomllib.load(f)
+        data.setdefault("name", Path(path).stem)
+        return cls.from_dict(data)
+
+
+def simulate(scenario, fmu_dir=None, record=None):
+    """Run ``scenario`` in closed loop; returns the recorded structured array.
+
+    ``record``: names to keep (default: everything). ``fmu_dir``: where the
+    three FMUs are (default build/fmus, or $SERVOAXIS_FMU_DIR).
+    """
+    fmu_dir = Path(fmu_dir or FMU_DIR)
+    T_0 = float(scenario.T_0)
+    n = int(round(scenario.stop_time / T_0)) + 1
+    t = np.arange(n) * T_0
+    y_ref = trajectories.make(scenario.trajectory, t)
+
+    plant = Slave(fmu_dir / "HydraulicServoAxis.fmu", "plant", scenario.plant)
+    controller = Slave(fmu_dir / "PositionController.fmu", "controller", scenario.controller)
+    mode = scenario.use_fault_manager
+    fm = None
+    try:
+        if mode == "fmu":
+            fm_params = dict(scenario.fault_manager or {})
+            fm_params.setdefault("T_0", T_0)
+            fm_params.setdefault("u_available", True)    # the loop hands it u(k-1), see below
+            fm = Slave(fmu_dir / "FaultManager.fmu", "fault_manager", fm_params)
+            fm_in = fm.ports(list(SENSORS))
+            fm_out = _Reader(fm, fm.outputs())
+            fm_names = fm_out.names
+        elif mode == "core":
+            fm = CoreFaultManager(dict({"u_available": True}, **(scenario.fault_manager or {}), T_0=T_0))
+            fm_names = fm.names
+        elif mode != "none":
+            raise ValueError(f"use_fault_manager must be 'fmu', 'core' or 'none', not {mode!r}")
+        else:
+            fm_names = []
+
+        plant_out = _Reader(plant, plant.outputs())
+        (plant_u, _), = plant.ports(["u"])
+        (ctrl_in, _), = controller.ports(["y_ref", "y_C"])
+        (ctrl_u, _), = controller.ports(["u"])
+        sensor_index = [plant_out.names.index(s) for s in SENSORS]
+        y_index = plant_out.names.index("y")
+        yc_index = fm_names.index("y_C") if fm_names else None
+
+        names = ["time", "y_ref", "u"] + plant_out.names + fm_names
+        data = np.empty((n, len(names)))
+        data[:, 0] = t
+        data[:, 1] = y_ref
+        n_plant = len(plant_out.names)
+        plant_col = 3
+
+        # The loop works in place on the rows of ``data``: every FMI call reads
+        # its Real values from, or writes them to, their column of row k (a
+        # pointer into ``data``), so a step allocates nothing and copies nothing.
+        row_bytes = data.strides[0]
+        base = data.ctypes.data
+        f8 = data.itemsize
+        plant_reads = plant_out.raw_reads(plant_col)
+        int_reads = plant_out.raw_int_reads(plant_col, n)
+        plant_ints = [(get, a.ctypes.data, a.strides[0]) for get, a, _ in int_reads]
+        u_off = 2 * f8
+        y_off = (plant_col + y_index) * f8
+        if mode == "fmu":
+            fm_col = 3 + n_plant
+            fm_reads = fm_out.raw_reads(fm_col)
+            fm_int_reads = fm_out.raw_int_reads(fm_col, n)
+            int_reads += fm_int_reads
+            fm_ints = [(get, a.ctypes.data, a.strides[0]) for get, a, _ in fm_int_reads]
+            fm_set = _raw_set(fm, [SENSORS[i] for i in _concat(idx for _, idx in fm_in)])
+            sensor_cols = [plant_col + sensor_index[i] for i in _concat(idx for _, idx in fm_in)]
+            contiguous = sensor_cols == list(range(sensor_cols[0], sensor_cols[0] + len(sensor_cols)))
+            sensor_off = sensor_cols[0] * f8
+            sensor_buf = (ctypes.c_double * len(sensor_cols))()
+            yc_off = (fm_col + yc_index) * f8
+            fm_step = fm.raw_do_step()
+            fm_set_u = _raw_set(fm, ["u"])
+            u_zero = (ctypes.c_double * 1)()   # u(-1): the valve starts closed
+        elif mode == "core":
+            fm_cols = slice(3 + n_plant, len(names))
+            sensor_cols = [plant_col + i for i in sensor_index]
+            yc_off = None
+        else:
+            yc_off = y_off
+        ctrl_set_ref = _raw_set(controller, ["y_ref"])
+        ctrl_set_yc = _raw_set(controller, ["y_C"])
+        ctrl_get_u = _raw_get(controller, ["u"])
+        ctrl_step = controller.raw_do_step()
+        plant_set_u = _raw_set(plant, ["u"])
+        plant_step = plant.raw_do_step()
+        isfinite = math.isfinite
+        times = t.tolist()
+        ctrl_in_buf = (ctypes.c_double * 1)()
+        last = n - 1
+
+        # The return codes of one sample are OR'ed per FMU and checked once (see _check).
+        for k in range(n):
+            tk = times[k]
+            row = base + k * row_bytes
+            st = 0
+            for get, off in plant_reads:
+                st |= get(row + off)
+            for get, a_base, a_row in plant_ints:
+                st |= get(a_base + k * a_row)
+            if st > 1:
+                _check(st, plant, tk)
+            if mode == "fmu":
+                if contiguous:
+                    st = fm_set(row + sensor_off)
+                else:
+                    values = data[k]
+                    for j, col in enumerate(sensor_cols):
+                        sensor_buf[j] = values[col]
+                    st = fm_set(ctypes.addressof(sensor_buf))
+                st |= fm_set_u(row - row_bytes + u_off if k else ctypes.addressof(u_zero))
+                st |= fm_step(tk, T_0, 1)
+                for get, off in fm_reads:
+                    st |= get(row + off)
+                for get, a_base, a_row in fm_ints:
+                    st |= get(a_base + k * a_row)
+                if st > 1:
+                    _check(st, fm, tk)
+                y_off_k = row + yc_off
+            elif mode == "core":
+                values = data[k]
+                out = fm.step([values[c] for c in sensor_cols], data[k - 1, 2] if k else 0.0)
+                data[k, fm_cols] = out
+                y_off_k = None
+                y_C = out[yc_index]
+            else:
+                y_off_k = row + y_off
+            st = ctrl_set_ref(row + 8)
+            if y_off_k is None:
+                ctrl_in_buf[0] = y_C
+                st |= ctrl_set_yc(ctypes.addressof(ctrl_in_buf))
+            else:
+                st |= ctrl_set_yc(y_off_k)
+            st |= ctrl_step(tk, T_0, 1)
+            st |= ctrl_get_u(row + u_off)
+            if st > 1:
+                _check(st, controller, tk)
+            # Without a FaultManager a lost sensor (NaN) makes u NaN: close
+            # the valve rather than hand NaN to the plant.
+            if not isfinite(data[k, 2]):
+                data[k, 2] = 0.0
+            if k < last:
+                st = plant_set_u(row + u_off) | plant_step(tk, T_0, 1)
+                if st > 1:
+                    _check(st, plant, tk)
+        for _get, values, cols in int_reads:
+            data[:, cols] = values
+    finally:
+        plant.free()
+        controller.free()
+        if mode == "fmu" and fm is not None:
+            fm.free()
+
+    if record is not None:
+        keep = ["time"] + [name for name in names[1:] if name in set(record)]
+        idx = [names.index(name) for name in keep]
+        data, names = data[:, idx], keep
+    result = np.empty(n, dtype=[(name, "f8") for name in names])
+    for j, name in enumerate(names):
+        result[name] = data[:, j]
+    return result
+
+
+def write_result(path, result):
+    """Write a result as CSV (fmpy.util.read_csv reads it back)."""
+    from fmpy.util import write_csv
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    write_csv(str(path), result)
+    return path
