@@ -18,9 +18,9 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
+from servoaxis import paths
 from servoaxis.campaigns import campaign as c
 from servoaxis.sim.metrics import expected_class
-from servoaxis import paths
 
 ROOT = paths.ROOT
 FMU_DIR = ROOT / "build" / "fmus"

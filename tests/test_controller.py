@@ -5,6 +5,7 @@ import math
 
 import numpy as np
 import pytest
+
 from servoaxis import paths
 
 ROOT = paths.ROOT

@@ -124,3 +124,38 @@ def test_data_at_rest_enter_without_forgetting():
     assert est.neg.count > c0 + 2500         # they entered
     dM = np.array(est.neg.information()) - M0
     assert np.min(np.linalg.eigvalsh(dM)) >= -1e-9 * np.max(np.abs(M0))
+
+
+def _plain_filter_step(est, p_S, p_A, p_B, y_V, y, xs):
+    """The eleven state-variable filter channels of ValveEstimator._process as the plain loop."""
+    from math import sqrt
+
+    ym = est.y_V_max
+    x = 1.0 if y_V > ym else (-1.0 if y_V < -ym else y_V / ym)
+    u = [0.0] * 11
+    if y_V != 0.0:
+        dp = (p_S - p_A) if y_V > 0.0 else (p_A - est.p_T)
+        g = (sqrt(dp) if dp >= 0.0 else -sqrt(-dp)) * est._k_valve
+        off = 0 if y_V > 0.0 else 4
+        for j in range(4):
+            u[off + j] = g
+            g *= x
+    u[8] = -(p_A - p_B) * est.G_ref / est.Q_ref
+    u[9] = p_A
+    u[10] = y
+    for c in range(11):
+        a, b = xs[2 * c], xs[2 * c + 1]
+        xs[2 * c] = est._p11 * a + est._p12 * b + est._g1 * u[c]
+        xs[2 * c + 1] = est._p21 * a + est._p22 * b + est._g2 * u[c]
+
+
+def test_written_out_filter_equals_the_plain_loop():
+    est = ValveEstimator(Params(d=0))
+    data = synthetic(T=0.5)
+    est._process(*(float(a[0]) for a in data))     # starts the filters in steady state
+    xs = list(est.x)
+    for k in range(1, len(data[0])):
+        sample = [float(a[k]) for a in data]
+        _plain_filter_step(est, *sample, xs)
+        est._process(*sample)
+        assert est.x == xs, k

@@ -75,7 +75,7 @@ def test_unknown_pattern():
     dg = Diagnoser(THR, physics_table(), settle=10)
     _feed(dg, (1, -1, 1, -1, 0), 3e-4, 50)
     assert dg.detected and dg.fault_class == 99
-    assert dg.degrees[-1] > 0.9
+    assert dg.degrees[INDEX["unknown"]] > 0.9
 
 
 def test_paper_table_reproduces_its_rows():

@@ -8,6 +8,7 @@ from pathlib import Path
 import pytest
 
 from servoaxis import paths  # noqa: E402
+
 ROOT = paths.ROOT
 
 from servoaxis.fmubuild import pyfmu  # noqa: E402

@@ -14,7 +14,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from faultmanager.classes import SENSORS  # noqa: E402
 from servoaxis import paths  # noqa: E402
+
 ROOT = paths.ROOT
 
 from fmpy import extract, read_model_description  # noqa: E402
@@ -23,7 +25,7 @@ from fmpy.fmi2 import FMU2Slave  # noqa: E402
 from servoaxis.fmubuild import pyfmu  # noqa: E402
 
 FMUS = ROOT / "build" / "fmus"
-INPUTS = ("p_S", "p_P", "p_A", "p_B", "T_P", "y_V", "y")
+INPUTS = SENSORS
 T0 = 1e-3
 PAPER_FAULT = {"fault_sensor": 7, "fault_kind": 1, "fault_magnitude": 0.02, "fault_time": 10.0}
 
@@ -142,8 +144,8 @@ def test_simulate_fmu_gives_the_same_y_c(fm, paper):
 def test_libcosim_master_with_the_plant_connected(fm):
     pytest.importorskip("libcosimpy")
     from libcosimpy.CosimEnums import CosimVariableType
-    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
     from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
     from libcosimpy.CosimObserver import CosimObserver
     from libcosimpy.CosimSlave import CosimLocalSlave
 

@@ -12,16 +12,18 @@ import zipfile
 
 import pytest
 
+from faultmanager.classes import SENSORS  # noqa: E402
 from servoaxis import paths  # noqa: E402
+
 ROOT = paths.ROOT
 
 from fmpy import extract, read_model_description  # noqa: E402
-from fmpy.fmi2 import FMU2Slave  # noqa: E402
 from fmpy.fmi1 import FMICallException  # noqa: E402
+from fmpy.fmi2 import FMU2Slave  # noqa: E402
 
 from servoaxis.fmubuild import pyfmu  # noqa: E402
 
-INPUTS = ("p_S", "p_P", "p_A", "p_B", "T_P", "y_V", "y")
+INPUTS = SENSORS
 
 
 @pytest.fixture(scope="module")
@@ -34,8 +36,12 @@ def fm(tmp_path_factory):
 def _callbacks(logger):
     """fmi2CallbackFunctions that route the FMU's messages to ``logger`` (kept alive by the caller)."""
     from fmpy import calloc, free
-    from fmpy.fmi2 import (fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, fmi2CallbackFunctions,
-                           fmi2CallbackLoggerTYPE)
+    from fmpy.fmi2 import (
+        fmi2CallbackAllocateMemoryTYPE,
+        fmi2CallbackFreeMemoryTYPE,
+        fmi2CallbackFunctions,
+        fmi2CallbackLoggerTYPE,
+    )
 
     cb = fmi2CallbackFunctions()
     cb.logger = fmi2CallbackLoggerTYPE(logger)

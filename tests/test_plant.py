@@ -11,13 +11,15 @@ import zipfile
 
 import numpy as np
 import pytest
+
+from faultmanager.classes import SENSORS
 from servoaxis import paths
 
 ROOT = paths.ROOT
 FMU_DIR = ROOT / "build" / "fmus"
 T0 = 1e-3
 
-MEASURED = ["p_S", "p_P", "p_A", "p_B", "T_P", "y_V", "y"]
+MEASURED = list(SENSORS)
 TRUE = ["y_true", "v_true", "p_A_true", "p_B_true", "p_S_true", "p_P_true", "y_V_true"]
 
 

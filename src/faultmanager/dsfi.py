@@ -148,8 +148,9 @@ class DSFI:
 
         The same floating-point operations in the same order as :meth:`update` (so the
         same bits), unrolled: no regressor list, no loop, S's rows and b held in locals.
-        The estimator calls this every sample; ``update`` stays the reference
-        (``tests/test_core_dsfi.py`` checks both give identical S, b, loss).
+        The estimator calls this every sample; ``update`` stays the reference.
+        A written-out hot path: pinned bit for bit against ``update`` by
+        tests/test_core_dsfi.py::test_update6_is_bit_identical_to_update.
         """
         if self.n != 6:
             raise ValueError("update6 needs n == 6")

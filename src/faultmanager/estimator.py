@@ -160,6 +160,8 @@ class ValveEstimator:
     def _process(self, p_S, p_A, p_B, y_V, y):
         # Runs every sample: the 11 filter channels are written out (no input list, no loop);
         # the arithmetic is that of the plain loop, in the same order (same bits).
+        # A written-out hot path, pinned against that loop by
+        # tests/test_core_estimator.py::test_written_out_filter_equals_the_plain_loop.
         ym = self.y_V_max
         x = 1.0 if y_V > ym else (-1.0 if y_V < -ym else y_V / ym)   # ports fully open beyond y_V_max
         u0 = u1 = u2 = u3 = u4 = u5 = u6 = u7 = 0.0

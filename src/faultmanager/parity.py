@@ -224,6 +224,12 @@ class ParityBank:
             self.yringL = None
 
     def step(self, p_S, p_P, p_A, p_B, T_P, y_V, y):
+        """One sample; returns r (the list :attr:`r`, updated in place).
+
+        A written-out hot path (the columns of :func:`columns` and the window sums inlined):
+        pinned against the vectorised window by
+        tests/test_core_parity.py::test_hot_path_equals_vectorised_window and
+        ::test_long_window_equals_vectorised_window_and_travel."""
         T_f = self.T_f
         T_f = T_P if T_f is None or self.a_T == 1.0 else T_f + self.a_T * (T_P - T_f)
         self.T_f = T_f

@@ -18,9 +18,11 @@ import time
 from math import exp, sqrt
 from pathlib import Path
 
+from faultmanager.classes import SENSORS
+
 from ..paths import model_description
 
-INPUTS = ("p_S", "p_P", "p_A", "p_B", "T_P", "y_V", "y")
+INPUTS = SENSORS
 
 FAULTMANAGER_XML = model_description("FaultManager")
 #: the floor facades (floor_slave.py) live beside this module

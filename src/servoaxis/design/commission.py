@@ -34,11 +34,11 @@ from pathlib import Path
 
 import numpy as np
 
+from faultmanager.classes import SENSORS
 from faultmanager.params import DATA_DIR, Params
 from faultmanager.parity import N_RES, N_THETA, ParityBank, ParitySet, regressors, window_sums
 
 from ..paths import FMU_DIR
-SENSORS = ("p_S", "p_P", "p_A", "p_B", "T_P", "y_V", "y")
 
 #: fitting trajectories (persistently exciting, both directions, small and large speeds)
 FIT_TRAJECTORIES = [

@@ -163,8 +163,9 @@ class _Plant:
 
     def jacobian(self, x0: np.ndarray, u0: float, **start_values):
         """A = df/dx, B = df/du of the ME equations at (x0, u0) by central differences."""
-        from fmpy.fmi2 import FMU2Model
         import ctypes
+
+        from fmpy.fmi2 import FMU2Model
 
         m = FMU2Model(guid=self.md.guid, unzipDirectory=self.unzip,
                       modelIdentifier=self.md.modelExchange.modelIdentifier, instanceName="lin")

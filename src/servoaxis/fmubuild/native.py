@@ -23,8 +23,8 @@ import contextlib
 import hashlib
 import os
 import re
-import sys
 import shutil
+import sys
 import tempfile
 import uuid
 import zipfile

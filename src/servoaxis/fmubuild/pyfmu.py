@@ -33,6 +33,8 @@ import zipfile
 from importlib import metadata
 from pathlib import Path
 
+from faultmanager.classes import SENSORS
+
 from ..paths import CORE_DIR, PYRUNTIME, model_description, model_dir
 
 SHIM_SOURCE = PYRUNTIME / "pyfmu_shim.c"
@@ -274,9 +276,9 @@ SSV_NS = "http://ssp-standard.org/SSP1/SystemStructureParameterValues"
 CLOSED_LOOP = [
     ("plant", "HydraulicServoAxis.fmu",
      [("u", "input", "Real"), ("F_load", "input", "Real")]
-     + [(n, "output", "Real") for n in ("p_S", "p_P", "p_A", "p_B", "T_P", "y_V", "y", "y_true")]),
+     + [(n, "output", "Real") for n in (*SENSORS, "y_true")]),
     ("faultmanager", "FaultManager.fmu",
-     [(n, "input", "Real") for n in ("p_S", "p_P", "p_A", "p_B", "T_P", "y_V", "y", "u")]
+     [(n, "input", "Real") for n in (*SENSORS, "u")]
      + [("u_available", "parameter", "Boolean")]
      + [("y_C", "output", "Real"), ("y_hat", "output", "Real"), ("soft_sensor_active", "output", "Boolean"),
         ("fault_detected", "output", "Boolean"), ("fault_class", "output", "Integer")]),
@@ -292,7 +294,7 @@ SYSTEM_CONNECTORS = [("y_ref", "input", "Real"), ("F_load", "input", "Real"), ("
 #: does not: there the FaultManager runs as without u)
 PARAMETERS = {"faultmanager": [("u_available", "Boolean", "true")]}
 CONNECTIONS = (
-    [(("plant", n), ("faultmanager", n)) for n in ("p_S", "p_P", "p_A", "p_B", "T_P", "y_V", "y")]
+    [(("plant", n), ("faultmanager", n)) for n in SENSORS]
     + [(("faultmanager", "y_C"), ("controller", "y_C")), (("controller", "u"), ("plant", "u")),
        (("controller", "u"), ("faultmanager", "u")),
        (("", "y_ref"), ("controller", "y_ref")), (("", "F_load"), ("plant", "F_load")),

@@ -12,11 +12,11 @@ import html
 import json
 from pathlib import Path
 
+from faultmanager.classes import PAPER_TABLE
+
 from ..campaigns import campaign
 from ..paths import CORE_DATA, ROOT
 from .html import figure, page, table
-from faultmanager.classes import PAPER_TABLE
-
 
 #: the paper's Table 1 (fault-symptom table): the core's reference copy.
 PAPER_TABLE1 = PAPER_TABLE

@@ -32,8 +32,9 @@ def run_demo(out, fmu_dir=None, scenario_path=PAPER):
 
     figures = {}
     if with_fm:
-        from ..sim import plant_truth
         from faultmanager import Params
+
+        from ..sim import plant_truth
 
         figures["Fig. 7: valve flow characteristic"] = plots.valve_characteristic(
             result, out / "fig7_valve_characteristic.png", true_curve=plant_truth.valve_curve())

@@ -35,11 +35,10 @@ import numpy as np
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
-from . import trajectories
+from faultmanager.classes import SENSORS
 
 from ..paths import FMU_DIR
-
-SENSORS = ("p_S", "p_P", "p_A", "p_B", "T_P", "y_V", "y")
+from . import trajectories
 
 _extracted = {}
 

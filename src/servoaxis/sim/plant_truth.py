@@ -5,6 +5,7 @@ The formulas live once, in fmus/HydraulicServoAxis/valve_curve.py
 """
 import importlib.util
 from functools import lru_cache
+
 from ..paths import model_dir
 
 VALVE_CURVE = model_dir("HydraulicServoAxis") / "valve_curve.py"

@@ -1,0 +1,162 @@
+"""From residuals to symptoms: adaptive thresholds, fuzzification, the fusion of the two windows.
+
+Each residual is normalised by its threshold, ``z_i = r_i / thr_i``, with the
+adaptive threshold (docs/core.md, "Thresholds")
+
+    thr_i = c0_i + c1_i D                                        (D: model travel in the window)
+
+and fuzzified into the classes of the paper's section 3.2 with smooth
+(logistic) membership functions of width ``w``:
+
+    mu_inc(z) = 1 / (1 + exp(-(z - 1)/w)),   mu_dec(z) = mu_inc(-z),
+    mu_norm(z) = max(0, 1 - mu_inc(z) - mu_dec(z))
+
+(0.5 exactly at the threshold). The table entries also use the *weak*
+memberships "not decreased" ``1 - mu_dec`` and "not increased" ``1 - mu_inc``,
+so every residual carries five memberships, in the order of :data:`DEC` ...
+:data:`NOT_INC`.
+
+Window fusion (docs/core.md, "Long window"): a residual's symptom is the
+stronger of its two normalised deflections, the long window's only while the
+spool has kept its direction for the whole long window (otherwise it mixes
+both directions' patterns).
+
+Everything here is a pure function of its arguments; the ones that fill
+lists do so in place (the diagnoser's preallocated lists, no allocation per
+sample).
+"""
+from math import exp
+
+N_RES = 5
+
+#: indices of the five memberships of a residual (the table entries -1, 0, +1, +0.5, -0.5)
+DEC, NORM, INC, NOT_DEC, NOT_INC = range(5)
+
+
+def _sig(x: float) -> float:
+    if x > 50.0:
+        return 1.0
+    if x < -50.0:
+        return 0.0
+    return 1.0 / (1.0 + exp(-x))
+
+
+def memberships(z: float, w: float) -> tuple[float, float, float]:
+    """(mu_dec, mu_norm, mu_inc) of a normalised residual z."""
+    inc = _sig((z - 1.0) / w)
+    dec = _sig((-z - 1.0) / w)
+    norm = 1.0 - inc - dec
+    return dec, (norm if norm > 0.0 else 0.0), inc
+
+
+def memberships5(z: float, w: float) -> tuple[float, float, float, float, float]:
+    """(mu_dec, mu_norm, mu_inc, 1 - mu_dec, 1 - mu_inc): the memberships the entries use."""
+    dec, norm, inc = memberships(z, w)
+    return dec, norm, inc, 1.0 - dec, 1.0 - inc
+
+
+def adaptive_thresholds(out: list[float], c0: list[float], c1: list[float], D: float) -> list[float]:
+    """thr_i = c0_i + c1_i D for the five residuals, written into ``out`` (returned)."""
+    a0, a1, a2, a3, a4 = c0
+    b0, b1, b2, b3, b4 = c1
+    out[:] = (a0 + b0 * D, a1 + b1 * D, a2 + b2 * D, a3 + b3 * D, a4 + b4 * D)
+    return out
+
+
+def all_stepped(r: list[float], r_prev: list[float], thr: list[float]) -> bool:
+    """The signature of a step of y (docs/core.md, "Position sensor"): every residual jumped
+    within one sample by more than its threshold, all with the same sign. An offset of y
+    shows its whole size in one sample; a process fault or a pressure offset builds up over
+    the window at the rate of its flow error."""
+    j0 = r[0] - r_prev[0]
+    if not abs(j0) > thr[0]:
+        return False
+    for i in range(1, N_RES):
+        ji = r[i] - r_prev[i]
+        if (ji > 0.0) != (j0 > 0.0) or abs(ji) <= thr[i]:
+            return False
+    return True
+
+
+def spool_run(run: int, y_V: float, y_V_min: float) -> int:
+    """How long the spool has kept its direction: samples with y_V > y_V_min counted
+    positive, y_V < -y_V_min negative, 0 near null (no direction)."""
+    if y_V > y_V_min:
+        return run + 1 if run > 0 else 1
+    if y_V < -y_V_min:
+        return run - 1 if run < 0 else -1
+    return 0
+
+
+def direction_of(run: int, settle: int) -> int:
+    """The direction whose symptoms may be memorised: 0 extending (y_V > 0), 1 retracting,
+    -1 none (the spool has not kept its direction for ``settle`` samples, so the residual
+    window still mixes both directions' patterns)."""
+    if run >= settle:
+        return 0
+    if -run >= settle:
+        return 1
+    return -1
+
+
+def fuzzify(r: list[float], thr: list[float], zL: list[float] | None, one_dir: bool, w: float,
+            z: list[float], zm: list[float], mus: list[list[float]], sym: list[int]) -> tuple[bool, float, bool]:
+    """Fuzzify the five residuals; returns (any symptom, degree of fault_free, fused).
+
+    In place: ``zm`` the short window's z_i = r_i / thr_i, ``z`` the fused deflection (the
+    long window's z_L,i where ``one_dir`` and it is the stronger one), ``mus`` the five
+    memberships of each fused z_i, ``sym`` its symptom -1/0/+1 (beyond the threshold).
+    The degree of fault_free is the minimum of the mu_norm (fuzzy AND). ``fused``: the long
+    window supplied at least one residual's deflection."""
+    iw = 1.0 / w
+    any_sym = False
+    ff = 1.0
+    fused = False
+    for i in range(N_RES):
+        zi = r[i] / thr[i]
+        zm[i] = zi
+        if zL is not None:
+            zl = zL[i]
+            if one_dir and abs(zl) > abs(zi):
+                zi = zl
+                fused = True
+        z[i] = zi
+        # memberships5(zi, w), written out (five per residual every sample)
+        a = (zi - 1.0) * iw
+        inc = 1.0 if a > 50.0 else (0.0 if a < -50.0 else 1.0 / (1.0 + exp(-a)))
+        a = (-zi - 1.0) * iw
+        dec = 1.0 if a > 50.0 else (0.0 if a < -50.0 else 1.0 / (1.0 + exp(-a)))
+        norm = 1.0 - inc - dec
+        if norm < 0.0:
+            norm = 0.0
+        m = mus[i]
+        m[0] = dec
+        m[1] = norm
+        m[2] = inc
+        m[3] = 1.0 - dec
+        m[4] = 1.0 - inc
+        if norm < ff:
+            ff = norm
+        if zi > 1.0:
+            sym[i] = 1
+            any_sym = True
+        elif zi < -1.0:
+            sym[i] = -1
+            any_sym = True
+        else:
+            sym[i] = 0
+    return any_sym, ff, fused
+
+
+def equality_degree(r: list[float], smax: float, iw: float, rL: list[float] | None = None,
+                    smaxL: float = 1.0) -> float:
+    """Degree to which the five residuals are equal (the position sensor's signature, docs/core.md):
+    1 - spread / bound fuzzified with the logistic of width 1/iw, where spread = max(r) - min(r)
+    and ``smax`` its fault-free bound; with the long window, the smaller of its own degree and
+    the short window's (a y fault enters the long residuals identically too)."""
+    a = (1.0 - (max(r) - min(r)) / smax) * iw
+    if rL is not None:
+        aL = (1.0 - (max(rL) - min(rL)) / smaxL) * iw
+        if aL < a:
+            a = aL
+    return 1.0 if a > 50.0 else (0.0 if a < -50.0 else 1.0 / (1.0 + exp(-a)))

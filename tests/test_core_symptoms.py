@@ -1,0 +1,136 @@
+"""The pieces of the diagnosis below the decision: symptoms (fuzzification, fusion, step and equality
+tests), the direction memory, the rule degrees."""
+import pickle
+
+import pytest
+
+from faultmanager.fuzzy import Diagnoser, physics_table
+from faultmanager.memory import DirectionMemory
+from faultmanager.rules import (
+    DEC,
+    INC,
+    NORM,
+    NOT_DEC,
+    NOT_INC,
+    compile_pattern,
+    fit,
+    memory_degree,
+    relaxed,
+    rule_degree,
+    strong,
+)
+from faultmanager.symptoms import (
+    adaptive_thresholds,
+    all_stepped,
+    direction_of,
+    equality_degree,
+    fuzzify,
+    memberships5,
+    spool_run,
+)
+
+THR = [1e-4] * 5
+
+
+def test_adaptive_thresholds_are_floor_plus_slope_times_travel():
+    out = [0.0] * 5
+    assert adaptive_thresholds(out, [1, 2, 3, 4, 5], [0.5] * 5, 2.0) == [2, 3, 4, 5, 6] and out == [2, 3, 4, 5, 6]
+
+
+@pytest.mark.parametrize("r, stepped", [
+    ([3e-4] * 5, True),                                  # a step of y: all five, one sign
+    ([3e-4, 3e-4, 3e-4, 3e-4, -3e-4], False),            # one against the others
+    ([3e-4, 3e-4, 3e-4, 3e-4, 0.5e-4], False),           # one below its threshold
+    ([-3e-4] * 5, True),
+    ([float("nan")] * 5, False),
+])
+def test_all_stepped(r, stepped):
+    assert all_stepped(r, [0.0] * 5, THR) == stepped
+
+
+def test_spool_run_counts_each_direction_and_stops_near_null():
+    run = 0
+    for _ in range(3):
+        run = spool_run(run, 1e-4, 2e-5)
+    assert run == 3
+    assert spool_run(run, -1e-4, 2e-5) == -1
+    assert spool_run(run, 1e-5, 2e-5) == 0
+    assert [direction_of(r, 3) for r in (3, 2, -3, -2, 0)] == [0, -1, 1, -1, -1]
+
+
+def test_fuzzify_takes_the_stronger_window_only_within_one_direction():
+    z, zm, sym = [0.0] * 5, [0.0] * 5, [0] * 5
+    mus = [[0.0] * 5 for _ in range(5)]
+    r = [0.5e-4, 2e-4, 0.0, 0.0, -2e-4]
+    zL = [3.0, 1.0, 0.0, 0.0, 0.0]
+    any_sym, ff, fused = fuzzify(r, THR, zL, False, 0.15, z, zm, mus, sym)
+    assert not fused and z == zm == [0.5, 2.0, 0.0, 0.0, -2.0] and sym == [0, 1, 0, 0, -1] and any_sym
+    assert ff == pytest.approx(min(m[NORM] for m in mus))
+    any_sym, ff, fused = fuzzify(r, THR, zL, True, 0.15, z, zm, mus, sym)
+    assert fused and z[0] == 3.0 and zm[0] == 0.5 and sym[0] == 1
+    assert mus[0] == list(memberships5(3.0, 0.15))
+
+
+def test_equality_degree_falls_with_the_spread_and_takes_the_worse_window():
+    assert equality_degree([1e-3] * 5, 1e-4, 1 / 0.15) > 0.99
+    assert equality_degree([1e-3, 1e-3, 1.2e-3, 1.2e-3, 1.2e-3], 1e-4, 1 / 0.15) < 0.01
+    assert equality_degree([1e-3] * 5, 1e-4, 1 / 0.15, [0, 0, 5e-4, 5e-4, 5e-4], 1e-4) < 0.01
+
+
+def test_memory_keeps_the_extremes_per_direction_and_counts_its_changes():
+    mem = DirectionMemory(0.15)
+    v0 = mem.version
+    assert mem.update(0, [0.5, -2.0, 0.0, 0.0, 0.1], None, False)
+    assert mem.seen == [True, False] and mem.hit == [True, False] and mem.mus[1] is None
+    v1 = mem.version
+    assert v1 > v0
+    assert not mem.update(0, [0.4, -1.0, 0.0, 0.0, 0.0], None, False)     # nothing more deflected
+    assert mem.version == v1 and mem.mem[0] == [0.5, -2.0, 0.0, 0.0, 0.1]
+    assert mem.update(1, [0.2, 0.1, 0.0, 0.0, 0.0], None, False)          # retracting seen, no symptom
+    assert mem.hit == [True, False] and mem.mus[1] is not None
+    assert not mem.update(-1, [9.0] * 5, None, False)                      # no direction: nothing memorised
+    mem.update(0, [0.0] * 5, [1.5, 0, 0, 0, 0], True)                      # the long window
+    assert mem.seenL == [True, False] and mem.hitL == [True, False] and mem.musL[0] is not None
+    mem.reset()
+    assert not mem.any_seen and mem.mus is None and mem.version > v1
+
+
+def test_patterns_relax_and_give_their_strong_entries():
+    p = compile_pattern((1, 0, -1, 0.5, None))
+    assert p == ((0, INC), (1, NORM), (2, DEC), (3, NOT_DEC))
+    assert relaxed(p) == ((0, NOT_DEC), (1, NORM), (2, NOT_INC), (3, NOT_DEC))
+    assert strong(p) == ((0, INC), (2, DEC))
+
+
+def test_rule_degree_is_the_minimum_and_memory_degree_needs_positive_evidence():
+    mus = [list(memberships5(z, 0.15)) for z in (2.0, 0.0, 0.0, 0.0, 0.0)]
+    p = compile_pattern((1, 0, 0, 0, 0))
+    assert rule_degree(p, mus) == pytest.approx(min(mus[0][INC], *(m[NORM] for m in mus[1:])))
+    # the memory: the extending direction raised r_1; a rule asking only for '0' has no evidence
+    only_zero = compile_pattern((0, 0, 0, 0, 0))
+    d_zero = memory_degree(only_zero, only_zero, (relaxed(only_zero),) * 2, (strong(only_zero),) * 2,
+                           (mus, None), (True, False))
+    d_p = memory_degree(p, p, (relaxed(p),) * 2, (strong(p),) * 2, (mus, None), (True, False))
+    assert d_zero == 0.0 and d_p > 0.9
+
+
+def test_fit_prefers_a_normal_residual_for_a_zero_entry():
+    mus = [list(memberships5(z, 0.15)) for z in (0.0,) * 5]
+    zero = compile_pattern((0, 0, 0, 0, 0))
+    weak = compile_pattern((0.5, 0.5, 0, 0, 0))
+    assert fit(zero, mus)[0] > fit(weak, mus)[0] and fit(zero, None) == (0.0, 0)
+
+
+def test_the_memory_degree_cache_is_not_part_of_the_state():
+    dg = Diagnoser(THR, physics_table(), settle=5)
+    for k in range(40):
+        dg.step([2e-4, 0.0, 0.0, 0.0, 0.0] if k > 10 else [0.0] * 5, 1e-4)
+    assert dg._mem_cache is not None
+    state = pickle.dumps(dg)
+    dg2 = pickle.loads(state)
+    assert dg2._mem_cache is None and pickle.dumps(dg2) == state
+    for k in range(40):
+        r = [2e-4, 0.0, 0.0, 3e-4 if k > 20 else 0.0, 0.0]
+        dg.step(r, -1e-4)
+        dg2.step(r, -1e-4)
+        assert dg.degrees == dg2.degrees and dg.fault_class == dg2.fault_class
