@@ -18,8 +18,8 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
+from servoaxis import campaigns as c
 from servoaxis import paths
-from servoaxis.campaigns import campaign as c
 from servoaxis.sim.metrics import expected_class
 
 ROOT = paths.ROOT
@@ -154,7 +154,7 @@ def test_expand_is_deterministic_complete_and_converts_units():
 
 def test_run_ids_do_not_depend_on_the_process():
     """Same ids in a fresh interpreter with another hash seed (no use of hash())."""
-    code = ("import json,sys; from servoaxis.campaigns import campaign as c; "
+    code = ("import json,sys; from servoaxis import campaigns as c; "
             "print(json.dumps([r.run_id for r in c.expand(json.loads(sys.argv[1]))]))")
     env = dict(os.environ, PYTHONHASHSEED="12345", PYTHONPATH=os.pathsep.join(sys.path))
     out = subprocess.run([sys.executable, "-c", code, json.dumps(SPEC)], env=env, capture_output=True,
@@ -221,7 +221,7 @@ def test_local_run_resume_loses_nothing(tmp_path):
 
 def _start_campaign(out):
     """The slow test campaign in a process group of its own, writing to ``out``."""
-    code = ("import sys, test_campaign as t; from servoaxis.campaigns.campaign import run_campaign; "
+    code = ("import sys, test_campaign as t; from servoaxis.campaigns import run_campaign; "
             "run_campaign(t.SPEC, out=sys.argv[1], run_function=t.slow_run, workers=2, progress=False)")
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
     return subprocess.Popen([sys.executable, "-c", code, str(out)], env=env, start_new_session=True)

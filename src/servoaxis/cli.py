@@ -1,7 +1,43 @@
-"""The ``servoaxis`` command line: build, run, demo, commission, campaign, report, regression, bench."""
+"""The ``servoaxis`` command line: one subcommand per tool, each with its real ``--help``.
+
+The subcommand's module is imported only when that subcommand runs (``servoaxis
+--help`` and ``servoaxis build`` do not import the simulation and plotting
+stack). A command is ``(module, help)``: the module has ``add_arguments(parser)``
+and ``run(args)``; the simple commands are defined below in this module.
+"""
 import argparse
+import importlib
 import sys
 from pathlib import Path
+
+#: name -> (module with add_arguments/run, one-line help); in the order ``servoaxis --help`` lists them
+COMMANDS = {
+    "build": (__name__ + ":build", "build every FMU into build/fmus (or --out)"),
+    "run": (__name__ + ":run", "run one closed-loop scenario from a TOML file"),
+    "demo": (__name__ + ":demo", "the paper's experiment: +2 cm offset on y at t = 10 s; plots and report"),
+    "campaign": (__name__ + ":campaign", "run a grid or random sample of scenarios (local workers or dask)"),
+    "report": (__name__ + ":report", "HTML report of a campaign results file"),
+    "regression": (__name__ + ":regression", "re-run the reference scenarios and compare (or --update them)"),
+    "bench": (__name__ + ":bench", "benchmarks: table on the terminal, out/bench/bench.json"),
+    "commission": ("servoaxis.design.commission",
+                   "fit the parity equations' parameter sets and thresholds (simulated fault-free runs)"),
+    "symptom-table": ("servoaxis.design.symptom_table",
+                      "derive the fault-symptom table by fault injection into the plant FMU"),
+    "controller-design": ("servoaxis.design.controller_design",
+                          "design the PositionController gains on the linearised plant"),
+}
+
+
+class _Simple:
+    """A command defined here: ``add_arguments`` and ``run`` as two functions."""
+
+    def __init__(self, add_arguments, run):
+        self.add_arguments = add_arguments
+        self.run = run
+
+
+def _build_args(p):
+    p.add_argument("--out", default="build/fmus", help="output folder (default build/fmus)")
 
 
 def _build(args):
@@ -9,6 +45,15 @@ def _build(args):
 
     for path in build_all(Path(args.out)):
         print(path)
+
+
+def _run_args(p):
+    p.add_argument("scenario", help="scenario TOML (see scenarios/)")
+    p.add_argument("--out", help="result CSV (default out/<name>.csv)")
+    p.add_argument("--fault-manager", choices=["fmu", "core", "none"],
+                   help="run the FaultManager as FMU (default), as the core called directly, or not at all")
+    p.add_argument("--stop-time", type=float, help="override the scenario's stop time [s]")
+    p.add_argument("--fmu-dir", help="folder of the FMUs (default build/fmus)")
 
 
 def _run(args):
@@ -29,29 +74,48 @@ def _run(args):
     print(f"result: {out}")
 
 
+def _demo_args(p):
+    p.add_argument("--out", default="out/demo", help="output folder (default out/demo)")
+    p.add_argument("--fmu-dir", help="folder of the FMUs (default build/fmus)")
+
+
 def _demo(args):
     from .reports.demo import run_demo
 
     run_demo(Path(args.out), fmu_dir=args.fmu_dir)
 
 
-def _commission(args):
-    from .design.commission import main as commission_main
-
-    commission_main(args.rest)
+def _campaign_args(p):
+    p.add_argument("spec", help="campaign TOML")
+    p.add_argument("--out", help="results file (default out/campaigns/<name>.csv); resumed if present")
+    p.add_argument("--scheduler", help="dask.distributed scheduler address, e.g. tcp://HOST:PORT")
+    p.add_argument("--workers", type=int, help="local worker processes (default: all cores)")
+    p.add_argument("--fault-manager", choices=["fmu", "core", "none"],
+                   help="override the spec's use_fault_manager (core: the core called directly, faster)")
+    p.add_argument("--fmu-dir", help="folder of the FMUs (default build/fmus)")
 
 
 def _campaign(args):
-    from .campaigns.campaign import run_campaign_file
+    from .campaigns import run_campaign_file
 
     run_campaign_file(args.spec, out=args.out, scheduler=args.scheduler, workers=args.workers,
                       fmu_dir=args.fmu_dir, use_fault_manager=args.fault_manager)
+
+
+def _report_args(p):
+    p.add_argument("results", help="a campaign's results CSV")
+    p.add_argument("--out", help="HTML file (default beside the results)")
 
 
 def _report(args):
     from .reports.campaign import write_campaign_report
 
     print(write_campaign_report(args.results, out=args.out))
+
+
+def _regression_args(p):
+    p.add_argument("--update", action="store_true", help="rewrite tests/references/ from this build")
+    p.add_argument("--fmu-dir", help="folder of the FMUs (default build/fmus)")
 
 
 def _regression(args):
@@ -61,65 +125,52 @@ def _regression(args):
                                      + (["--fmu-dir", args.fmu_dir] if args.fmu_dir else [])))
 
 
+def _bench_args(p):
+    p.add_argument("--out", default="out/bench", help="output folder (default out/bench)")
+    p.add_argument("--quick", action="store_true", help="fewer repetitions")
+
+
 def _bench(args):
     from .bench.run import run_bench
 
     run_bench(Path(args.out), quick=args.quick)
 
 
+build = _Simple(_build_args, _build)
+run = _Simple(_run_args, _run)
+demo = _Simple(_demo_args, _demo)
+campaign = _Simple(_campaign_args, _campaign)
+report = _Simple(_report_args, _report)
+regression = _Simple(_regression_args, _regression)
+bench = _Simple(_bench_args, _bench)
+
+
+def _command(name):
+    target = COMMANDS[name][0]
+    module, _, attr = target.partition(":")
+    mod = importlib.import_module(module)
+    return getattr(mod, attr) if attr else mod
+
+
+def _top_parser():
+    parser = argparse.ArgumentParser(prog="servoaxis", description=__doc__.splitlines()[0],
+                                     formatter_class=argparse.RawDescriptionHelpFormatter,
+                                     epilog="commands:\n" + "\n".join(f"  {n:<18} {h}" for n, (_, h) in COMMANDS.items())
+                                     + "\n\n`servoaxis COMMAND --help` tells each command's options.")
+    parser.add_argument("command", choices=list(COMMANDS), metavar="COMMAND")
+    return parser
+
+
 def main(argv=None):
-    parser = argparse.ArgumentParser(prog="servoaxis", description=__doc__)
-    sub = parser.add_subparsers(dest="command", required=True)
-
-    p = sub.add_parser("build", help="build every FMU into build/fmus (or --out)")
-    p.add_argument("--out", default="build/fmus")
-    p.set_defaults(func=_build)
-
-    p = sub.add_parser("run", help="run one closed-loop scenario from a TOML file")
-    p.add_argument("scenario", help="scenario TOML (see scenarios/)")
-    p.add_argument("--out", help="result CSV (default out/<name>.csv)")
-    p.add_argument("--fault-manager", choices=["fmu", "core", "none"],
-                   help="run the FaultManager as FMU (default), as the core called directly, or not at all")
-    p.add_argument("--stop-time", type=float)
-    p.add_argument("--fmu-dir", help="folder of the FMUs (default build/fmus)")
-    p.set_defaults(func=_run)
-
-    p = sub.add_parser("demo", help="the paper's experiment: +2 cm offset on y at t = 10 s; plots and report")
-    p.add_argument("--out", default="out/demo")
-    p.add_argument("--fmu-dir")
-    p.set_defaults(func=_demo)
-
-    p = sub.add_parser("commission", help="fit the parity equations' parameter sets at several temperatures")
-    p.add_argument("rest", nargs=argparse.REMAINDER, help="arguments of servoaxis.design.commission")
-    p.set_defaults(func=_commission)
-
-    p = sub.add_parser("campaign", help="run a grid or random sample of scenarios (local workers or dask)")
-    p.add_argument("spec", help="campaign TOML")
-    p.add_argument("--out", help="results file (default out/campaigns/<name>.csv); resumed if present")
-    p.add_argument("--scheduler", help="dask.distributed scheduler address, e.g. tcp://HOST:PORT")
-    p.add_argument("--workers", type=int, help="local worker processes (default: all cores)")
-    p.add_argument("--fault-manager", choices=["fmu", "core", "none"],
-                   help="override the spec's use_fault_manager (core: the core called directly, faster)")
-    p.add_argument("--fmu-dir")
-    p.set_defaults(func=_campaign)
-
-    p = sub.add_parser("report", help="HTML report of a campaign results file")
-    p.add_argument("results")
-    p.add_argument("--out", help="HTML file (default beside the results)")
-    p.set_defaults(func=_report)
-
-    p = sub.add_parser("regression", help="re-run the reference scenarios and compare (or --update them)")
-    p.add_argument("--update", action="store_true", help="rewrite tests/references/ from this build")
-    p.add_argument("--fmu-dir")
-    p.set_defaults(func=_regression)
-
-    p = sub.add_parser("bench", help="benchmarks: table on the terminal, out/bench/bench.json")
-    p.add_argument("--out", default="out/bench")
-    p.add_argument("--quick", action="store_true", help="fewer repetitions")
-    p.set_defaults(func=_bench)
-
-    args = parser.parse_args(argv)
-    args.func(args)
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if not argv or argv[0] not in COMMANDS:
+        _top_parser().parse_args(argv[:1] or ["--help"])
+        return 2
+    name = argv[0]
+    cmd = _command(name)
+    parser = argparse.ArgumentParser(prog=f"servoaxis {name}", description=COMMANDS[name][1])
+    cmd.add_arguments(parser)
+    return cmd.run(parser.parse_args(argv[1:]))
 
 
 if __name__ == "__main__":

@@ -82,7 +82,7 @@ def campaign_runs_per_min(fmu_dir, workers, n_runs, stop_time, mode="fmu"):
     """Throughput of run_campaign with ``workers`` local workers on a small fault-free spec."""
     import tempfile
 
-    from ..campaigns.campaign import run_campaign
+    from ..campaigns import run_campaign
 
     spec = {"name": "bench", "seed": 0, "use_fault_manager": mode, "retries": 0,
             "defaults": {"T_0": 1e-3, "trajectory": PAPER_TRAJECTORY},

@@ -418,8 +418,8 @@ def commission(temperatures_C=(20, 30, 40, 50, 60), fit_time=30.0, val_time=60.0
     return data
 
 
-def main(argv=None):
-    ap = argparse.ArgumentParser(prog="servoaxis commission", description=__doc__.splitlines()[0])
+def add_arguments(ap):
+    """The options of the simulation-based commissioning."""
     ap.add_argument("--out", help="commissioning file (default src/faultmanager/data/commissioning.json)")
     ap.add_argument("--temperatures", type=float, nargs="+", default=[20, 30, 40, 50, 60],
                     help="fluid start temperatures [degC]")
@@ -434,7 +434,16 @@ def main(argv=None):
     ap.add_argument("--add-long", action="store_true",
                     help="only add the long window's thresholds and spread bound to the existing file")
     ap.add_argument("--W-long", type=int, help="long residual window [samples] (default Params.W_long)")
-    a = ap.parse_args(argv)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="servoaxis commission", description=__doc__.splitlines()[0])
+    add_arguments(ap)
+    run(ap.parse_args(argv))
+
+
+def run(a):
+    """Commission on simulated runs of the plant FMU and write the commissioning file."""
     params = Params(W=a.W) if a.W else Params()
     if a.W_long is not None:
         params.W_long = a.W_long

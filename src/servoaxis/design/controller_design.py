@@ -385,11 +385,21 @@ def report(d: Design) -> str:
     return "\n".join(lines)
 
 
-def main(argv=None):
-    ap = argparse.ArgumentParser(description="design the PositionController gains")
+def add_arguments(ap):
+    """The options of ``servoaxis controller-design``."""
     ap.add_argument("--plant", default=str(PLANT_FMU), help="plant FMU (default build/fmus/HydraulicServoAxis.fmu)")
-    ap.add_argument("--write", action="store_true", help="write gains and margins into fmus/PositionController/modelDescription.xml")
-    args = ap.parse_args(argv)
+    ap.add_argument("--write", action="store_true",
+                    help="write gains and margins into fmus/PositionController/modelDescription.xml")
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="servoaxis controller-design", description="design the PositionController gains")
+    add_arguments(ap)
+    run(ap.parse_args(argv))
+
+
+def run(args):
+    """Design the gains on the linearised plant, print the margins, optionally write them."""
     d = design(Path(args.plant))
     print(report(d))
     if args.write:

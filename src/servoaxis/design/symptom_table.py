@@ -338,15 +338,26 @@ def write_markdown(table, runs, path, table_long=None):
     Path(path).write_text("\n".join(lines) + "\n")
 
 
+def add_arguments(ap):
+    """The options of ``servoaxis symptom-table``."""
+    ap.add_argument("--out", default=str(CORE_DATA / "symptom_table.json"),
+                    help="the table file the core reads (default: the core's data/symptom_table.json)")
+    ap.add_argument("--doc", default=str(DOCS / "fault_symptom_table.md"),
+                    help="the markdown comparison with the paper's Table 1 (default docs/fault_symptom_table.md)")
+    ap.add_argument("--quick", action="store_true", help="a few short runs (a smoke test, not for use)")
+    ap.add_argument("--fmu-dir", help="folder of the plant and controller FMUs (default build/fmus)")
+    ap.add_argument("--workers", type=int, default=2, help="parallel simulations (default 2)")
+    ap.add_argument("--from-runs", help="recombine the runs of an earlier output file (no simulation)")
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="servoaxis symptom-table", description=__doc__.splitlines()[0])
-    ap.add_argument("--out", default=str(CORE_DATA / "symptom_table.json"))
-    ap.add_argument("--doc", default=str(DOCS / "fault_symptom_table.md"))
-    ap.add_argument("--quick", action="store_true")
-    ap.add_argument("--fmu-dir")
-    ap.add_argument("--workers", type=int, default=2)
-    ap.add_argument("--from-runs", help="recombine the runs of an earlier output file (no simulation)")
-    a = ap.parse_args(argv)
+    add_arguments(ap)
+    run(ap.parse_args(argv))
+
+
+def run(a):
+    """Derive the table (or recombine earlier runs) and write the table file and its markdown."""
     if a.from_runs:
         runs = json.loads(Path(a.from_runs).read_text())["runs"]
         table = table_from_runs(runs)

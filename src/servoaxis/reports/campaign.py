@@ -14,8 +14,10 @@ from pathlib import Path
 
 from faultmanager.classes import PAPER_TABLE
 
-from ..campaigns import campaign
+from .. import campaigns as campaign
+from ..campaigns import summary as campaign_summary
 from ..paths import CORE_DATA, ROOT
+from ..sim.metrics import class_names
 from .html import figure, page, table
 
 #: the paper's Table 1 (fault-symptom table): the core's reference copy.
@@ -101,7 +103,7 @@ def derived_table(folder=None):
 
 
 def _find_table(data, depth=0):
-    names = set(PAPER_TABLE1) | set(campaign.INTERFACE_CLASSES.values())
+    names = set(PAPER_TABLE1) | set(class_names().values())
     if isinstance(data, dict):
         rows = {k: _entry(v) for k, v in data.items() if k in names}
         if sum(v is not None for v in rows.values()) >= 3:
@@ -333,7 +335,7 @@ def write_campaign_report(results, out=None, derived_dir=None):
     rows = []
     for c in s["criteria"]:
         verdict = {True: ("pass", "pass"), False: ("FAIL", "fail"), None: ("not measured", None)}[c["pass"]]
-        rows.append([_cell(c["criterion"], "l"), _cell(campaign._fmt(c["value"])), _cell(c["target"]),
+        rows.append([_cell(c["criterion"], "l"), _cell(campaign_summary._fmt(c["value"])), _cell(c["target"]),
                      _cell(verdict[0], verdict[1]), _cell(c["note"])])
     body += ["<h2>Acceptance criteria (issue 5)</h2>",
              _raw_table(["criterion", "value", "target", "result", "note"], rows)]
@@ -350,27 +352,27 @@ def write_campaign_report(results, out=None, derived_dir=None):
         ["runs (ok / failed)", f"{s['ok']} / {s['failed']}"],
         ["fault-free runs", fa["fault_free_runs"]["runs"]],
         ["false alarms in fault-free runs", fa["fault_free_runs"]["count"]],
-        ["false alarms per hour (fault-free runs)", campaign._fmt(fa["fault_free_runs"]["alarms_per_hour"])],
+        ["false alarms per hour (fault-free runs)", campaign_summary._fmt(fa["fault_free_runs"]["alarms_per_hour"])],
         ["alarm time per hour of fault-free operation (fault-free runs) [s/h]",
-         campaign._fmt(fa["fault_free_runs"]["alarm_time_per_hour_s"])],
+         campaign_summary._fmt(fa["fault_free_runs"]["alarm_time_per_hour_s"])],
         ["false alarms before onset, all runs", fa["all_runs_before_onset"]["count"]],
         ["alarm time per hour before onset, all runs [s/h]",
-         campaign._fmt(fa["all_runs_before_onset"]["alarm_time_per_hour_s"])],
+         campaign_summary._fmt(fa["all_runs_before_onset"]["alarm_time_per_hour_s"])],
         ["detected faulty runs", iso["detected_runs"]],
         ["correct isolation, Table 1 faults (ambiguity pair counted / strict)",
-         f"{campaign._pct(iso['correct_rate_table1'])} / {campaign._pct(iso['correct_rate_table1_strict'])}"],
+         f"{campaign_summary._pct(iso['correct_rate_table1'])} / {campaign_summary._pct(iso['correct_rate_table1_strict'])}"],
         ["correct isolation, all detected faults (lenient / strict)",
-         f"{campaign._pct(iso['correct_rate_all'])} / {campaign._pct(iso['correct_rate_all_strict'])}"],
+         f"{campaign_summary._pct(iso['correct_rate_all'])} / {campaign_summary._pct(iso['correct_rate_all_strict'])}"],
         ["soft-sensor switches (position-sensor faults / other runs)", f"{ss['switched']} / {ss['spurious_switches']}"],
     ]
     for k in ("y_C_error_1s", "y_C_error_10s", "y_C_error_60s", "y_C_rms_10s"):
         st = ss[k + "_m"]
         summary_rows.append([f"|y_C - y_true| {k[4:]} after the switch: median / max [mm]",
-                             f"{campaign._mm(st['median'])} / {campaign._mm(st['max'])} ({st['n']} runs)"])
+                             f"{campaign_summary._mm(st['median'])} / {campaign_summary._mm(st['max'])} ({st['n']} runs)"])
     body += ["<h2>Summary</h2>", table(summary_rows, ["figure", "value"])]
 
     # detection per class
-    rows = [[k, v["runs"], v["detected"], campaign._pct(v["rate"]), v["isolated_correct"],
+    rows = [[k, v["runs"], v["detected"], campaign_summary._pct(v["rate"]), v["isolated_correct"],
              _fmt_ms(v["detection_delay_s"]["median"]), _fmt_ms(v["detection_delay_s"]["p95"]),
              _fmt_ms(v["isolation_delay_s"]["median"])]
             for k, v in s["detection_per_class"].items()]
@@ -380,8 +382,8 @@ def write_campaign_report(results, out=None, derived_dir=None):
 
     # curves
     body.append("<h2>Detection rate against offset magnitude</h2>")
-    rows = [[k, campaign._pct(v["both_signs"]), campaign._pct(v["pos"]), campaign._pct(v["neg"]),
-             campaign._pct(v["isolated"])] for k, v in s["smallest_detectable_fs"].items()]
+    rows = [[k, campaign_summary._pct(v["both_signs"]), campaign_summary._pct(v["pos"]), campaign_summary._pct(v["neg"]),
+             campaign_summary._pct(v["isolated"])] for k, v in s["smallest_detectable_fs"].items()]
     body.append(f"<p>Smallest detectable offset (fraction of full scale): the smallest tested magnitude "
                 f"detected in at least {100 * s['rate_threshold']:g} % of the runs there and at every larger "
                 "tested magnitude.</p>")

@@ -54,10 +54,3 @@ def write_demo_report(path, scenario, metrics, figures):
     body += [figure(p, caption, path.parent) for caption, p in figures.items()]
     path.write_text(page("servoaxis: the paper's experiment", "\n".join(body)))
     return path
-
-
-def write_campaign_report(results, out=None):
-    """The HTML page of a campaign results file (see harness.campaign_report)."""
-    from .campaign_report import write_campaign_report as write
-
-    return write(results, out=out)

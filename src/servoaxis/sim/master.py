@@ -297,6 +297,191 @@ class Scenario:
         return cls.from_dict(data)
 
 
+class _FaultManagerPart:
+    """The FaultManager's share of one sample, as one call ``step(k, tk, row) -> status``: the
+    sensors of the plant's row in, the outputs into the row, y_C for the controller at
+    ``yc_address(k, row)``."""
+
+    names: list = []
+
+    def free(self):
+        pass
+
+
+class _NoFaultManager(_FaultManagerPart):
+    """Without a FaultManager the controller gets the raw y (y_C = y)."""
+
+    def __init__(self, y_off):
+        self.y_off = y_off
+        self.step = None
+
+    def yc_address(self, k, row):
+        return row + self.y_off
+
+
+class _FmuFaultManager(_FaultManagerPart):
+    """FaultManager.fmu: its FMI calls bound as C partials on the rows of the data array."""
+
+    def __init__(self, fmu_dir, scenario, T_0):
+        fm_params = dict(scenario.fault_manager or {})
+        fm_params.setdefault("T_0", T_0)
+        fm_params.setdefault("u_available", True)    # the loop hands it u(k-1), see the module docstring
+        self.slave = Slave(fmu_dir / "FaultManager.fmu", "fault_manager", fm_params)
+        self.inputs = self.slave.ports(list(SENSORS))
+        self.reader = _Reader(self.slave, self.slave.outputs())
+        self.names = self.reader.names
+
+    def bind(self, data, plant_col, sensor_index, n_plant, T_0):
+        """Bind the calls to the rows of ``data`` (the plant's columns from ``plant_col``)."""
+        f8 = data.itemsize
+        fm_col = 3 + n_plant
+        self.reads = self.reader.raw_reads(fm_col)
+        self.int_reads = self.reader.raw_int_reads(fm_col, len(data))
+        self.ints = [(get, a.ctypes.data, a.strides[0]) for get, a, _ in self.int_reads]
+        order = _concat(idx for _, idx in self.inputs)
+        self.set_sensors = _raw_set(self.slave, [SENSORS[i] for i in order])
+        cols = [plant_col + sensor_index[i] for i in order]
+        self.contiguous = cols == list(range(cols[0], cols[0] + len(cols)))
+        self.sensor_off = cols[0] * f8
+        self.sensor_cols = cols
+        self.sensor_buf = (ctypes.c_double * len(cols))()
+        self.yc_off = (fm_col + self.names.index("y_C")) * f8
+        self.do_step = self.slave.raw_do_step()
+        self.set_u = _raw_set(self.slave, ["u"])
+        self.u_zero = (ctypes.c_double * 1)()   # u(-1): the valve starts closed
+        self.u_off = 2 * f8
+        self.row_bytes = data.strides[0]
+        self.data = data
+        self.T_0 = T_0
+        self.step = self._step
+
+    def _step(self, k, tk, row):
+        if self.contiguous:
+            st = self.set_sensors(row + self.sensor_off)
+        else:
+            values = self.data[k]
+            buf = self.sensor_buf
+            for j, col in enumerate(self.sensor_cols):
+                buf[j] = values[col]
+            st = self.set_sensors(ctypes.addressof(buf))
+        st |= self.set_u(row - self.row_bytes + self.u_off if k else ctypes.addressof(self.u_zero))
+        st |= self.do_step(tk, self.T_0, 1)
+        for get, off in self.reads:
+            st |= get(row + off)
+        for get, a_base, a_row in self.ints:
+            st |= get(a_base + k * a_row)
+        if st > 1:
+            _check(st, self.slave, tk)
+        return st
+
+    def yc_address(self, k, row):
+        return row + self.yc_off
+
+    def free(self):
+        self.slave.free()
+
+
+class _CoreFaultManager(_FaultManagerPart):
+    """The core called directly, behind the same per-sample call."""
+
+    def __init__(self, scenario, T_0):
+        self.core = CoreFaultManager(dict({"u_available": True}, **(scenario.fault_manager or {}), T_0=T_0))
+        self.names = self.core.names
+        self.yc = (ctypes.c_double * 1)()
+        self.yc_addr = ctypes.addressof(self.yc)
+
+    def bind(self, data, plant_col, sensor_index, n_plant, T_0):
+        self.data = data
+        self.cols = slice(3 + n_plant, 3 + n_plant + len(self.names))
+        self.sensor_cols = [plant_col + i for i in sensor_index]
+        self.yc_index = self.names.index("y_C")
+        self.step = self._step
+
+    def _step(self, k, tk, row):
+        data = self.data
+        values = data[k]
+        out = self.core.step([values[c] for c in self.sensor_cols], data[k - 1, 2] if k else 0.0)
+        data[k, self.cols] = out
+        self.yc[0] = out[self.yc_index]
+        return 0
+
+    def yc_address(self, k, row):
+        return self.yc_addr
+
+
+def _fault_manager(mode, fmu_dir, scenario, T_0, y_off):
+    if mode == "fmu":
+        return _FmuFaultManager(fmu_dir, scenario, T_0)
+    if mode == "core":
+        return _CoreFaultManager(scenario, T_0)
+    if mode == "none":
+        return _NoFaultManager(y_off)
+    raise ValueError(f"use_fault_manager must be 'fmu', 'core' or 'none', not {mode!r}")
+
+
+def _loop(data, times, T_0, plant, plant_reads, plant_ints, fm, controller):
+    """The per-sample loop (see the module docstring), in place on the rows of ``data``: every FMI
+    call reads its Real values from, or writes them to, their column of row k (a pointer into
+    ``data``), so a step allocates nothing and copies nothing. The return codes of one sample are
+    OR'ed per FMU and checked once (see _check)."""
+    ctrl_set_ref, ctrl_set_yc, ctrl_step, ctrl_get_u, plant_set_u, plant_step = controller
+    row_bytes = data.strides[0]
+    base = data.ctypes.data
+    u_off = 2 * data.itemsize
+    fm_step = fm.step
+    yc_address = fm.yc_address
+    isfinite = math.isfinite
+    last = len(times) - 1
+    for k in range(len(times)):
+        tk = times[k]
+        row = base + k * row_bytes
+        st = 0
+        for get, off in plant_reads:
+            st |= get(row + off)
+        for get, a_base, a_row in plant_ints:
+            st |= get(a_base + k * a_row)
+        if st > 1:
+            _check(st, plant, tk)
+        if fm_step is not None:
+            fm_step(k, tk, row)
+        st = ctrl_set_ref(row + 8) | ctrl_set_yc(yc_address(k, row)) | ctrl_step(tk, T_0, 1) | ctrl_get_u(row + u_off)
+        if st > 1:
+            _check(st, controller.slave, tk)
+        # Without a FaultManager a lost sensor (NaN) makes u NaN: close
+        # the valve rather than hand NaN to the plant.
+        if not isfinite(data[k, 2]):
+            data[k, 2] = 0.0
+        if k < last:
+            st = plant_set_u(row + u_off) | plant_step(tk, T_0, 1)
+            if st > 1:
+                _check(st, plant, tk)
+
+
+class _ControllerCalls(tuple):
+    """(set y_ref, set y_C, doStep, get u) of the controller and (set u, doStep) of the plant."""
+
+    slave = None
+
+
+def _controller_calls(controller, plant):
+    calls = _ControllerCalls((_raw_set(controller, ["y_ref"]), _raw_set(controller, ["y_C"]),
+                              controller.raw_do_step(), _raw_get(controller, ["u"]),
+                              _raw_set(plant, ["u"]), plant.raw_do_step()))
+    calls.slave = controller
+    return calls
+
+
+def _structured(data, names, record):
+    if record is not None:
+        keep = ["time"] + [name for name in names[1:] if name in set(record)]
+        idx = [names.index(name) for name in keep]
+        data, names = data[:, idx], keep
+    result = np.empty(len(data), dtype=[(name, "f8") for name in names])
+    for j, name in enumerate(names):
+        result[name] = data[:, j]
+    return result
+
+
 def simulate(scenario, fmu_dir=None, record=None):
     """Run ``scenario`` in closed loop; returns the recorded structured array.
 
@@ -308,156 +493,34 @@ def simulate(scenario, fmu_dir=None, record=None):
     n = int(round(scenario.stop_time / T_0)) + 1
     t = np.arange(n) * T_0
     y_ref = trajectories.make(scenario.trajectory, t)
-
     plant = Slave(fmu_dir / "HydraulicServoAxis.fmu", "plant", scenario.plant)
     controller = Slave(fmu_dir / "PositionController.fmu", "controller", scenario.controller)
-    mode = scenario.use_fault_manager
     fm = None
     try:
-        if mode == "fmu":
-            fm_params = dict(scenario.fault_manager or {})
-            fm_params.setdefault("T_0", T_0)
-            fm_params.setdefault("u_available", True)    # the loop hands it u(k-1), see below
-            fm = Slave(fmu_dir / "FaultManager.fmu", "fault_manager", fm_params)
-            fm_in = fm.ports(list(SENSORS))
-            fm_out = _Reader(fm, fm.outputs())
-            fm_names = fm_out.names
-        elif mode == "core":
-            fm = CoreFaultManager(dict({"u_available": True}, **(scenario.fault_manager or {}), T_0=T_0))
-            fm_names = fm.names
-        elif mode != "none":
-            raise ValueError(f"use_fault_manager must be 'fmu', 'core' or 'none', not {mode!r}")
-        else:
-            fm_names = []
-
         plant_out = _Reader(plant, plant.outputs())
-        (plant_u, _), = plant.ports(["u"])
-        (ctrl_in, _), = controller.ports(["y_ref", "y_C"])
-        (ctrl_u, _), = controller.ports(["u"])
-        sensor_index = [plant_out.names.index(s) for s in SENSORS]
-        y_index = plant_out.names.index("y")
-        yc_index = fm_names.index("y_C") if fm_names else None
-
-        names = ["time", "y_ref", "u"] + plant_out.names + fm_names
+        plant_col = 3
+        fm = _fault_manager(scenario.use_fault_manager, fmu_dir, scenario, T_0,
+                            (plant_col + plant_out.names.index("y")) * 8)
+        names = ["time", "y_ref", "u"] + plant_out.names + fm.names
         data = np.empty((n, len(names)))
         data[:, 0] = t
         data[:, 1] = y_ref
-        n_plant = len(plant_out.names)
-        plant_col = 3
-
-        # The loop works in place on the rows of ``data``: every FMI call reads
-        # its Real values from, or writes them to, their column of row k (a
-        # pointer into ``data``), so a step allocates nothing and copies nothing.
-        row_bytes = data.strides[0]
-        base = data.ctypes.data
-        f8 = data.itemsize
-        plant_reads = plant_out.raw_reads(plant_col)
-        int_reads = plant_out.raw_int_reads(plant_col, n)
-        plant_ints = [(get, a.ctypes.data, a.strides[0]) for get, a, _ in int_reads]
-        u_off = 2 * f8
-        y_off = (plant_col + y_index) * f8
-        if mode == "fmu":
-            fm_col = 3 + n_plant
-            fm_reads = fm_out.raw_reads(fm_col)
-            fm_int_reads = fm_out.raw_int_reads(fm_col, n)
-            int_reads += fm_int_reads
-            fm_ints = [(get, a.ctypes.data, a.strides[0]) for get, a, _ in fm_int_reads]
-            fm_set = _raw_set(fm, [SENSORS[i] for i in _concat(idx for _, idx in fm_in)])
-            sensor_cols = [plant_col + sensor_index[i] for i in _concat(idx for _, idx in fm_in)]
-            contiguous = sensor_cols == list(range(sensor_cols[0], sensor_cols[0] + len(sensor_cols)))
-            sensor_off = sensor_cols[0] * f8
-            sensor_buf = (ctypes.c_double * len(sensor_cols))()
-            yc_off = (fm_col + yc_index) * f8
-            fm_step = fm.raw_do_step()
-            fm_set_u = _raw_set(fm, ["u"])
-            u_zero = (ctypes.c_double * 1)()   # u(-1): the valve starts closed
-        elif mode == "core":
-            fm_cols = slice(3 + n_plant, len(names))
-            sensor_cols = [plant_col + i for i in sensor_index]
-            yc_off = None
-        else:
-            yc_off = y_off
-        ctrl_set_ref = _raw_set(controller, ["y_ref"])
-        ctrl_set_yc = _raw_set(controller, ["y_C"])
-        ctrl_get_u = _raw_get(controller, ["u"])
-        ctrl_step = controller.raw_do_step()
-        plant_set_u = _raw_set(plant, ["u"])
-        plant_step = plant.raw_do_step()
-        isfinite = math.isfinite
-        times = t.tolist()
-        ctrl_in_buf = (ctypes.c_double * 1)()
-        last = n - 1
-
-        # The return codes of one sample are OR'ed per FMU and checked once (see _check).
-        for k in range(n):
-            tk = times[k]
-            row = base + k * row_bytes
-            st = 0
-            for get, off in plant_reads:
-                st |= get(row + off)
-            for get, a_base, a_row in plant_ints:
-                st |= get(a_base + k * a_row)
-            if st > 1:
-                _check(st, plant, tk)
-            if mode == "fmu":
-                if contiguous:
-                    st = fm_set(row + sensor_off)
-                else:
-                    values = data[k]
-                    for j, col in enumerate(sensor_cols):
-                        sensor_buf[j] = values[col]
-                    st = fm_set(ctypes.addressof(sensor_buf))
-                st |= fm_set_u(row - row_bytes + u_off if k else ctypes.addressof(u_zero))
-                st |= fm_step(tk, T_0, 1)
-                for get, off in fm_reads:
-                    st |= get(row + off)
-                for get, a_base, a_row in fm_ints:
-                    st |= get(a_base + k * a_row)
-                if st > 1:
-                    _check(st, fm, tk)
-                y_off_k = row + yc_off
-            elif mode == "core":
-                values = data[k]
-                out = fm.step([values[c] for c in sensor_cols], data[k - 1, 2] if k else 0.0)
-                data[k, fm_cols] = out
-                y_off_k = None
-                y_C = out[yc_index]
-            else:
-                y_off_k = row + y_off
-            st = ctrl_set_ref(row + 8)
-            if y_off_k is None:
-                ctrl_in_buf[0] = y_C
-                st |= ctrl_set_yc(ctypes.addressof(ctrl_in_buf))
-            else:
-                st |= ctrl_set_yc(y_off_k)
-            st |= ctrl_step(tk, T_0, 1)
-            st |= ctrl_get_u(row + u_off)
-            if st > 1:
-                _check(st, controller, tk)
-            # Without a FaultManager a lost sensor (NaN) makes u NaN: close
-            # the valve rather than hand NaN to the plant.
-            if not isfinite(data[k, 2]):
-                data[k, 2] = 0.0
-            if k < last:
-                st = plant_set_u(row + u_off) | plant_step(tk, T_0, 1)
-                if st > 1:
-                    _check(st, plant, tk)
-        for _get, values, cols in int_reads:
+        sensor_index = [plant_out.names.index(s) for s in SENSORS]
+        if fm.names:
+            fm.bind(data, plant_col, sensor_index, len(plant_out.names), T_0)
+        plant_int_reads = plant_out.raw_int_reads(plant_col, n)
+        plant_ints = [(get, a.ctypes.data, a.strides[0]) for get, a, _ in plant_int_reads]
+        _loop(data, t.tolist(), T_0, plant, plant_out.raw_reads(plant_col), plant_ints, fm,
+              _controller_calls(controller, plant))
+        # the Integer/Boolean outputs were read into int32 rows: into their float64 columns once
+        for _get, values, cols in plant_int_reads + getattr(fm, "int_reads", []):
             data[:, cols] = values
     finally:
         plant.free()
         controller.free()
-        if mode == "fmu" and fm is not None:
+        if fm is not None:
             fm.free()
-
-    if record is not None:
-        keep = ["time"] + [name for name in names[1:] if name in set(record)]
-        idx = [names.index(name) for name in keep]
-        data, names = data[:, idx], keep
-    result = np.empty(n, dtype=[(name, "f8") for name in names])
-    for j, name in enumerate(names):
-        result[name] = data[:, j]
-    return result
+    return _structured(data, names, record)
 
 
 def write_result(path, result):

@@ -1,0 +1,3 @@
+from servoaxis.cli import main
+
+raise SystemExit(main())

@@ -1,0 +1,198 @@
+"""Where the runs execute: local worker processes (a dead worker costs only its run) or dask.distributed."""
+import multiprocessing
+import signal
+import time
+from pathlib import Path
+
+from .runs import execute
+
+
+def _worker_loop(conn):
+    """A local worker process: receive (function, run_id, scenario, fmu_dir), send back the row."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's business
+    while True:
+        try:
+            task = conn.recv()
+        except EOFError:
+            return
+        if task is None:
+            return
+        row = execute(*task)
+        try:
+            conn.send(row)
+        except (BrokenPipeError, OSError):   # the campaign is gone: nothing to report to
+            return
+
+
+class LocalPool:
+    """N worker processes, one run each at a time, so a dead worker is pinned on its run.
+
+    (concurrent.futures.ProcessPoolExecutor marks the whole pool broken when
+    one worker dies and fails every pending future with it.)
+    """
+
+    def __init__(self, n, context="spawn"):
+        self.ctx = multiprocessing.get_context(context)
+        self.n = n
+        self.workers = [self._start() for _ in range(n)]
+
+    def _start(self):
+        parent, child = self.ctx.Pipe()
+        proc = self.ctx.Process(target=_worker_loop, args=(child,), daemon=True)
+        proc.start()
+        child.close()
+        return {"proc": proc, "conn": parent, "task": None, "started": None}
+
+    def run(self, tasks, on_result, timeout=None):
+        """Run ``tasks`` (list of (key, payload)); call ``on_result(key, row_or_None, error)``.
+
+        ``on_result`` may return a new (key, payload) to queue (a retry).
+        """
+        from multiprocessing.connection import wait
+
+        queue = list(tasks)[::-1]
+        while queue or any(w["task"] for w in self.workers):
+            for i, w in enumerate(self.workers):
+                if w["task"] is None and queue:
+                    key, payload = queue.pop()
+                    try:
+                        w["conn"].send(payload)
+                    except (BrokenPipeError, OSError):
+                        self._replace(i)
+                        queue.append((key, payload))
+                        continue
+                    w["task"], w["started"] = key, time.monotonic()
+            busy = [w for w in self.workers if w["task"]]
+            handles = [w["conn"] for w in busy] + [w["proc"].sentinel for w in busy]
+            ready = set(wait(handles, timeout=1.0))
+            for i, w in enumerate(self.workers):
+                if not w["task"]:
+                    continue
+                key, row, error = w["task"], None, None
+                if w["conn"] in ready or w["proc"].sentinel in ready:
+                    try:
+                        if w["conn"].poll():
+                            row = w["conn"].recv()
+                    except (EOFError, OSError):
+                        row = None
+                    if row is None:
+                        if w["proc"].sentinel in ready or not w["proc"].is_alive():
+                            w["proc"].join(1.0)
+                            error = _death_message(w["proc"].exitcode)
+                        else:
+                            continue
+                elif timeout and time.monotonic() - w["started"] > timeout:
+                    w["proc"].kill()
+                    w["proc"].join(5.0)
+                    error = f"timeout after {timeout:g} s (worker killed)"
+                else:
+                    continue
+                w["task"] = None
+                if error:
+                    self._replace(i)
+                again = on_result(key, row, error)
+                if again:
+                    queue.append(again)
+
+    def _replace(self, i):
+        w = self.workers[i]
+        try:
+            w["conn"].close()
+        except OSError:
+            pass
+        if w["proc"].is_alive():
+            w["proc"].kill()
+        w["proc"].join(5.0)
+        self.workers[i] = self._start()
+
+    def close(self, kill=False):
+        """Stop the workers: after their current run, or at once with ``kill``."""
+        for w in self.workers:
+            if kill:
+                w["proc"].kill()
+                continue
+            try:
+                w["conn"].send(None)
+            except (BrokenPipeError, OSError):
+                pass
+        for w in self.workers:
+            w["proc"].join(5.0)
+            if w["proc"].is_alive():
+                w["proc"].kill()
+                w["proc"].join()
+
+
+def _terminate_as_exit():
+    """SIGTERM raises SystemExit (so the workers are stopped); returns the previous handler."""
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        return None
+
+    def handler(signum, frame):
+        raise SystemExit(128 + signum)
+
+    return signal.signal(signal.SIGTERM, handler)
+
+
+def _death_message(code):
+    if code is None:
+        return "worker died"
+    if code < 0:
+        try:
+            return f"worker died from signal {signal.Signals(-code).name}"
+        except ValueError:
+            return f"worker died from signal {-code}"
+    return f"worker exited with code {code}"
+
+
+def _fmu_bundle(fmu_dir):
+    """The FMUs of ``fmu_dir`` as {file name: bytes}, or None if there are none."""
+    folder = Path(fmu_dir)
+    files = sorted(folder.glob("*.fmu")) if folder.is_dir() else []
+    return {f.name: f.read_bytes() for f in files} or None
+
+
+def _run_dask(scheduler, items, on_result, ship_fmus, fmu_dir, run_function):
+    from distributed import Client, as_completed
+    from distributed.scheduler import KilledWorker
+
+    client = Client(scheduler) if isinstance(scheduler, str) else scheduler
+    try:
+        target = fmu_dir
+        if ship_fmus:
+            bundle = _fmu_bundle(fmu_dir)
+            if bundle:
+                target = client.scatter([bundle], broadcast=True, hash=False)[0]
+        attempt = {}
+
+        def submit(key):
+            attempt[key] = attempt.get(key, 0) + 1
+            run_id, scenario = items[key]
+            return client.submit(execute, run_function, run_id, scenario, target,
+                                 key=f"servoaxis-run-{run_id}-{attempt[key]}-{time.time_ns()}",
+                                 pure=False, retries=0)
+
+        futures = {}
+        for key in items:
+            futures[submit(key)] = key
+        ac = as_completed(list(futures))
+        for fut in ac:
+            key = futures.pop(fut)
+            row, error, final = None, None, False
+            try:
+                row = fut.result()
+            except KilledWorker as exc:
+                # the scheduler has already re-run it on allowed-failures workers
+                error, final = f"worker died (dask KilledWorker: {exc})", True
+            except Exception as exc:  # noqa: BLE001 - lost worker/connection: retried below
+                error = f"{type(exc).__name__}: {exc}"
+            fut.release()
+            again = on_result(key, row, error, final=final)
+            if again:
+                new = submit(key)
+                futures[new] = key
+                ac.add(new)
+    finally:
+        if isinstance(scheduler, str):
+            client.close()
