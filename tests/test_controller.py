@@ -101,7 +101,9 @@ def test_control_law_sampling_saturation_nan(ctrl):
     kp = float(ctrl.var["K_p"].start)
     u_ov = float(ctrl.var["u_overlap"].start)
     e_ov = float(ctrl.var["e_overlap"].start)
-    u_of = lambda: c.getReal([vr["u"]])[0]
+    def u_of():
+        return c.getReal([vr["u"]])[0]
+
     e = 1e-4
     c.setReal([vr["y_ref"], vr["y_C"]], [0.15, 0.15 - e])
     assert u_of() == 0.0                         # held until the next sample
@@ -131,7 +133,9 @@ def test_control_law_sampling_saturation_nan(ctrl):
 
 def test_closed_loop_follows_sine(plant, ctrl):
     """0.5 Hz sine over a quarter of the stroke (75 mm peak to peak) around mid-stroke."""
-    y_ref = lambda t: 0.15 + 0.0375 * math.sin(2 * math.pi * 0.5 * t)
+    def y_ref(t):
+        return 0.15 + 0.0375 * math.sin(2 * math.pi * 0.5 * t)
+
     r = closed_loop(plant, ctrl, y_ref, 6.0, plant_start={"y_start": 0.15})
     sel = r[:, 0] > 1.0
     e = r[sel, 1] - r[sel, 2]

@@ -86,7 +86,7 @@ def test_zeros_before_enough_data_and_delay():
     assert est.G_AB == 0.0 and est.kappa_A == 0.0
     # the sample pushed at k is processed at k + d
     e2 = ValveEstimator(p)
-    for k in range(7):
+    for _k in range(7):
         e2.push(80e5, 30e5, 20e5, 1e-4, 0.1)
         assert not e2.started
     e2.push(80e5, 30e5, 20e5, 1e-4, 0.1)
@@ -119,7 +119,7 @@ def test_data_at_rest_enter_without_forgetting():
     M0 = np.array(est.neg.information())
     c0 = est.neg.count
     y = 0.15
-    for k in range(3000):                    # 3 s at rest on the negative side, just beyond null
+    for _k in range(3000):                    # 3 s at rest on the negative side, just beyond null
         est.push(80e5, 30e5, 50e5, -0.9 * p.y_V_min, y)
     assert est.neg.count > c0 + 2500         # they entered
     dM = np.array(est.neg.information()) - M0

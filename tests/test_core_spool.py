@@ -48,7 +48,7 @@ def test_zero_on_the_drives_response_and_an_offset_at_its_size():
         assert sp.update(y_V[k], u[k - 1] if k else 0.0) == 0
         assert abs(sp.r) < 1e-12
     delta = 1e-5                                              # 1 % of y_V_max
-    for k in range(p.W):
+    for _k in range(p.W):
         sp.update(y_V[-1] + delta, u[-1])
     assert sp.r == pytest.approx(delta, rel=1e-3) and sp.symptom == 1
 

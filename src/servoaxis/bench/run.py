@@ -225,7 +225,7 @@ def run_bench(out, quick=False, fmu_dir=None):
     n_grow = 2000 if quick else 5000
     for n_inst in (1, 4, 16):
         med(f"instances_{n_inst}_step_us", "us", f"FaultManager FMU raw per step and instance, {n_inst} instances",
-            lambda: bench_fmu.instances_step_us(fm_path, bench_fmu.INPUTS, rows, n_inst, n_grow))
+            lambda n_inst=n_inst: bench_fmu.instances_step_us(fm_path, bench_fmu.INPUTS, rows, n_inst, n_grow))
     record("instances_16_over_1", v("instances_16_step_us") / v("instances_1_step_us"), "x",
            "per-instance cost, 16 instances / 1")
 

@@ -32,7 +32,6 @@ def run_campaign(spec, out=None, scheduler=None, workers=None, fmu_dir=None, run
         spec = load_spec(spec)
     name = spec.get("name", "campaign")
     out = Path(out or OUT / "campaigns" / f"{name}.csv")
-
     fmu_dir = str(Path(fmu_dir or FMU_DIR).resolve())
     run_function = run_function or _import(spec.get("run_function")) or run_scenario
     retries = int(spec.get("retries", 2) if retries is None else retries)
@@ -43,79 +42,90 @@ def run_campaign(spec, out=None, scheduler=None, workers=None, fmu_dir=None, run
     todo = [r for r in runs if r.run_id not in skip]
     if limit is not None:
         todo = todo[:limit]
-    by_key = {r.run_id: r for r in todo}
-    attempts = {}
-    failed = [0]
-
-    bar = None
-    if progress:
-        from tqdm import tqdm
-
-        bar = tqdm(total=len(runs), initial=len(runs) - len(todo), desc=name, unit="run",
-                   dynamic_ncols=True, smoothing=0.05)
-
-    def record(key, row, error, final=False):
-        run = by_key[key]
-        attempts[key] = attempts.get(key, 0) + 1
-        if row is None:
-            if not final and attempts[key] <= retries:
-                return True   # retry
-            row = {"status": "failed", "error": f"{error} (attempt {attempts[key]})"}
-        row.pop("traceback", None)
-        row.pop("retry", None)
-        full = dict(run.params)
-        full.update(row)
-        full["run_id"] = run.run_id
-        full["attempts"] = attempts[key]
-        full["finished"] = time.strftime("%Y-%m-%dT%H:%M:%S")
-        results.write(full)
-        if full.get("status") != "ok":
-            failed[0] += 1
-        if bar is not None:
-            bar.update(1)
-            if failed[0]:
-                bar.set_postfix(failed=failed[0])
-        return False
-
+    rec = _Recorder(results, {r.run_id: r for r in todo}, retries,
+                    _progress_bar(name, len(runs), len(runs) - len(todo)) if progress else None)
     t0 = time.perf_counter()
     try:
-        if todo:
-            if scheduler is None:
-                n = max(1, min(int(workers or os.cpu_count() or 1), len(todo)))
-                pool = LocalPool(n)
-                previous = _terminate_as_exit()
-                try:
-                    payload = {r.run_id: (run_function, r.run_id, r.scenario, fmu_dir) for r in todo}
-                    pool.run(list(payload.items()),
-                             lambda k, row, err: (k, payload[k]) if record(k, row, err) else None,
-                             timeout=timeout)
-                except BaseException:
-                    pool.close(kill=True)     # Ctrl-C / SIGTERM: runs in progress are lost, nothing else
-                    raise
-                else:
-                    pool.close()
-                finally:
-                    if previous is not None:
-                        signal.signal(signal.SIGTERM, previous)
-            else:
-                items = {r.run_id: (r.run_id, r.scenario) for r in todo}
-
-                _run_dask(scheduler, items, record,
-                          ship_fmus if ship_fmus is not None else True, fmu_dir, run_function)
+        if todo and scheduler is None:
+            _run_local(todo, rec, run_function, fmu_dir, workers, timeout)
+        elif todo:
+            items = {r.run_id: (r.run_id, r.scenario) for r in todo}
+            _run_dask(scheduler, items, rec, ship_fmus if ship_fmus is not None else True, fmu_dir, run_function)
     finally:
         results.close()
-        if bar is not None:
-            bar.close()
+        if rec.bar is not None:
+            rec.bar.close()
     elapsed = time.perf_counter() - t0
     if progress and todo:
         print(f"{name}: {len(todo)} runs in {elapsed:.1f} s ({len(todo) / elapsed * 60:.1f} runs/min), "
-              f"{failed[0]} failed; results: {out}")
+              f"{rec.failed} failed; results: {out}")
     if summary:
         paths = write_summary(out)
         if progress:
             print(headline_text(json.loads(Path(paths[0]).read_text())))
             print(f"summary: {paths[0]}, {paths[1]}")
     return out
+
+
+def _progress_bar(name, total, initial):
+    from tqdm import tqdm
+
+    return tqdm(total=total, initial=initial, desc=name, unit="run", dynamic_ncols=True, smoothing=0.05)
+
+
+class _Recorder:
+    """Writes each finished run's row; says whether a run whose worker died is to be retried."""
+
+    def __init__(self, results, by_key, retries, bar):
+        self.results = results
+        self.by_key = by_key
+        self.retries = retries
+        self.bar = bar
+        self.attempts = {}
+        self.failed = 0
+
+    def __call__(self, key, row, error, final=False):
+        """Record the run ``key`` (``row``: its metrics, or None if its worker died with ``error``);
+        True: run it again."""
+        run = self.by_key[key]
+        self.attempts[key] = self.attempts.get(key, 0) + 1
+        if row is None:
+            if not final and self.attempts[key] <= self.retries:
+                return True
+            row = {"status": "failed", "error": f"{error} (attempt {self.attempts[key]})"}
+        row.pop("traceback", None)
+        row.pop("retry", None)
+        full = dict(run.params)
+        full.update(row)
+        full["run_id"] = run.run_id
+        full["attempts"] = self.attempts[key]
+        full["finished"] = time.strftime("%Y-%m-%dT%H:%M:%S")
+        self.results.write(full)
+        if full.get("status") != "ok":
+            self.failed += 1
+        if self.bar is not None:
+            self.bar.update(1)
+            if self.failed:
+                self.bar.set_postfix(failed=self.failed)
+        return False
+
+
+def _run_local(todo, record, run_function, fmu_dir, workers, timeout):
+    n = max(1, min(int(workers or os.cpu_count() or 1), len(todo)))
+    pool = LocalPool(n)
+    previous = _terminate_as_exit()
+    try:
+        payload = {r.run_id: (run_function, r.run_id, r.scenario, fmu_dir) for r in todo}
+        pool.run(list(payload.items()), lambda k, row, err: (k, payload[k]) if record(k, row, err) else None,
+                 timeout=timeout)
+    except BaseException:
+        pool.close(kill=True)     # Ctrl-C / SIGTERM: runs in progress are lost, nothing else
+        raise
+    else:
+        pool.close()
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
 
 
 def _import(path):

@@ -95,35 +95,53 @@ def summarize(results, rate_threshold=0.95, headline_fs=0.01):
          "simulated_time_total_s": float(np.nansum([_num(r.get("duration")) or 0.0 for r in ok]))}
     with_fm = [r for r in ok if _num(r.get("fault_free_time")) is not None]
     s["runs_with_fault_manager"] = len(with_fm)
-
-    # false alarms
-    def fa(subset):
-        hours = sum(_num(r["fault_free_time"]) or 0.0 for r in subset) / 3600.0
-        count = int(sum(_num(r.get("false_alarms")) or 0 for r in subset))
-        atime = sum(_num(r.get("false_alarm_time")) or 0.0 for r in subset)
-        return {"runs": len(subset), "runs_with_alarm": sum(1 for r in subset if (_num(r.get("false_alarms")) or 0) > 0),
-                "count": count, "fault_free_hours": hours, "alarm_time_s": atime,
-                "alarms_per_hour": count / hours if hours else None,
-                "alarm_time_per_hour_s": atime / hours if hours else None,
-                "runs_listed": [r["run_id"] for r in subset if (_num(r.get("false_alarms")) or 0) > 0][:20]}
-
     free = [r for r in with_fm if r.get("expected") == "fault_free"]
-    s["false_alarms"] = {"fault_free_runs": fa(free), "all_runs_before_onset": fa(with_fm)}
-
+    s["false_alarms"] = {"fault_free_runs": _false_alarms(free), "all_runs_before_onset": _false_alarms(with_fm)}
     faulty = [r for r in with_fm if r.get("expected") != "fault_free"]
-    # detection per class
+    s["detection_per_class"] = _detection_per_class(faulty)
+    curves = _detection_vs_magnitude(faulty)
+    s["detection_vs_magnitude"] = curves
+    s["smallest_detectable_fs"] = {
+        sensor: {"both_signs": _smallest(pts, "rate", rate_threshold), "pos": _smallest(pts, "rate_pos", rate_threshold),
+                 "neg": _smallest(pts, "rate_neg", rate_threshold),
+                 "isolated": _smallest(pts, "isolated_rate", rate_threshold), "tested": [p["fs"] for p in pts]}
+        for sensor, pts in curves.items()}
+    s["rate_threshold"] = rate_threshold
+    s["isolation"] = _isolation(faulty)
+    s["soft_sensor"] = _soft_sensor(with_fm, faulty)
+    s["criteria"] = _criteria(s, curves, rate_threshold, headline_fs)
+    return s
+
+
+def _false_alarms(subset):
+    hours = sum(_num(r["fault_free_time"]) or 0.0 for r in subset) / 3600.0
+    count = int(sum(_num(r.get("false_alarms")) or 0 for r in subset))
+    atime = sum(_num(r.get("false_alarm_time")) or 0.0 for r in subset)
+    return {"runs": len(subset), "runs_with_alarm": sum(1 for r in subset if (_num(r.get("false_alarms")) or 0) > 0),
+            "count": count, "fault_free_hours": hours, "alarm_time_s": atime,
+            "alarms_per_hour": count / hours if hours else None,
+            "alarm_time_per_hour_s": atime / hours if hours else None,
+            "runs_listed": [r["run_id"] for r in subset if (_num(r.get("false_alarms")) or 0) > 0][:20]}
+
+
+def _detection_per_class(faulty):
     per_class = {}
     for r in faulty:
         per_class.setdefault(r["expected"], []).append(r)
-    s["detection_per_class"] = {
-        cls: {"runs": len(rs), "detected": sum(_flag(r.get("detected")) for r in rs),
-              "rate": sum(_flag(r.get("detected")) for r in rs) / len(rs),
-              "isolated_correct": sum(isolation_correct(cls, r.get("diagnosed")) for r in rs),
-              "detection_delay_s": _stats(r.get("detection_delay") for r in rs),
-              "isolation_delay_s": _stats(r.get("isolation_delay") for r in rs)}
-        for cls, rs in sorted(per_class.items())}
+    return {cls: {"runs": len(rs), "detected": sum(_flag(r.get("detected")) for r in rs),
+                  "rate": sum(_flag(r.get("detected")) for r in rs) / len(rs),
+                  "isolated_correct": sum(isolation_correct(cls, r.get("diagnosed")) for r in rs),
+                  "detection_delay_s": _stats(r.get("detection_delay") for r in rs),
+                  "isolation_delay_s": _stats(r.get("isolation_delay") for r in rs)}
+            for cls, rs in sorted(per_class.items())}
 
-    # detection rate against magnitude, offsets, per sensor
+
+def _rate(sub, f=lambda r: _flag(r.get("detected"))):
+    return sum(f(r) for r in sub) / len(sub) if sub else None
+
+
+def _detection_vs_magnitude(faulty):
+    """Detection rate against the magnitude of the offsets, per sensor."""
     by_mag = {}
     for r in faulty:
         if int(_num(r.get("fault_kind")) or 0) != 1 or _num(r.get("fault_fs")) is None:
@@ -134,38 +152,30 @@ def summarize(results, rate_threshold=0.95, headline_fs=0.01):
     for (sensor, fs), rs in sorted(by_mag.items()):
         pos = [r for r in rs if (_num(r.get("fault_sign")) or 1) > 0]
         neg = [r for r in rs if (_num(r.get("fault_sign")) or 1) < 0]
-
-        def rate(sub, f=lambda r: _flag(r.get("detected"))):
-            return sum(f(r) for r in sub) / len(sub) if sub else None
-
         curves.setdefault(sensor, []).append({
             "fs": fs, "runs": len(rs), "detected": sum(_flag(r.get("detected")) for r in rs),
-            "rate": rate(rs), "rate_pos": rate(pos), "rate_neg": rate(neg),
-            "isolated_rate": rate(rs, lambda r: isolation_correct(r["expected"], r.get("diagnosed"))),
-            "isolated_rate_strict": rate(rs, lambda r: isolation_correct(r["expected"], r.get("diagnosed"), True)),
+            "rate": _rate(rs), "rate_pos": _rate(pos), "rate_neg": _rate(neg),
+            "isolated_rate": _rate(rs, lambda r: isolation_correct(r["expected"], r.get("diagnosed"))),
+            "isolated_rate_strict": _rate(rs, lambda r: isolation_correct(r["expected"], r.get("diagnosed"), True)),
             "detection_delay_median_s": _stats(r.get("detection_delay") for r in rs)["median"]})
-    s["detection_vs_magnitude"] = curves
+    return curves
 
-    def smallest(points, key):
-        """Smallest tested magnitude with rate >= threshold there and at every larger magnitude."""
-        best = None
-        for p in sorted(points, key=lambda p: -p["fs"]):
-            if p[key] is None:
-                continue
-            if p[key] >= rate_threshold:
-                best = p["fs"]
-            else:
-                break
-        return best
 
-    s["smallest_detectable_fs"] = {
-        sensor: {"both_signs": smallest(pts, "rate"), "pos": smallest(pts, "rate_pos"),
-                 "neg": smallest(pts, "rate_neg"), "isolated": smallest(pts, "isolated_rate"),
-                 "tested": [p["fs"] for p in pts]}
-        for sensor, pts in curves.items()}
-    s["rate_threshold"] = rate_threshold
+def _smallest(points, key, rate_threshold):
+    """Smallest tested magnitude with rate >= threshold there and at every larger magnitude."""
+    best = None
+    for p in sorted(points, key=lambda p: -p["fs"]):
+        if p[key] is None:
+            continue
+        if p[key] >= rate_threshold:
+            best = p["fs"]
+        else:
+            break
+    return best
 
-    # isolation confusion matrix (every faulty run; 'fault_free' = missed)
+
+def _isolation(faulty):
+    """The confusion matrix (every faulty run; 'fault_free' = missed) and the isolation rates."""
     matrix = {}
     for r in faulty:
         d = r.get("diagnosed") if isinstance(r.get("diagnosed"), str) else "fault_free"
@@ -177,34 +187,35 @@ def summarize(results, rate_threshold=0.95, headline_fs=0.01):
     def frac(sub, strict):
         return sum(isolation_correct(r["expected"], r.get("diagnosed"), strict) for r in sub) / len(sub) if sub else None
 
-    s["isolation"] = {
-        "confusion": {k: dict(sorted(v.items())) for k, v in sorted(matrix.items())},
-        "ambiguous_pairs": [sorted(p) for p in AMBIGUOUS],
-        "detected_runs": len(detected), "table1_detected_runs": len(t1),
-        "correct_rate_table1": frac(t1, False), "correct_rate_table1_strict": frac(t1, True),
-        "correct_rate_all": frac(detected, False), "correct_rate_all_strict": frac(detected, True)}
+    return {"confusion": {k: dict(sorted(v.items())) for k, v in sorted(matrix.items())},
+            "ambiguous_pairs": [sorted(p) for p in AMBIGUOUS],
+            "detected_runs": len(detected), "table1_detected_runs": len(t1),
+            "correct_rate_table1": frac(t1, False), "correct_rate_table1_strict": frac(t1, True),
+            "correct_rate_all": frac(detected, False), "correct_rate_all_strict": frac(detected, True)}
 
-    # soft sensor after the switch
+
+def _soft_sensor(with_fm, faulty):
+    """The soft sensor after the switch, and the switches of runs without a position-sensor fault."""
     switched = [r for r in with_fm if _num(r.get("switch_time")) is not None]
     y_runs = [r for r in switched if int(_num(r.get("fault_sensor")) or 0) == 7]
     other = [r for r in switched if int(_num(r.get("fault_sensor")) or 0) != 7]
     keys = ("y_C_error_1s", "y_C_error_10s", "y_C_error_60s", "y_C_rms_10s")
     y_faults = [r for r in faulty if int(_num(r.get("fault_sensor")) or 0) == 7]
     rms = [_num(r.get("y_C_rms_10s")) for r in y_runs if _num(r.get("y_C_rms_10s")) is not None]
-    s["soft_sensor"] = {
-        "y_fault_runs": len(y_faults), "switched": len(y_runs),
-        "spurious_switches": len(other), "spurious_switch_runs": [r["run_id"] for r in other][:20],
-        **{k + "_m": _stats(r.get(k) for r in y_runs) for k in keys},
-        "rms_10s_under_1mm": sum(v < 1e-3 for v in rms), "rms_10s_evaluated": len(rms),
-        "rms_10s_max_by_trajectory_m": _max_by_trajectory(y_runs, "y_C_rms_10s")}
+    return {"y_fault_runs": len(y_faults), "switched": len(y_runs),
+            "spurious_switches": len(other), "spurious_switch_runs": [r["run_id"] for r in other][:20],
+            **{k + "_m": _stats(r.get(k) for r in y_runs) for k in keys},
+            "rms_10s_under_1mm": sum(v < 1e-3 for v in rms), "rms_10s_evaluated": len(rms),
+            "rms_10s_max_by_trajectory_m": _max_by_trajectory(y_runs, "y_C_rms_10s")}
 
-    # the issue's acceptance criteria
+
+def _criteria(s, curves, rate_threshold, headline_fs):
+    """The acceptance criteria of the full campaign (issue 5), each with value, target, pass."""
     ffr = s["false_alarms"]["fault_free_runs"]
-    crit = []
-    crit.append({"criterion": "zero false alarms in fault-free runs",
-                 "value": ffr["count"], "target": 0,
-                 "pass": (ffr["count"] == 0) if ffr["runs"] else None,
-                 "note": f"{ffr['runs']} fault-free runs, {ffr['fault_free_hours']:.3g} h"})
+    crit = [{"criterion": "zero false alarms in fault-free runs",
+             "value": ffr["count"], "target": 0,
+             "pass": (ffr["count"] == 0) if ffr["runs"] else None,
+             "note": f"{ffr['runs']} fault-free runs, {ffr['fault_free_hours']:.3g} h"}]
     worst, missing = None, []
     for sensor in TABLE1_SENSORS:
         pts = [p for p in curves.get(sensor, []) if abs(p["fs"] - headline_fs) < 1e-9]
@@ -223,15 +234,15 @@ def summarize(results, rate_threshold=0.95, headline_fs=0.01):
                  "value": iso, "target": f">= {rate_threshold:g}",
                  "pass": None if iso is None else iso >= rate_threshold,
                  "note": f"strict: {_fmt(s['isolation']['correct_rate_table1_strict'])}"})
-    mx = s["soft_sensor"]["y_C_rms_10s_m"]["max"]
+    soft = s["soft_sensor"]
+    mx = soft["y_C_rms_10s_m"]["max"]
+    unjudged = soft["switched"] - soft["rms_10s_evaluated"]
     crit.append({"criterion": "soft-sensor error RMS over 10 s after the switch < 1 mm (worst run)",
                  "value": mx, "target": "< 0.001 m", "pass": None if mx is None else mx < 1e-3,
-                 "note": f"{s['soft_sensor']['rms_10s_under_1mm']}/{s['soft_sensor']['rms_10s_evaluated']} runs under 1 mm"
-                         + (f"; {s['soft_sensor']['switched'] - s['soft_sensor']['rms_10s_evaluated']} switches "
-                            "less than 10 s before the run's end not evaluated"
-                            if s['soft_sensor']['switched'] > s['soft_sensor']['rms_10s_evaluated'] else "")})
-    s["criteria"] = crit
-    return s
+                 "note": f"{soft['rms_10s_under_1mm']}/{soft['rms_10s_evaluated']} runs under 1 mm"
+                         + (f"; {unjudged} switches less than 10 s before the run's end not evaluated"
+                            if unjudged > 0 else "")})
+    return crit
 
 
 def _fmt(v, unit=""):

@@ -363,8 +363,8 @@ def read_xml_values(path: Path = CONTROLLER_XML) -> dict:
 def write_xml(d: Design, path: Path = CONTROLLER_XML) -> None:
     text = path.read_text(encoding="utf-8")
     for name, value in d.xml_values().items():
-        pattern = re.compile(r'(<ScalarVariable name="%s"[^>]*>\s*<Real[^>]*?start=")[^"]*(")' % name)
-        text, n = pattern.subn(lambda m: m.group(1) + repr(float(value)) + m.group(2), text)
+        pattern = re.compile(r'(<ScalarVariable name="' + name + r'"[^>]*>\s*<Real[^>]*?start=")[^"]*(")')
+        text, n = pattern.subn(lambda m, v=value: m.group(1) + repr(float(v)) + m.group(2), text)
         if n != 1:
             raise ValueError(f"start value of {name} not found in {path}")
     text, n = re.subn(r'(<fmiModelDescription[^>]*?description=")[^"]*(")',

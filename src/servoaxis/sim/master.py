@@ -217,7 +217,7 @@ class _Reader:
         """[(get(address), byte offset)]: each Real group read straight into a row of float64
         whose column ``first_column`` holds ``names[0]``."""
         reads = []
-        for port, target, view in self._slices:
+        for port, _target, _view in self._slices:
             if port.values._type_ is ctypes.c_double:
                 col = first_column + self.names.index(port.names[0])
                 reads.append((_raw_call(port._slave, "fmi2GetReal", port.names), col * 8))
@@ -228,7 +228,7 @@ class _Reader:
         the loop reads each group straight into row k of its own int32 array (copied into the
         float64 columns once, after the run)."""
         out = []
-        for port, target, view in self._slices:
+        for port, _target, _view in self._slices:
             if port.values._type_ is not ctypes.c_double:
                 col = first_column + self.names.index(port.names[0])
                 getter = _TYPES[port._slave.variables[port.names[0]].type][1]

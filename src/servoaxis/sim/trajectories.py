@@ -36,7 +36,9 @@ def multisine(t, offset=0.15, amplitude=0.05, frequencies=(0.13, 0.31, 0.57, 1.1
     phases = np.random.default_rng(seed).uniform(0.0, 2.0 * np.pi, len(frequencies))
     # Scale over one long period so the same arguments give the same peak on any t.
     grid = np.linspace(0.0, 100.0, 100001)
-    shape = lambda tt: np.sin(2.0 * np.pi * np.multiply.outer(tt, frequencies) + phases).sum(axis=-1)
+    def shape(tt):
+        return np.sin(2.0 * np.pi * np.multiply.outer(tt, frequencies) + phases).sum(axis=-1)
+
     peak = np.abs(shape(grid)).max()
     return offset + amplitude * shape(np.asarray(t, dtype=float)) / peak
 
