@@ -254,12 +254,12 @@ def _hydraulic_mode(A):
     return float(wn), float(-best.real / wn)
 
 
-def static_velocity_curve(plant: _Plant, y_mid: float, u_values=U_STATIC):
+def static_velocity_curve(plant: _Plant, y_mid: float, u_values=U_STATIC, start_values=None):
     """Steady piston velocity at mid-stroke for constant valve commands."""
     v = []
     for u0 in u_values:
         # start so that the piston passes mid-stroke after the transient
-        x = plant.run_constant(float(u0), 0.08, y_mid)
+        x = plant.run_constant(float(u0), 0.08, y_mid, **(start_values or {}))
         v.append(x[5])
     return np.array(u_values, dtype=float), np.array(v)
 
@@ -285,18 +285,20 @@ def _margin(L):
         return ct.margin(L)
 
 
-def design(plant_fmu: Path = PLANT_FMU, gm_target_dB: float = GM_TARGET_DB) -> Design:
+def design(plant_fmu: Path = PLANT_FMU, gm_target_dB: float = GM_TARGET_DB, start_values=None) -> Design:
+    """The gains for the plant FMU with the parameters ``start_values`` (default: its own)."""
     import control as ct
 
     plant = _Plant(Path(plant_fmu))
+    sv = dict(start_values or {})
     try:
-        stroke = float(next(v.start for v in plant.md.modelVariables if v.name == "stroke"))
+        stroke = float(sv.get("stroke", next(v.start for v in plant.md.modelVariables if v.name == "stroke")))
         y_mid = 0.5 * stroke
         points = []
         for u0 in U_OPERATING:
-            x0 = plant.run_constant(u0, 0.1, y_mid)
+            x0 = plant.run_constant(u0, 0.1, y_mid, **sv)
             x0[Y_INDEX] = y_mid       # evaluate the linearisation exactly at mid-stroke
-            A, B = plant.jacobian(x0, u0)
+            A, B = plant.jacobian(x0, u0, **sv)
             op = OperatingPoint(u0=u0, x0=x0, A=A, B=B)
             L = _loop(A, B)
             gm1, _, _, _ = _margin(L)
@@ -322,7 +324,7 @@ def design(plant_fmu: Path = PLANT_FMU, gm_target_dB: float = GM_TARGET_DB) -> D
             op.gm_delay_dB = float(20 * math.log10(gm))
             op.pm_delay_deg = float(pm)
         worst = min(points, key=lambda op: op.gm_dB)
-        u_s, v_s = static_velocity_curve(plant, y_mid)
+        u_s, v_s = static_velocity_curve(plant, y_mid, start_values=sv)
         ff = _fit_feedforward(u_s, v_s)
         u_ov = sig(0.5 * (ff["ext"][1] + ff["ret"][1]), 3)
         d = Design(

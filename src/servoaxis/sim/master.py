@@ -38,7 +38,7 @@ from fmpy.fmi2 import FMU2Slave
 from faultmanager.classes import SENSORS
 
 from ..paths import FMU_DIR
-from . import trajectories
+from . import loads, trajectories
 
 _extracted = {}
 
@@ -278,6 +278,7 @@ class Scenario:
     fault_manager: dict = None
     controller: dict = None
     use_fault_manager: str = "fmu"   # "fmu", "core" or "none"
+    load: dict = None                # F_load(t) profile (servoaxis.sim.loads); None: no load
 
     @classmethod
     def from_dict(cls, data):
@@ -419,7 +420,7 @@ def _fault_manager(mode, fmu_dir, scenario, T_0, y_off):
     raise ValueError(f"use_fault_manager must be 'fmu', 'core' or 'none', not {mode!r}")
 
 
-def _loop(data, times, T_0, plant, plant_reads, plant_ints, fm, controller):
+def _loop(data, times, T_0, plant, plant_reads, plant_ints, fm, controller, set_load=None, load_off=0):
     """The per-sample loop (see the module docstring), in place on the rows of ``data``: every FMI
     call reads its Real values from, or writes them to, their column of row k (a pointer into
     ``data``), so a step allocates nothing and copies nothing. The return codes of one sample are
@@ -452,7 +453,8 @@ def _loop(data, times, T_0, plant, plant_reads, plant_ints, fm, controller):
         if not isfinite(data[k, 2]):
             data[k, 2] = 0.0
         if k < last:
-            st = plant_set_u(row + u_off) | plant_step(tk, T_0, 1)
+            st = plant_set_u(row + u_off) | plant_step(tk, T_0, 1) if set_load is None else \
+                plant_set_u(row + u_off) | set_load(row + load_off) | plant_step(tk, T_0, 1)
             if st > 1:
                 _check(st, plant, tk)
 
@@ -482,18 +484,19 @@ def _structured(data, names, record):
     return result
 
 
-def simulate(scenario, fmu_dir=None, record=None):
+def simulate(scenario, fmu_dir=None, record=None, plant_fmu=None):
     """Run ``scenario`` in closed loop; returns the recorded structured array.
 
     ``record``: names to keep (default: everything). ``fmu_dir``: where the
-    three FMUs are (default build/fmus, or $SERVOAXIS_FMU_DIR).
+    three FMUs are (default build/fmus, or $SERVOAXIS_FMU_DIR). ``plant_fmu``:
+    another plant FMU with the contract's variable names (default the project's).
     """
     fmu_dir = Path(fmu_dir or FMU_DIR)
     T_0 = float(scenario.T_0)
     n = int(round(scenario.stop_time / T_0)) + 1
     t = np.arange(n) * T_0
     y_ref = trajectories.make(scenario.trajectory, t)
-    plant = Slave(fmu_dir / "HydraulicServoAxis.fmu", "plant", scenario.plant)
+    plant = Slave(plant_fmu or fmu_dir / "HydraulicServoAxis.fmu", "plant", scenario.plant)
     controller = Slave(fmu_dir / "PositionController.fmu", "controller", scenario.controller)
     fm = None
     try:
@@ -501,17 +504,21 @@ def simulate(scenario, fmu_dir=None, record=None):
         plant_col = 3
         fm = _fault_manager(scenario.use_fault_manager, fmu_dir, scenario, T_0,
                             (plant_col + plant_out.names.index("y")) * 8)
-        names = ["time", "y_ref", "u"] + plant_out.names + fm.names
+        force = loads.make(scenario.load, t)
+        names = ["time", "y_ref", "u"] + plant_out.names + fm.names + ([] if force is None else ["F_load"])
         data = np.empty((n, len(names)))
         data[:, 0] = t
         data[:, 1] = y_ref
+        if force is not None:     # the last column; the plant holds F_load(t_k) over the step like u
+            data[:, -1] = force
         sensor_index = [plant_out.names.index(s) for s in SENSORS]
         if fm.names:
             fm.bind(data, plant_col, sensor_index, len(plant_out.names), T_0)
         plant_int_reads = plant_out.raw_int_reads(plant_col, n)
         plant_ints = [(get, a.ctypes.data, a.strides[0]) for get, a, _ in plant_int_reads]
         _loop(data, t.tolist(), T_0, plant, plant_out.raw_reads(plant_col), plant_ints, fm,
-              _controller_calls(controller, plant))
+              _controller_calls(controller, plant), None if force is None else _raw_set(plant, ["F_load"]),
+              (len(names) - 1) * data.itemsize)
         # the Integer/Boolean outputs were read into int32 rows: into their float64 columns once
         for _get, values, cols in plant_int_reads + getattr(fm, "int_reads", []):
             data[:, cols] = values

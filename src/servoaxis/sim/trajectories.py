@@ -48,7 +48,46 @@ def constant(t, offset=0.15):
     return np.full_like(np.asarray(t, dtype=float), offset)
 
 
-KINDS = {f.__name__: f for f in (sine, triangle, steps, multisine, constant)}
+def trapezoid(t, offset=0.15, amplitude=0.08, speed=0.05, dwell=1.0, start=0.5):
+    """A machine cycle: hold, move at constant ``speed`` [m/s] to offset + amplitude, hold ``dwell``
+    seconds, move back to offset - amplitude, hold, and so on (the first move after ``start`` s,
+    from offset). Constant-speed moves with dwells: the operation of a press or a handling axis."""
+    t = np.asarray(t, dtype=float)
+    ramp = 2.0 * amplitude / speed              # one move from one end to the other
+    period = 2.0 * (ramp + dwell)
+    tau = np.mod(np.maximum(t - start, 0.0) + 0.5 * ramp, period)   # phase: the cycle starts mid-move
+    up = np.clip(tau / ramp, 0.0, 1.0)
+    down = np.clip((tau - ramp - dwell) / ramp, 0.0, 1.0)
+    y = offset - amplitude + 2.0 * amplitude * (up - down)
+    return np.where(t < start, offset, y)
+
+
+def ramp(t, start_position=0.05, end_position=0.25, speed=0.01, start=0.5):
+    """One constant-speed move from ``start_position`` to ``end_position`` (either direction) at
+    ``speed`` [m/s], starting at ``start`` s, then hold: the slow feed of a machine axis."""
+    t = np.asarray(t, dtype=float)
+    sign = 1.0 if end_position >= start_position else -1.0
+    travel = np.clip(np.maximum(t - start, 0.0) * speed, 0.0, abs(end_position - start_position))
+    return start_position + sign * travel
+
+
+def sequence(t, segments=()):
+    """Segments one after the other: each a trajectory dict with its ``duration`` [s], evaluated
+    on its own time axis (starting at 0 where the segment starts); the last one holds on."""
+    t = np.asarray(t, dtype=float)
+    out = np.empty_like(t)
+    t0 = 0.0
+    for i, seg in enumerate(segments):
+        seg = dict(seg)
+        duration = float(seg.pop("duration"))
+        sel = (t >= t0) & ((t < t0 + duration) | (i == len(segments) - 1))
+        out[sel] = make(seg, t[sel] - t0)
+        t0 += duration
+    out[t < 0.0] = out[t >= 0.0][0] if np.any(t >= 0.0) else 0.0
+    return out
+
+
+KINDS = {f.__name__: f for f in (sine, triangle, steps, multisine, constant, trapezoid, ramp, sequence)}
 
 
 def make(spec, t):
