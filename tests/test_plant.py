@@ -118,12 +118,15 @@ def test_model_description_contents(plant):
 
 
 def test_start_values_in_binary_equal_xml(plant):
-    """Every parameter and input of the binary starts at the value of the XML."""
+    """Every parameter and input of the binary starts at the value of the XML (read in
+    initialization mode: FMI 2.0 allows no fmi2Get<Type> before it)."""
     from fmpy.fmi2 import FMU2Slave
 
     s = FMU2Slave(guid=plant.md.guid, unzipDirectory=plant.dir,
                   modelIdentifier="HydraulicServoAxis", instanceName="starts")
     s.instantiate()
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
     for v in plant.md.modelVariables:
         if v.causality not in ("parameter", "input"):
             continue

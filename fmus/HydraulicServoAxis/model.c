@@ -2,17 +2,16 @@
  * HydraulicServoAxis: equations of the plant (pump with supply and return
  * lines, direct-acting proportional 4/3 valve, differential cylinder with
  * load, fluid temperature) and its sensors with noise and injectable faults.
- * The generic FMI glue is in ../common/fmi2Functions.c; every default and its
+ * The generic FMI glue is in ../common/ (see model.h); every default and its
  * source is listed in ../README.md.
  *
  * Pressures are gauge pressures [Pa] (tank = 0), positions [m], SI throughout.
  */
 #include <math.h>
-#include <stddef.h>
 #include <string.h>
 
 #include "model.h"
-#include "fmu_variables.h"   /* START_/MIN_/MAX_ of every variable, generated from the modelDescription */
+#include "fmu_variables.h"   /* VR_, START_/MIN_/MAX_ of every variable and Params, generated from the modelDescription */
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -25,98 +24,6 @@
 
 /* state indices */
 enum { X_pS = 0, X_alpha, X_pA, X_pB, X_y, X_v, X_yV, X_vV, X_T };
-
-/* ------------------------------------------------------------------ */
-/* parameter tables: start, min, max come from the modelDescription      */
-/* (fmu_variables.h is generated from it by harness/fmubuild/native.py)  */
-/* ------------------------------------------------------------------ */
-
-typedef struct { unsigned vr; size_t off; double start, min, max; } RealPar;
-typedef struct { unsigned vr; size_t off; int start, min, max; } IntPar;
-
-#define P(name) offsetof(Params, name)
-
-static const RealPar REAL_PARS[] = {
-    { VR_fault_magnitude, P(fault_magnitude), START_fault_magnitude, MIN_fault_magnitude, MAX_fault_magnitude },
-    { VR_fault_time, P(fault_time), START_fault_time, MIN_fault_time, MAX_fault_time },
-    { VR_process_fault_magnitude, P(process_fault_magnitude), START_process_fault_magnitude, MIN_process_fault_magnitude, MAX_process_fault_magnitude },
-    { VR_process_fault_time, P(process_fault_time), START_process_fault_time, MIN_process_fault_time, MAX_process_fault_time },
-    { VR_T_P_start, P(T_P_start), START_T_P_start, MIN_T_P_start, MAX_T_P_start },
-    { VR_stroke, P(stroke), START_stroke, MIN_stroke, MAX_stroke },
-    { VR_p_sensor_range, P(p_sensor_range), START_p_sensor_range, MIN_p_sensor_range, MAX_p_sensor_range },
-    { VR_y_start, P(y_start), START_y_start, MIN_y_start, MAX_y_start },
-    { VR_p_S_set, P(p_S_set), START_p_S_set, MIN_p_S_set, MAX_p_S_set },
-    { VR_dp_reg, P(dp_reg), START_dp_reg, MIN_dp_reg, MAX_dp_reg },
-    { VR_tau_pump, P(tau_pump), START_tau_pump, MIN_tau_pump, MAX_tau_pump },
-    { VR_V_g, P(V_g), START_V_g, MIN_V_g, MAX_V_g },
-    { VR_n_pump, P(n_pump), START_n_pump, MIN_n_pump, MAX_n_pump },
-    { VR_ripple, P(ripple), START_ripple, MIN_ripple, MAX_ripple },
-    { VR_G_pump_leak, P(G_pump_leak), START_G_pump_leak, MIN_G_pump_leak, MAX_G_pump_leak },
-    { VR_V_S, P(V_S), START_V_S, MIN_V_S, MAX_V_S },
-    { VR_Q_line_ref, P(Q_line_ref), START_Q_line_ref, MIN_Q_line_ref, MAX_Q_line_ref },
-    { VR_dp_supply_lam, P(dp_supply_lam), START_dp_supply_lam, MIN_dp_supply_lam, MAX_dp_supply_lam },
-    { VR_dp_supply_turb, P(dp_supply_turb), START_dp_supply_turb, MIN_dp_supply_turb, MAX_dp_supply_turb },
-    { VR_dp_supply_fitting, P(dp_supply_fitting), START_dp_supply_fitting, MIN_dp_supply_fitting, MAX_dp_supply_fitting },
-    { VR_dp_return_lam, P(dp_return_lam), START_dp_return_lam, MIN_dp_return_lam, MAX_dp_return_lam },
-    { VR_dp_return_turb, P(dp_return_turb), START_dp_return_turb, MIN_dp_return_turb, MAX_dp_return_turb },
-    { VR_dp_return_fitting, P(dp_return_fitting), START_dp_return_fitting, MIN_dp_return_fitting, MAX_dp_return_fitting },
-    { VR_p_relief, P(p_relief), START_p_relief, MIN_p_relief, MAX_p_relief },
-    { VR_G_relief, P(G_relief), START_G_relief, MIN_G_relief, MAX_G_relief },
-    { VR_Q_V_nom, P(Q_V_nom), START_Q_V_nom, MIN_Q_V_nom, MAX_Q_V_nom },
-    { VR_dp_V_nom, P(dp_V_nom), START_dp_V_nom, MIN_dp_V_nom, MAX_dp_V_nom },
-    { VR_y_V_max, P(y_V_max), START_y_V_max, MIN_y_V_max, MAX_y_V_max },
-    { VR_f_V, P(f_V), START_f_V, MIN_f_V, MAX_f_V },
-    { VR_zeta_V, P(zeta_V), START_zeta_V, MIN_zeta_V, MAX_zeta_V },
-    { VR_x_overlap, P(x_overlap), START_x_overlap, MIN_x_overlap, MAX_x_overlap },
-    { VR_c_lin, P(c_lin), START_c_lin, MIN_c_lin, MAX_c_lin },
-    { VR_dp_lam, P(dp_lam), START_dp_lam, MIN_dp_lam, MAX_dp_lam },
-    { VR_G_V_leak, P(G_V_leak), START_G_V_leak, MIN_G_V_leak, MAX_G_V_leak },
-    { VR_k_VB, P(k_VB), START_k_VB, MIN_k_VB, MAX_k_VB },
-    { VR_d_piston, P(d_piston), START_d_piston, MIN_d_piston, MAX_d_piston },
-    { VR_d_rod, P(d_rod), START_d_rod, MIN_d_rod, MAX_d_rod },
-    { VR_V_0A, P(V_0A), START_V_0A, MIN_V_0A, MAX_V_0A },
-    { VR_V_0B, P(V_0B), START_V_0B, MIN_V_0B, MAX_V_0B },
-    { VR_G_AB_nom, P(G_AB_nom), START_G_AB_nom, MIN_G_AB_nom, MAX_G_AB_nom },
-    { VR_G_AB_fault, P(G_AB_fault), START_G_AB_fault, MIN_G_AB_fault, MAX_G_AB_fault },
-    { VR_m_load, P(m_load), START_m_load, MIN_m_load, MAX_m_load },
-    { VR_F_C, P(F_C), START_F_C, MIN_F_C, MAX_F_C },
-    { VR_F_S, P(F_S), START_F_S, MIN_F_S, MAX_F_S },
-    { VR_v_Stribeck, P(v_Stribeck), START_v_Stribeck, MIN_v_Stribeck, MAX_v_Stribeck },
-    { VR_b_visc, P(b_visc), START_b_visc, MIN_b_visc, MAX_b_visc },
-    { VR_v_smooth, P(v_smooth), START_v_smooth, MIN_v_smooth, MAX_v_smooth },
-    { VR_k_stop, P(k_stop), START_k_stop, MIN_k_stop, MAX_k_stop },
-    { VR_d_stop, P(d_stop), START_d_stop, MIN_d_stop, MAX_d_stop },
-    { VR_air_fraction, P(air_fraction), START_air_fraction, MIN_air_fraction, MAX_air_fraction },
-    { VR_p_atm, P(p_atm), START_p_atm, MIN_p_atm, MAX_p_atm },
-    { VR_E_liq_40, P(E_liq_40), START_E_liq_40, MIN_E_liq_40, MAX_E_liq_40 },
-    { VR_E_liq_tc, P(E_liq_tc), START_E_liq_tc, MIN_E_liq_tc, MAX_E_liq_tc },
-    { VR_E_liq_dp, P(E_liq_dp), START_E_liq_dp, MIN_E_liq_dp, MAX_E_liq_dp },
-    { VR_walther_A, P(walther_A), START_walther_A, MIN_walther_A, MAX_walther_A },
-    { VR_walther_B, P(walther_B), START_walther_B, MIN_walther_B, MAX_walther_B },
-    { VR_C_th, P(C_th), START_C_th, MIN_C_th, MAX_C_th },
-    { VR_G_th, P(G_th), START_G_th, MIN_G_th, MAX_G_th },
-    { VR_T_cool, P(T_cool), START_T_cool, MIN_T_cool, MAX_T_cool },
-    { VR_sigma_p_rel, P(sigma_p_rel), START_sigma_p_rel, MIN_sigma_p_rel, MAX_sigma_p_rel },
-    { VR_sigma_y, P(sigma_y), START_sigma_y, MIN_sigma_y, MAX_sigma_y },
-    { VR_sigma_y_V, P(sigma_y_V), START_sigma_y_V, MIN_sigma_y_V, MAX_sigma_y_V },
-    { VR_sigma_T, P(sigma_T), START_sigma_T, MIN_sigma_T, MAX_sigma_T },
-    { VR_T_sample, P(T_sample), START_T_sample, MIN_T_sample, MAX_T_sample },
-};
-
-static const IntPar INT_PARS[] = {
-    { VR_fault_sensor, P(fault_sensor), START_fault_sensor, MIN_fault_sensor, MAX_fault_sensor },
-    { VR_fault_kind, P(fault_kind), START_fault_kind, MIN_fault_kind, MAX_fault_kind },
-    { VR_process_fault, P(process_fault), START_process_fault, MIN_process_fault, MAX_process_fault },
-    { VR_noise_seed, P(noise_seed), START_noise_seed, MIN_noise_seed, MAX_noise_seed },
-    { VR_z_pistons, P(z_pistons), START_z_pistons, MIN_z_pistons, MAX_z_pistons },
-    { VR_n_substeps_min, P(n_substeps_min), START_n_substeps_min, MIN_n_substeps_min, MAX_n_substeps_min },
-};
-
-#define N_REAL_PARS (sizeof REAL_PARS / sizeof REAL_PARS[0])
-#define N_INT_PARS (sizeof INT_PARS / sizeof INT_PARS[0])
-
-static double *real_par(ModelData *d, size_t off) { return (double *)((char *)&d->p + off); }
-static int *int_par(ModelData *d, size_t off) { return (int *)((char *)&d->p + off); }
 
 /* ------------------------------------------------------------------ */
 /* random numbers: xoshiro256** seeded by splitmix64, Box-Muller normals */
@@ -394,12 +301,8 @@ static void evaluate(ModelData *d, double t, const double x[], Aux *a, double dx
 
 void model_set_start_values(ModelData *d)
 {
-    size_t i;
-    memset(d, 0, sizeof *d);
-    for (i = 0; i < N_REAL_PARS; i++) *real_par(d, REAL_PARS[i].off) = REAL_PARS[i].start;
-    for (i = 0; i < N_INT_PARS; i++) *int_par(d, INT_PARS[i].off) = INT_PARS[i].start;
-    d->u = 0.0;
-    d->F_load = 0.0;
+    d->u = START_u;
+    d->F_load = START_F_load;
 }
 
 static void compute_derived(ModelData *d)
@@ -637,112 +540,94 @@ double model_event_update(ModelData *d, double t)
 int model_get_real(ModelInstance *comp, fmi2ValueReference vr, double *value)
 {
     ModelData *d = &comp->s.d;
-    size_t i;
     switch (vr) {
-    case VR_u: *value = d->u; return 0;
-    case VR_F_load: *value = d->F_load; return 0;
-    case VR_p_S: *value = d->meas[0]; return 0;
-    case VR_p_P: *value = d->meas[1]; return 0;
-    case VR_p_A: *value = d->meas[2]; return 0;
-    case VR_p_B: *value = d->meas[3]; return 0;
-    case VR_T_P: *value = d->meas[4]; return 0;
-    case VR_y_V: *value = d->meas[5]; return 0;
-    case VR_y: *value = d->meas[6]; return 0;
-    case VR_y_true: *value = d->x[X_y]; return 0;
-    case VR_v_true: *value = d->x[X_v]; return 0;
-    case VR_p_A_true: *value = d->x[X_pA]; return 0;
-    case VR_p_B_true: *value = d->x[X_pB]; return 0;
-    case VR_p_S_true: *value = d->x[X_pS]; return 0;
-    case VR_p_P_true: *value = d->p_P_true; return 0;
-    case VR_y_V_true: *value = d->x[X_yV]; return 0;
-    case VR_T_P_true: *value = d->x[X_T]; return 0;
-    case VR_Q_A_true: *value = d->Q_A; return 0;
-    case VR_Q_B_true: *value = d->Q_B; return 0;
-    case VR_Q_leak_true: *value = d->Q_leak; return 0;
-    case VR_b_VA_true: *value = d->b_VA; return 0;
-    case VR_b_VB_true: *value = d->b_VB; return 0;
-    case VR_E_A_true: *value = d->E_A; return 0;
-    case VR_E_B_true: *value = d->E_B; return 0;
-    case VR_p_V_true: *value = d->p_V; return 0;
-    case VR_p_T_true: *value = d->p_T; return 0;
-    case VR_Q_pump_true: *value = d->Q_pump; return 0;
-    case VR_F_friction_true: *value = d->F_fric; return 0;
-    case VR_G_AB_true: *value = d->G_AB; return 0;
-    case VR_nu_true: *value = d->nu; return 0;
-    case VR_alpha_pump: *value = d->x[X_alpha]; return 0;
-    case VR_v_V: *value = d->x[X_vV]; return 0;
-    case VR_der_p_S: case VR_der_alpha: case VR_der_p_A: case VR_der_p_B: case VR_der_y:
-    case VR_der_v: case VR_der_y_V: case VR_der_v_V: case VR_der_T_P:
-        *value = d->der[vr - VR_der_p_S]; return 0;
-    default: break;
+    case VR_u: *value = d->u; return VAR_OK;
+    case VR_F_load: *value = d->F_load; return VAR_OK;
+    case VR_p_S: *value = d->meas[0]; return VAR_OK;
+    case VR_p_P: *value = d->meas[1]; return VAR_OK;
+    case VR_p_A: *value = d->meas[2]; return VAR_OK;
+    case VR_p_B: *value = d->meas[3]; return VAR_OK;
+    case VR_T_P: *value = d->meas[4]; return VAR_OK;
+    case VR_y_V: *value = d->meas[5]; return VAR_OK;
+    case VR_y: *value = d->meas[6]; return VAR_OK;
+    case VR_y_true: *value = d->x[X_y]; return VAR_OK;
+    case VR_v_true: *value = d->x[X_v]; return VAR_OK;
+    case VR_p_A_true: *value = d->x[X_pA]; return VAR_OK;
+    case VR_p_B_true: *value = d->x[X_pB]; return VAR_OK;
+    case VR_p_S_true: *value = d->x[X_pS]; return VAR_OK;
+    case VR_p_P_true: *value = d->p_P_true; return VAR_OK;
+    case VR_y_V_true: *value = d->x[X_yV]; return VAR_OK;
+    case VR_T_P_true: *value = d->x[X_T]; return VAR_OK;
+    case VR_Q_A_true: *value = d->Q_A; return VAR_OK;
+    case VR_Q_B_true: *value = d->Q_B; return VAR_OK;
+    case VR_Q_leak_true: *value = d->Q_leak; return VAR_OK;
+    case VR_b_VA_true: *value = d->b_VA; return VAR_OK;
+    case VR_b_VB_true: *value = d->b_VB; return VAR_OK;
+    case VR_E_A_true: *value = d->E_A; return VAR_OK;
+    case VR_E_B_true: *value = d->E_B; return VAR_OK;
+    case VR_p_V_true: *value = d->p_V; return VAR_OK;
+    case VR_p_T_true: *value = d->p_T; return VAR_OK;
+    case VR_Q_pump_true: *value = d->Q_pump; return VAR_OK;
+    case VR_F_friction_true: *value = d->F_fric; return VAR_OK;
+    case VR_G_AB_true: *value = d->G_AB; return VAR_OK;
+    case VR_nu_true: *value = d->nu; return VAR_OK;
+    case VR_alpha_pump: *value = d->x[X_alpha]; return VAR_OK;
+    case VR_v_V: *value = d->x[X_vV]; return VAR_OK;
+    case VR_der_p_S_true: *value = d->der[X_pS]; return VAR_OK;
+    case VR_der_alpha_pump: *value = d->der[X_alpha]; return VAR_OK;
+    case VR_der_p_A_true: *value = d->der[X_pA]; return VAR_OK;
+    case VR_der_p_B_true: *value = d->der[X_pB]; return VAR_OK;
+    case VR_der_y_true: *value = d->der[X_y]; return VAR_OK;
+    case VR_der_v_true: *value = d->der[X_v]; return VAR_OK;
+    case VR_der_y_V_true: *value = d->der[X_yV]; return VAR_OK;
+    case VR_der_v_V: *value = d->der[X_vV]; return VAR_OK;
+    case VR_der_T_P_true: *value = d->der[X_T]; return VAR_OK;
+    default: return VAR_UNKNOWN;
     }
-    for (i = 0; i < N_REAL_PARS; i++)
-        if (REAL_PARS[i].vr == vr) { *value = *real_par(d, REAL_PARS[i].off); return 0; }
-    return 1;
 }
 
+/* the inputs; parameters are set by ../common/variables.c */
 int model_set_real(ModelInstance *comp, fmi2ValueReference vr, double value)
 {
     ModelData *d = &comp->s.d;
-    size_t i;
-    if (vr == VR_u) { d->u = value; return 0; }
-    if (vr == VR_F_load) { d->F_load = value; return 0; }
-    for (i = 0; i < N_REAL_PARS; i++) {
-        if (REAL_PARS[i].vr == vr) {
-            if (comp->s.state != MS_Instantiated && comp->s.state != MS_InitializationMode) return 2;
-            if (!(value >= REAL_PARS[i].min && value <= REAL_PARS[i].max)) return 3;
-            *real_par(d, REAL_PARS[i].off) = value;
-            return 0;
-        }
-    }
-    /* outputs and states are not settable (states only via fmi2SetContinuousStates) */
-    {
-        double dummy;
-        return model_get_real(comp, vr, &dummy) == 0 ? 2 : 1;
+    switch (vr) {
+    case VR_u: d->u = value; return VAR_OK;
+    case VR_F_load: d->F_load = value; return VAR_OK;
+    default: return VAR_UNKNOWN;
     }
 }
 
+/* the Integer variables are all parameters (../common/variables.c) */
 int model_get_integer(ModelInstance *comp, fmi2ValueReference vr, int *value)
 {
-    ModelData *d = &comp->s.d;
-    size_t i;
-    for (i = 0; i < N_INT_PARS; i++)
-        if (INT_PARS[i].vr == vr) { *value = *int_par(d, INT_PARS[i].off); return 0; }
-    return 1;
+    (void)comp; (void)vr; (void)value;
+    return VAR_UNKNOWN;
 }
 
 int model_set_integer(ModelInstance *comp, fmi2ValueReference vr, int value)
 {
-    ModelData *d = &comp->s.d;
-    size_t i;
-    for (i = 0; i < N_INT_PARS; i++) {
-        if (INT_PARS[i].vr == vr) {
-            if (comp->s.state != MS_Instantiated && comp->s.state != MS_InitializationMode) return 2;
-            if (value < INT_PARS[i].min || value > INT_PARS[i].max) return 3;
-            *int_par(d, INT_PARS[i].off) = value;
-            return 0;
-        }
-    }
-    return 1;
+    (void)comp; (void)vr; (void)value;
+    return VAR_UNKNOWN;
 }
 
 int model_get_boolean(ModelInstance *comp, fmi2ValueReference vr, int *value)
 {
     ModelData *d = &comp->s.d;
     double t = comp->s.time;
-    if (vr == VR_process_fault_active) {
+    switch (vr) {
+    case VR_process_fault_active:
         *value = d->p.process_fault != 0 && t >= d->p.process_fault_time - T_EPS;
-        return 0;
-    }
-    if (vr == VR_sensor_fault_active) {
+        return VAR_OK;
+    case VR_sensor_fault_active:
         *value = sensor_fault_on(&d->p, t);
-        return 0;
+        return VAR_OK;
+    default: return VAR_UNKNOWN;
     }
-    return 1;
 }
 
+/* both Boolean variables are outputs */
 int model_set_boolean(ModelInstance *comp, fmi2ValueReference vr, int value)
 {
-    (void)comp; (void)value;
-    return vr == VR_process_fault_active || vr == VR_sensor_fault_active ? 2 : 1;
+    (void)comp; (void)vr; (void)value;
+    return VAR_UNKNOWN;
 }

@@ -1,8 +1,9 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- Authored modelDescription of the plant; the single source of its interface.
-     The build (harness/fmubuild/native.py) replaces the guid by a hash of the
-     sources and generates fmu_variables.h (start/min/max of every variable)
-     from this file, so the C code and this file cannot diverge. -->
+     The build (servoaxis/fmubuild/native.py) replaces the guid by a hash of the
+     sources and generates fmu_variables.h (value references, the parameter
+     struct and table, start/min/max of every variable) from this file, so the
+     C code and this file cannot diverge. -->
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="HydraulicServoAxis"
@@ -22,6 +23,9 @@
     providesDirectionalDerivative="false">
       <SourceFiles>
         <File name="fmi2Functions.c"/>
+        <File name="variables.c"/>
+        <File name="solver.c"/>
+        <File name="fmustate.c"/>
         <File name="model.c"/>
       </SourceFiles>
   </ModelExchange>
@@ -36,6 +40,9 @@
     providesDirectionalDerivative="false">
       <SourceFiles>
         <File name="fmi2Functions.c"/>
+        <File name="variables.c"/>
+        <File name="solver.c"/>
+        <File name="fmustate.c"/>
         <File name="model.c"/>
       </SourceFiles>
   </CoSimulation>

@@ -12,16 +12,15 @@
  * differential cylinder's velocity gain differs per direction).  u is held
  * (zero-order hold) until the next sample, so a master that sets y_ref, y_C at
  * t_k, calls fmi2DoStep(t_k, T_0) and reads u applies the command computed
- * from the samples at t_k over [t_k, t_k+1) - the loop of harness/master.py.
+ * from the samples at t_k over [t_k, t_k+1) - the loop of servoaxis/sim/master.py.
  * At the end of initialization u is computed from the initial inputs; the
- * first sample has v_ref = 0.  Gains are designed in harness/controller_design.py and written
+ * first sample has v_ref = 0.  Gains are designed in servoaxis/design/controller_design.py and written
  * into the modelDescription's start values.
  */
 #include <math.h>
-#include <string.h>
 
 #include "model.h"
-#include "fmu_variables.h"   /* START_/MIN_/MAX_ of every variable, generated from the modelDescription */
+#include "fmu_variables.h"   /* VR_, START_/MIN_/MAX_ of every variable and Params, generated from the modelDescription */
 
 /* control law on the current inputs; T = time since the previous sample */
 static void compute(ModelData *d, double T)
@@ -41,12 +40,8 @@ static void compute(ModelData *d, double T)
 
 void model_set_start_values(ModelData *d)
 {
-    memset(d, 0, sizeof *d);
-    d->p.K_p = START_K_p;
-    d->p.K_ff_ext = START_K_ff_ext;
-    d->p.K_ff_ret = START_K_ff_ret;
-    d->p.u_overlap = START_u_overlap;
-    d->p.e_overlap = START_e_overlap;
+    d->y_ref = START_y_ref;
+    d->y_C = START_y_C;
 }
 
 int model_initialize(ModelInstance *comp, double t)
@@ -84,51 +79,32 @@ void model_derivatives(ModelData *d, double t, const double x[], double dx[])
     (void)d; (void)t; (void)x; (void)dx;
 }
 
-static double *par(ModelData *d, fmi2ValueReference vr)
-{
-    switch (vr) {
-    case VR_K_p: return &d->p.K_p;
-    case VR_K_ff_ext: return &d->p.K_ff_ext;
-    case VR_K_ff_ret: return &d->p.K_ff_ret;
-    case VR_u_overlap: return &d->p.u_overlap;
-    case VR_e_overlap: return &d->p.e_overlap;
-    default: return NULL;
-    }
-}
-
+/* the gains are parameters, got and set by ../common/variables.c (tunable: they may
+ * be changed during the simulation, within the modelDescription's min/max) */
 int model_get_real(ModelInstance *comp, fmi2ValueReference vr, double *value)
 {
     ModelData *d = &comp->s.d;
-    double *p;
     switch (vr) {
-    case VR_y_ref: *value = d->y_ref; return 0;
-    case VR_y_C: *value = d->y_C; return 0;
-    case VR_u: *value = d->u; return 0;
-    case VR_e: *value = d->e; return 0;
-    case VR_v_ref: *value = d->v_ref; return 0;
-    default: break;
+    case VR_y_ref: *value = d->y_ref; return VAR_OK;
+    case VR_y_C: *value = d->y_C; return VAR_OK;
+    case VR_u: *value = d->u; return VAR_OK;
+    case VR_e: *value = d->e; return VAR_OK;
+    case VR_v_ref: *value = d->v_ref; return VAR_OK;
+    default: return VAR_UNKNOWN;
     }
-    p = par(d, vr);
-    if (!p) return 1;
-    *value = *p;
-    return 0;
 }
 
 int model_set_real(ModelInstance *comp, fmi2ValueReference vr, double value)
 {
     ModelData *d = &comp->s.d;
-    double *p;
-    if (vr == VR_y_ref) { d->y_ref = value; return 0; }
-    if (vr == VR_y_C) { d->y_C = value; return 0; }
-    if (vr == VR_u || vr == VR_e || vr == VR_v_ref) return 2;
-    p = par(d, vr);
-    if (!p) return 1;
-    if (!(value >= -1e6 && value <= 1e6)) return 3;
-    *p = value;   /* tunable: the gains may be changed during the simulation */
-    return 0;
+    switch (vr) {
+    case VR_y_ref: d->y_ref = value; return VAR_OK;
+    case VR_y_C: d->y_C = value; return VAR_OK;
+    default: return VAR_UNKNOWN;
+    }
 }
 
-int model_get_integer(ModelInstance *c, fmi2ValueReference vr, int *v) { (void)c; (void)vr; (void)v; return 1; }
-int model_set_integer(ModelInstance *c, fmi2ValueReference vr, int v) { (void)c; (void)vr; (void)v; return 1; }
-int model_get_boolean(ModelInstance *c, fmi2ValueReference vr, int *v) { (void)c; (void)vr; (void)v; return 1; }
-int model_set_boolean(ModelInstance *c, fmi2ValueReference vr, int v) { (void)c; (void)vr; (void)v; return 1; }
+int model_get_integer(ModelInstance *c, fmi2ValueReference vr, int *v) { (void)c; (void)vr; (void)v; return VAR_UNKNOWN; }
+int model_set_integer(ModelInstance *c, fmi2ValueReference vr, int v) { (void)c; (void)vr; (void)v; return VAR_UNKNOWN; }
+int model_get_boolean(ModelInstance *c, fmi2ValueReference vr, int *v) { (void)c; (void)vr; (void)v; return VAR_UNKNOWN; }
+int model_set_boolean(ModelInstance *c, fmi2ValueReference vr, int v) { (void)c; (void)vr; (void)v; return VAR_UNKNOWN; }

@@ -1,13 +1,16 @@
 /*
- * Generic FMI 2.0 implementation (Model Exchange and Co-Simulation in one
- * binary), shared by every native FMU of the project.  The model-specific
- * part lives in <Model>/model.c and <Model>/config.h (see model.h).
+ * The FMI 2.0 adapter (Model Exchange and Co-Simulation in one binary),
+ * shared by every native FMU of the project: the state machine, argument
+ * checks and logging, mapped onto variables.c (get/set), solver.c (time) and
+ * fmustate.c (FMU state). The model itself is <Model>/model.c (see model.h).
  *
- * - FMU state = a byte copy of ModelSnapshot (plain data, no pointers), so
- *   fmi2GetFMUstate / fmi2SetFMUstate and (de)serialization restore the model,
- *   including its noise generators, bit-identically.
- * - Co-Simulation integrates the model's equations with classic RK4 on
- *   equal sub-steps (the model chooses their number per communication step).
+ * Every function that takes an instance checks, before anything else, the
+ * states it may be called in: one mask per function, all in the table
+ * FMI2_CALLS below (the masks of the FMI 2.0 standard's state machine, as in
+ * the Modelica Reference FMUs, plus the interface - ME or CS - a function
+ * belongs to). A call in another state is refused with fmi2Error and a
+ * logged message naming the function, the state and the allowed states, and
+ * leaves the instance in the error state.
  */
 #include <stdarg.h>
 #include <stdio.h>
@@ -16,12 +19,13 @@
 #include <math.h>
 
 #include "model.h"
+#include "variables.h"
+#include "solver.h"
+#include "fmustate.h"
 #include "fmu_guid.h"
 
 #define STR_(x) #x
 #define STR(x) STR_(x)
-
-#define SERIAL_MAGIC 0x53415846u /* "SAXF" */
 
 /* ------------------------------------------------------------------ */
 /* logging                                                              */
@@ -64,34 +68,123 @@ static void logCall(ModelInstance *comp, const char *fmt, ...)
     va_end(ap);
 }
 
-#define COMP ModelInstance *comp = (ModelInstance *)c; \
-    if (!comp) return fmi2Error;
+/* ------------------------------------------------------------------ */
+/* the state machine: which function may be called in which state        */
+/* ------------------------------------------------------------------ */
 
-static fmi2Status invalidState(ModelInstance *comp, const char *f)
+#define S_INST   (1u << MS_Instantiated)
+#define S_INIT   (1u << MS_InitializationMode)
+#define S_EVENT  (1u << MS_EventMode)
+#define S_CONT   (1u << MS_ContinuousTimeMode)
+#define S_STEP   (1u << MS_StepComplete)
+#define S_TERM   (1u << MS_Terminated)
+#define S_ERROR  (1u << MS_Error)
+#define S_ANY    (S_INST | S_INIT | S_EVENT | S_CONT | S_STEP | S_TERM | S_ERROR)
+#define S_NEVER  0u   /* fmi2CancelStep: only while fmi2DoStep is pending, which it never is */
+
+#define IF_ME     1u   /* the function belongs to Model Exchange ... */
+#define IF_CS     2u   /* ... to Co-Simulation */
+#define IF_BOTH   (IF_ME | IF_CS)
+
+/* X(function, allowed states, interfaces) */
+#define FMI2_CALLS(X)                                                                           \
+    X(SetDebugLogging,                S_ANY,                                                IF_BOTH) \
+    X(FreeInstance,                   S_ANY,                                                IF_BOTH) \
+    X(SetupExperiment,                S_INST,                                               IF_BOTH) \
+    X(EnterInitializationMode,        S_INST,                                               IF_BOTH) \
+    X(ExitInitializationMode,         S_INIT,                                               IF_BOTH) \
+    X(Terminate,                      S_EVENT | S_CONT | S_STEP,                            IF_BOTH) \
+    X(Reset,                          S_ANY,                                                IF_BOTH) \
+    X(GetReal,                        S_INIT | S_EVENT | S_CONT | S_STEP | S_TERM | S_ERROR, IF_BOTH) \
+    X(GetInteger,                     S_INIT | S_EVENT | S_CONT | S_STEP | S_TERM | S_ERROR, IF_BOTH) \
+    X(GetBoolean,                     S_INIT | S_EVENT | S_CONT | S_STEP | S_TERM | S_ERROR, IF_BOTH) \
+    X(GetString,                      S_INIT | S_EVENT | S_CONT | S_STEP | S_TERM | S_ERROR, IF_BOTH) \
+    X(SetReal,                        S_INST | S_INIT | S_EVENT | S_CONT | S_STEP,          IF_BOTH) \
+    X(SetInteger,                     S_INST | S_INIT | S_EVENT | S_STEP,                   IF_BOTH) \
+    X(SetBoolean,                     S_INST | S_INIT | S_EVENT | S_STEP,                   IF_BOTH) \
+    X(SetString,                      S_INST | S_INIT | S_EVENT | S_STEP,                   IF_BOTH) \
+    X(GetFMUstate,                    S_ANY,                                                IF_BOTH) \
+    X(SetFMUstate,                    S_ANY,                                                IF_BOTH) \
+    X(FreeFMUstate,                   S_ANY,                                                IF_BOTH) \
+    X(SerializedFMUstateSize,         S_ANY,                                                IF_BOTH) \
+    X(SerializeFMUstate,              S_ANY,                                                IF_BOTH) \
+    X(DeSerializeFMUstate,            S_ANY,                                                IF_BOTH) \
+    X(GetDirectionalDerivative,       S_INIT | S_EVENT | S_CONT | S_STEP | S_TERM | S_ERROR, IF_BOTH) \
+    X(EnterEventMode,                 S_EVENT | S_CONT,                                     IF_ME) \
+    X(NewDiscreteStates,              S_EVENT,                                              IF_ME) \
+    X(EnterContinuousTimeMode,        S_EVENT,                                              IF_ME) \
+    X(CompletedIntegratorStep,        S_CONT,                                               IF_ME) \
+    X(SetTime,                        S_EVENT | S_CONT,                                     IF_ME) \
+    X(SetContinuousStates,            S_CONT,                                               IF_ME) \
+    X(GetDerivatives,                 S_EVENT | S_CONT | S_TERM | S_ERROR,                  IF_ME) \
+    X(GetEventIndicators,             S_INIT | S_EVENT | S_CONT | S_TERM | S_ERROR,         IF_ME) \
+    X(GetContinuousStates,            S_INIT | S_EVENT | S_CONT | S_TERM | S_ERROR,         IF_ME) \
+    X(GetNominalsOfContinuousStates,  S_INST | S_EVENT | S_CONT | S_TERM | S_ERROR,         IF_ME) \
+    X(SetRealInputDerivatives,        S_INST | S_INIT | S_STEP,                             IF_CS) \
+    X(GetRealOutputDerivatives,       S_STEP | S_TERM | S_ERROR,                            IF_CS) \
+    X(DoStep,                         S_STEP,                                               IF_CS) \
+    X(CancelStep,                     S_NEVER,                                              IF_CS) \
+    X(GetStatus,                      S_STEP | S_TERM,                                      IF_CS) \
+    X(GetRealStatus,                  S_STEP | S_TERM,                                      IF_CS) \
+    X(GetIntegerStatus,               S_STEP | S_TERM,                                      IF_CS) \
+    X(GetBooleanStatus,               S_STEP | S_TERM,                                      IF_CS) \
+    X(GetStringStatus,                S_STEP | S_TERM,                                      IF_CS)
+
+#define CALL_ID(f, states, interfaces) CALL_##f,
+enum { FMI2_CALLS(CALL_ID) N_CALLS };
+
+#define CALL_ROW(f, states, interfaces) { "fmi2" #f, states, interfaces },
+static const struct { const char *name; unsigned states, interfaces; } CALLS[N_CALLS] = { FMI2_CALLS(CALL_ROW) };
+
+static const char *const STATE_NAMES[] = {
+    "instantiated", "initializationMode", "eventMode", "continuousTimeMode", "stepComplete",
+    "terminated", "error"
+};
+
+/* may function `id` be called on `comp` now? If not, log why and enter the error state */
+static int allowed(ModelInstance *comp, int id)
 {
-    logError(comp, "%s: illegal call in the current state", f);
+    unsigned states = CALLS[id].states;
+    unsigned interface = comp->s.isCoSimulation ? IF_CS : IF_ME;
+    char list[160] = "";
+    int i;
+    if (!(CALLS[id].interfaces & interface)) {
+        logError(comp, "%s: not a function of %s", CALLS[id].name,
+                 comp->s.isCoSimulation ? "Co-Simulation" : "Model Exchange");
+        comp->s.state = MS_Error;
+        return 0;
+    }
+    if ((states >> comp->s.state) & 1u) {
+        logCall(comp, "%s", CALLS[id].name);
+        return 1;
+    }
+    for (i = 0; i <= MS_Error; i++) {
+        if ((states >> i) & 1u) {
+            if (list[0]) strcat(list, ", ");
+            strcat(list, STATE_NAMES[i]);
+        }
+    }
+    logError(comp, "%s: not allowed in state '%s' (allowed: %s)", CALLS[id].name,
+             STATE_NAMES[comp->s.state], list[0] ? list : "none, fmi2DoStep never returns fmi2Pending");
     comp->s.state = MS_Error;
+    return 0;
+}
+
+/* the first statement of every function that takes an instance */
+#define BEGIN(f)                                    \
+    ModelInstance *comp = (ModelInstance *)c;       \
+    if (!comp || !allowed(comp, CALL_##f)) return fmi2Error;
+
+static fmi2Status nullArgument(ModelInstance *comp, const char *f, const char *arg)
+{
+    logError(comp, "%s: argument %s is NULL", f, arg);
     return fmi2Error;
 }
 
-static int allowed(ModelInstance *comp, unsigned mask)
-{
-    return (mask >> comp->s.state) & 1u;
-}
-
-#define M_INST   (1u << MS_Instantiated)
-#define M_INIT   (1u << MS_InitializationMode)
-#define M_EVENT  (1u << MS_EventMode)
-#define M_CONT   (1u << MS_ContinuousTimeMode)
-#define M_STEP   (1u << MS_StepComplete)
-#define M_TERM   (1u << MS_Terminated)
-#define M_ERROR  (1u << MS_Error)
-#define M_ANY    (M_INST | M_INIT | M_EVENT | M_CONT | M_STEP | M_TERM | M_ERROR)
-
-#define ASSERT_STATE(f, mask) if (!allowed(comp, (mask))) return invalidState(comp, f);
+#define NOT_NULL(f, arg) if (!(arg)) return nullArgument(comp, "fmi2" #f, #arg);
 
 /* ------------------------------------------------------------------ */
-/* common functions                                                     */
+/* instances                                                            */
 /* ------------------------------------------------------------------ */
 
 const char *fmi2GetTypesPlatform(void) { return fmi2TypesPlatform; }
@@ -101,7 +194,8 @@ fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn,
                                size_t nCategories, const fmi2String categories[])
 {
     size_t i;
-    COMP
+    BEGIN(SetDebugLogging)
+    if (nCategories > 0) NOT_NULL(SetDebugLogging, categories)
     comp->loggingOn = loggingOn ? 1 : 0;
     comp->logCategories = 0;
     if (nCategories == 0) {
@@ -128,6 +222,7 @@ static void resetSnapshot(ModelInstance *comp)
     comp->s.isCoSimulation = cs;
     comp->s.state = MS_Instantiated;
     comp->s.isDirtyValues = 1;
+    parameters_set_start(&comp->s.d.p);
     model_set_start_values(&comp->s.d);
 }
 
@@ -150,6 +245,11 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType,
         functions->logger(functions->componentEnvironment, instanceName, fmi2Error, "logStatusError",
                           "fmi2Instantiate: wrong GUID %s, expected %s", fmuGUID ? fmuGUID : "(null)",
                           MODEL_GUID);
+        return NULL;
+    }
+    if (fmuType != fmi2CoSimulation && fmuType != fmi2ModelExchange) {
+        functions->logger(functions->componentEnvironment, instanceName, fmi2Error, "logStatusError",
+                          "fmi2Instantiate: unknown fmuType %d", (int)fmuType);
         return NULL;
     }
 #if !HAS_MODEL_EXCHANGE
@@ -176,7 +276,7 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType,
 void fmi2FreeInstance(fmi2Component c)
 {
     ModelInstance *comp = (ModelInstance *)c;
-    if (!comp) return;
+    if (!comp || !allowed(comp, CALL_FreeInstance)) return;
     free(comp->instanceName);
     free(comp);
 }
@@ -185,9 +285,8 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined,
                                fmi2Real tolerance, fmi2Real startTime,
                                fmi2Boolean stopTimeDefined, fmi2Real stopTime)
 {
-    COMP
+    BEGIN(SetupExperiment)
     (void)toleranceDefined; (void)tolerance;
-    ASSERT_STATE("fmi2SetupExperiment", M_INST)
     comp->s.startTime = startTime;
     comp->s.time = startTime;
     comp->s.stopTimeDefined = stopTimeDefined ? 1 : 0;
@@ -197,48 +296,42 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined,
 
 fmi2Status fmi2EnterInitializationMode(fmi2Component c)
 {
-    COMP
-    ASSERT_STATE("fmi2EnterInitializationMode", M_INST)
+    BEGIN(EnterInitializationMode)
     comp->s.state = MS_InitializationMode;
     comp->s.isDirtyValues = 1;
     return fmi2OK;
 }
 
-static void scheduleFirstEvent(ModelInstance *comp)
-{
-    double te = model_first_event(&comp->s.d, comp->s.time);
-    comp->s.nextEventTimeDefined = te >= 0.0;
-    comp->s.nextEventTime = te >= 0.0 ? te : 0.0;
-}
-
 fmi2Status fmi2ExitInitializationMode(fmi2Component c)
 {
-    COMP
-    ASSERT_STATE("fmi2ExitInitializationMode", M_INIT)
+    BEGIN(ExitInitializationMode)
     if (model_initialize(comp, comp->s.time) != 0) {
         comp->s.state = MS_Error;
         return fmi2Error;
     }
     comp->s.isDirtyValues = 0;
-    scheduleFirstEvent(comp);
+    solver_first_event(comp);
     comp->s.state = comp->s.isCoSimulation ? MS_StepComplete : MS_EventMode;
     return fmi2OK;
 }
 
 fmi2Status fmi2Terminate(fmi2Component c)
 {
-    COMP
-    ASSERT_STATE("fmi2Terminate", M_EVENT | M_CONT | M_STEP | M_ERROR)
+    BEGIN(Terminate)
     comp->s.state = MS_Terminated;
     return fmi2OK;
 }
 
 fmi2Status fmi2Reset(fmi2Component c)
 {
-    COMP
+    BEGIN(Reset)
     resetSnapshot(comp);
     return fmi2OK;
 }
+
+/* ------------------------------------------------------------------ */
+/* get / set: one definition per direction for all four types            */
+/* ------------------------------------------------------------------ */
 
 static void refresh(ModelInstance *comp)
 {
@@ -249,126 +342,67 @@ static void refresh(ModelInstance *comp)
     }
 }
 
-fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Real value[])
+static fmi2Status getFailed(ModelInstance *comp, const char *f, fmi2ValueReference vr)
 {
-    size_t i;
-    COMP
-    if (nvr > 0 && (!vr || !value)) return fmi2Error;
-    refresh(comp);
-    for (i = 0; i < nvr; i++) {
-        if (model_get_real(comp, vr[i], &value[i]) != 0) {
-            logError(comp, "fmi2GetReal: unknown value reference %u", vr[i]);
-            return fmi2Error;
-        }
-    }
-    return fmi2OK;
+    logError(comp, "%s: unknown value reference %u", f, vr);
+    return fmi2Error;
 }
 
-fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Integer value[])
+static fmi2Status setFailed(ModelInstance *comp, const char *f, fmi2ValueReference vr, int rc)
 {
-    size_t i;
-    COMP
-    if (nvr > 0 && (!vr || !value)) return fmi2Error;
-    refresh(comp);
-    for (i = 0; i < nvr; i++) {
-        int v;
-        if (model_get_integer(comp, vr[i], &v) != 0) {
-            logError(comp, "fmi2GetInteger: unknown value reference %u", vr[i]);
-            return fmi2Error;
-        }
-        value[i] = v;
-    }
-    return fmi2OK;
+    if (rc == VAR_UNKNOWN) logError(comp, "%s: unknown value reference %u", f, vr);
+    else if (rc == VAR_NOT_SETTABLE) logError(comp, "%s: variable %u cannot be set now", f, vr);
+    else logError(comp, "%s: value of variable %u out of range", f, vr);
+    return fmi2Error;
 }
 
-fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Boolean value[])
-{
-    size_t i;
-    COMP
-    if (nvr > 0 && (!vr || !value)) return fmi2Error;
-    refresh(comp);
-    for (i = 0; i < nvr; i++) {
-        int v;
-        if (model_get_boolean(comp, vr[i], &v) != 0) {
-            logError(comp, "fmi2GetBoolean: unknown value reference %u", vr[i]);
-            return fmi2Error;
-        }
-        value[i] = v ? fmi2True : fmi2False;
-    }
-    return fmi2OK;
+#define AS_IS(v) (v)
+#define AS_BOOLEAN(v) ((v) ? fmi2True : fmi2False)
+
+/* fmi2Get<T>: outputs recomputed first if inputs or states changed */
+#define FMI2_GET(T, FmiT, convert)                                                     \
+fmi2Status fmi2Get##T(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, FmiT value[]) \
+{                                                                                      \
+    size_t i;                                                                          \
+    BEGIN(Get##T)                                                                      \
+    if (nvr == 0) return fmi2OK;                                                       \
+    NOT_NULL(Get##T, vr)                                                               \
+    NOT_NULL(Get##T, value)                                                            \
+    refresh(comp);                                                                     \
+    for (i = 0; i < nvr; i++) {                                                        \
+        FmiT v;                                                                        \
+        if (variable_get_##T(comp, vr[i], &v) != VAR_OK)                               \
+            return getFailed(comp, "fmi2Get" #T, vr[i]);                               \
+        value[i] = convert(v);                                                         \
+    }                                                                                  \
+    return fmi2OK;                                                                     \
 }
 
-fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2String value[])
-{
-    COMP
-    (void)vr; (void)value;
-    if (nvr > 0) {
-        logError(comp, "fmi2GetString: the model has no String variables");
-        return fmi2Error;
-    }
-    return fmi2OK;
+/* fmi2Set<T>: every value checked (settable now, in range) as it is set */
+#define FMI2_SET(T, FmiT, convert)                                                     \
+fmi2Status fmi2Set##T(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const FmiT value[]) \
+{                                                                                      \
+    size_t i;                                                                          \
+    BEGIN(Set##T)                                                                      \
+    if (nvr == 0) return fmi2OK;                                                       \
+    NOT_NULL(Set##T, vr)                                                               \
+    NOT_NULL(Set##T, value)                                                            \
+    for (i = 0; i < nvr; i++) {                                                        \
+        int rc = variable_set_##T(comp, vr[i], convert(value[i]));                     \
+        if (rc != VAR_OK) return setFailed(comp, "fmi2Set" #T, vr[i], rc);             \
+    }                                                                                  \
+    comp->s.isDirtyValues = 1;                                                         \
+    return fmi2OK;                                                                     \
 }
 
-static fmi2Status setResult(ModelInstance *comp, const char *f, fmi2ValueReference vr, int rc)
-{
-    if (rc == 1) logError(comp, "%s: unknown value reference %u", f, vr);
-    else if (rc == 2) logError(comp, "%s: variable %u cannot be set now", f, vr);
-    else if (rc != 0) logError(comp, "%s: value of variable %u out of range", f, vr);
-    return rc == 0 ? fmi2OK : fmi2Error;
-}
-
-fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Real value[])
-{
-    size_t i;
-    COMP
-    ASSERT_STATE("fmi2SetReal", M_INST | M_INIT | M_EVENT | M_CONT | M_STEP)
-    if (nvr > 0 && (!vr || !value)) return fmi2Error;
-    for (i = 0; i < nvr; i++) {
-        int rc = model_set_real(comp, vr[i], value[i]);
-        if (rc) return setResult(comp, "fmi2SetReal", vr[i], rc);
-    }
-    if (nvr > 0) comp->s.isDirtyValues = 1;
-    return fmi2OK;
-}
-
-fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Integer value[])
-{
-    size_t i;
-    COMP
-    ASSERT_STATE("fmi2SetInteger", M_INST | M_INIT | M_EVENT | M_STEP)
-    if (nvr > 0 && (!vr || !value)) return fmi2Error;
-    for (i = 0; i < nvr; i++) {
-        int rc = model_set_integer(comp, vr[i], value[i]);
-        if (rc) return setResult(comp, "fmi2SetInteger", vr[i], rc);
-    }
-    if (nvr > 0) comp->s.isDirtyValues = 1;
-    return fmi2OK;
-}
-
-fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Boolean value[])
-{
-    size_t i;
-    COMP
-    ASSERT_STATE("fmi2SetBoolean", M_INST | M_INIT | M_EVENT | M_STEP)
-    if (nvr > 0 && (!vr || !value)) return fmi2Error;
-    for (i = 0; i < nvr; i++) {
-        int rc = model_set_boolean(comp, vr[i], value[i] ? 1 : 0);
-        if (rc) return setResult(comp, "fmi2SetBoolean", vr[i], rc);
-    }
-    if (nvr > 0) comp->s.isDirtyValues = 1;
-    return fmi2OK;
-}
-
-fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2String value[])
-{
-    COMP
-    (void)vr; (void)value;
-    if (nvr > 0) {
-        logError(comp, "fmi2SetString: the model has no String variables");
-        return fmi2Error;
-    }
-    return fmi2OK;
-}
+FMI2_GET(Real, fmi2Real, AS_IS)
+FMI2_GET(Integer, fmi2Integer, AS_IS)
+FMI2_GET(Boolean, fmi2Boolean, AS_BOOLEAN)
+FMI2_GET(String, fmi2String, AS_IS)
+FMI2_SET(Real, fmi2Real, AS_IS)
+FMI2_SET(Integer, fmi2Integer, AS_IS)
+FMI2_SET(Boolean, fmi2Boolean, AS_BOOLEAN)
+FMI2_SET(String, fmi2String, AS_IS)
 
 /* ------------------------------------------------------------------ */
 /* FMU state                                                            */
@@ -376,116 +410,57 @@ fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t 
 
 fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
 {
-    ModelSnapshot *snap;
-    COMP
-    if (!FMUstate) return fmi2Error;
-    snap = (ModelSnapshot *)*FMUstate;
-    if (!snap) {
-        snap = (ModelSnapshot *)malloc(sizeof(ModelSnapshot));
-        if (!snap) { logError(comp, "fmi2GetFMUstate: out of memory"); return fmi2Error; }
-        *FMUstate = snap;
-    }
-    memcpy(snap, &comp->s, sizeof(ModelSnapshot));
-    return fmi2OK;
+    BEGIN(GetFMUstate)
+    NOT_NULL(GetFMUstate, FMUstate)
+    return fmustate_get(comp, FMUstate);
 }
 
 fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate)
 {
-    COMP
-    if (!FMUstate) return fmi2Error;
-    {
-        int cs = comp->s.isCoSimulation;
-        memcpy(&comp->s, FMUstate, sizeof(ModelSnapshot));
-        if (comp->s.isCoSimulation != cs) {
-            logError(comp, "fmi2SetFMUstate: state belongs to another FMU type");
-            comp->s.state = MS_Error;
-            return fmi2Error;
-        }
-    }
-    return fmi2OK;
+    BEGIN(SetFMUstate)
+    NOT_NULL(SetFMUstate, FMUstate)
+    return fmustate_set(comp, FMUstate);
 }
 
 fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
 {
-    COMP
-    if (!FMUstate) return fmi2OK;
-    free(*FMUstate);
-    *FMUstate = NULL;
+    BEGIN(FreeFMUstate)
+    if (FMUstate) fmustate_free(FMUstate);
     return fmi2OK;
-}
-
-typedef struct {
-    unsigned int magic;
-    unsigned int size;
-    unsigned int checksum;
-    unsigned int reserved;
-} SerialHeader;
-
-static unsigned int fnv1a(const unsigned char *p, size_t n)
-{
-    unsigned int h = 2166136261u;
-    size_t i;
-    for (i = 0; i < n; i++) { h ^= p[i]; h *= 16777619u; }
-    return h;
 }
 
 fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate FMUstate, size_t *size)
 {
-    COMP
+    BEGIN(SerializedFMUstateSize)
     (void)FMUstate;
-    if (!size) return fmi2Error;
-    *size = sizeof(SerialHeader) + sizeof(ModelSnapshot);
+    NOT_NULL(SerializedFMUstateSize, size)
+    *size = fmustate_serialized_size();
     return fmi2OK;
 }
 
 fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUstate, fmi2Byte serializedState[], size_t size)
 {
-    SerialHeader h;
-    COMP
-    if (!FMUstate || !serializedState) return fmi2Error;
-    if (size < sizeof(SerialHeader) + sizeof(ModelSnapshot)) {
-        logError(comp, "fmi2SerializeFMUstate: buffer too small");
-        return fmi2Error;
-    }
-    h.magic = SERIAL_MAGIC;
-    h.size = (unsigned int)sizeof(ModelSnapshot);
-    h.checksum = fnv1a((const unsigned char *)FMUstate, sizeof(ModelSnapshot));
-    h.reserved = 0;
-    memcpy(serializedState, &h, sizeof h);
-    memcpy(serializedState + sizeof h, FMUstate, sizeof(ModelSnapshot));
-    return fmi2OK;
+    BEGIN(SerializeFMUstate)
+    NOT_NULL(SerializeFMUstate, FMUstate)
+    NOT_NULL(SerializeFMUstate, serializedState)
+    return fmustate_serialize(comp, FMUstate, serializedState, size);
 }
 
 fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedState[], size_t size, fmi2FMUstate *FMUstate)
 {
-    SerialHeader h;
-    ModelSnapshot *snap;
-    COMP
-    if (!serializedState || !FMUstate || size < sizeof h) return fmi2Error;
-    memcpy(&h, serializedState, sizeof h);
-    if (h.magic != SERIAL_MAGIC || h.size != sizeof(ModelSnapshot) ||
-        size < sizeof h + sizeof(ModelSnapshot) ||
-        fnv1a((const unsigned char *)serializedState + sizeof h, sizeof(ModelSnapshot)) != h.checksum) {
-        logError(comp, "fmi2DeSerializeFMUstate: the data is not a state of this FMU");
-        return fmi2Error;
-    }
-    snap = (ModelSnapshot *)*FMUstate;
-    if (!snap) {
-        snap = (ModelSnapshot *)malloc(sizeof(ModelSnapshot));
-        if (!snap) return fmi2Error;
-        *FMUstate = snap;
-    }
-    memcpy(snap, serializedState + sizeof h, sizeof(ModelSnapshot));
-    return fmi2OK;
+    BEGIN(DeSerializeFMUstate)
+    NOT_NULL(DeSerializeFMUstate, serializedState)
+    NOT_NULL(DeSerializeFMUstate, FMUstate)
+    return fmustate_deserialize(comp, serializedState, size, FMUstate);
 }
 
 fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference vUnknown_ref[],
                                         size_t nUnknown, const fmi2ValueReference vKnown_ref[],
                                         size_t nKnown, const fmi2Real dvKnown[], fmi2Real dvUnknown[])
 {
-    COMP
+    BEGIN(GetDirectionalDerivative)
     (void)vUnknown_ref; (void)nUnknown; (void)vKnown_ref; (void)nKnown; (void)dvKnown; (void)dvUnknown;
-    logError(comp, "fmi2GetDirectionalDerivative is not supported");
+    logError(comp, "fmi2GetDirectionalDerivative is not supported (providesDirectionalDerivative=false)");
     return fmi2Error;
 }
 
@@ -493,25 +468,28 @@ fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReferenc
 /* Model Exchange                                                       */
 /* ------------------------------------------------------------------ */
 
+static fmi2Status wrongSize(ModelInstance *comp, const char *f, size_t n, int expected)
+{
+    logError(comp, "%s: %lu values, the model has %d", f, (unsigned long)n, expected);
+    return fmi2Error;
+}
+
+#define CHECK_NX(f, array, n)                                                    \
+    if ((n) != NX) return wrongSize(comp, "fmi2" #f, (n), NX);                   \
+    if ((n) > 0) NOT_NULL(f, array)
+
 fmi2Status fmi2EnterEventMode(fmi2Component c)
 {
-    COMP
-    ASSERT_STATE("fmi2EnterEventMode", M_EVENT | M_CONT)
+    BEGIN(EnterEventMode)
     comp->s.state = MS_EventMode;
     return fmi2OK;
 }
 
 fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo *eventInfo)
 {
-    COMP
-    ASSERT_STATE("fmi2NewDiscreteStates", M_EVENT)
-    if (!eventInfo) return fmi2Error;
-    {
-        double te = model_event_update(&comp->s.d, comp->s.time);
-        comp->s.nextEventTimeDefined = te >= 0.0;
-        comp->s.nextEventTime = te >= 0.0 ? te : 0.0;
-    }
-    comp->s.isDirtyValues = 1;
+    BEGIN(NewDiscreteStates)
+    NOT_NULL(NewDiscreteStates, eventInfo)
+    solver_event_update(comp);
     eventInfo->newDiscreteStatesNeeded = fmi2False;
     eventInfo->terminateSimulation = fmi2False;
     eventInfo->nominalsOfContinuousStatesChanged = fmi2False;
@@ -523,8 +501,7 @@ fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo *eventInfo)
 
 fmi2Status fmi2EnterContinuousTimeMode(fmi2Component c)
 {
-    COMP
-    ASSERT_STATE("fmi2EnterContinuousTimeMode", M_EVENT)
+    BEGIN(EnterContinuousTimeMode)
     comp->s.state = MS_ContinuousTimeMode;
     return fmi2OK;
 }
@@ -532,18 +509,18 @@ fmi2Status fmi2EnterContinuousTimeMode(fmi2Component c)
 fmi2Status fmi2CompletedIntegratorStep(fmi2Component c, fmi2Boolean noSetFMUStatePriorToCurrentPoint,
                                        fmi2Boolean *enterEventMode, fmi2Boolean *terminateSimulation)
 {
-    COMP
+    BEGIN(CompletedIntegratorStep)
     (void)noSetFMUStatePriorToCurrentPoint;
-    ASSERT_STATE("fmi2CompletedIntegratorStep", M_CONT)
-    if (enterEventMode) *enterEventMode = fmi2False;
-    if (terminateSimulation) *terminateSimulation = fmi2False;
+    NOT_NULL(CompletedIntegratorStep, enterEventMode)
+    NOT_NULL(CompletedIntegratorStep, terminateSimulation)
+    *enterEventMode = fmi2False;     /* no state events; time events are scheduled */
+    *terminateSimulation = fmi2False;
     return fmi2OK;
 }
 
 fmi2Status fmi2SetTime(fmi2Component c, fmi2Real time)
 {
-    COMP
-    ASSERT_STATE("fmi2SetTime", M_EVENT | M_CONT)
+    BEGIN(SetTime)
     comp->s.time = time;
     comp->s.isDirtyValues = 1;
     return fmi2OK;
@@ -551,55 +528,44 @@ fmi2Status fmi2SetTime(fmi2Component c, fmi2Real time)
 
 fmi2Status fmi2SetContinuousStates(fmi2Component c, const fmi2Real x[], size_t nx)
 {
-    COMP
-    ASSERT_STATE("fmi2SetContinuousStates", M_CONT)
-    if (nx != NX || (nx > 0 && !x)) return fmi2Error;
-#if NX > 0
+    BEGIN(SetContinuousStates)
+    CHECK_NX(SetContinuousStates, x, nx)
     model_set_states(&comp->s.d, x);
-#endif
     comp->s.isDirtyValues = 1;
     return fmi2OK;
 }
 
 fmi2Status fmi2GetDerivatives(fmi2Component c, fmi2Real derivatives[], size_t nx)
 {
-    COMP
-    ASSERT_STATE("fmi2GetDerivatives", M_EVENT | M_CONT | M_TERM | M_ERROR)
-    if (nx != NX || (nx > 0 && !derivatives)) return fmi2Error;
-#if NX > 0
-    {
-        double x[NX_ALLOC];
-        model_get_states(&comp->s.d, x);
-        model_derivatives(&comp->s.d, comp->s.time, x, derivatives);
-    }
-#endif
+    double x[NX_ALLOC];
+    BEGIN(GetDerivatives)
+    CHECK_NX(GetDerivatives, derivatives, nx)
+    model_get_states(&comp->s.d, x);
+    model_derivatives(&comp->s.d, comp->s.time, x, derivatives);
     return fmi2OK;
 }
 
 fmi2Status fmi2GetEventIndicators(fmi2Component c, fmi2Real eventIndicators[], size_t ni)
 {
-    COMP
+    BEGIN(GetEventIndicators)
     (void)eventIndicators;
-    return ni == 0 ? fmi2OK : fmi2Error;
+    if (ni != 0) return wrongSize(comp, "fmi2GetEventIndicators", ni, 0);
+    return fmi2OK;
 }
 
 fmi2Status fmi2GetContinuousStates(fmi2Component c, fmi2Real x[], size_t nx)
 {
-    COMP
-    if (nx != NX || (nx > 0 && !x)) return fmi2Error;
-#if NX > 0
+    BEGIN(GetContinuousStates)
+    CHECK_NX(GetContinuousStates, x, nx)
     model_get_states(&comp->s.d, x);
-#endif
     return fmi2OK;
 }
 
 fmi2Status fmi2GetNominalsOfContinuousStates(fmi2Component c, fmi2Real x_nominal[], size_t nx)
 {
-    COMP
-    if (nx != NX || (nx > 0 && !x_nominal)) return fmi2Error;
-#if NX > 0
+    BEGIN(GetNominalsOfContinuousStates)
+    CHECK_NX(GetNominalsOfContinuousStates, x_nominal, nx)
     model_get_nominals(&comp->s.d, x_nominal);
-#endif
     return fmi2OK;
 }
 
@@ -610,7 +576,7 @@ fmi2Status fmi2GetNominalsOfContinuousStates(fmi2Component c, fmi2Real x_nominal
 fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                                        const fmi2Integer order[], const fmi2Real value[])
 {
-    COMP
+    BEGIN(SetRealInputDerivatives)
     (void)vr; (void)order; (void)value;
     if (nvr == 0) return fmi2OK;
     logError(comp, "fmi2SetRealInputDerivatives is not supported (canInterpolateInputs=false)");
@@ -620,44 +586,19 @@ fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference
 fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                                         const fmi2Integer order[], fmi2Real value[])
 {
-    COMP
+    BEGIN(GetRealOutputDerivatives)
     (void)vr; (void)order; (void)value;
     if (nvr == 0) return fmi2OK;
     logError(comp, "fmi2GetRealOutputDerivatives is not supported (maxOutputDerivativeOrder=0)");
     return fmi2Error;
 }
 
-#if NX > 0
-static void rk4(ModelData *d, double t, double h, int n)
-{
-    double x[NX_ALLOC], k1[NX_ALLOC], k2[NX_ALLOC], k3[NX_ALLOC], k4[NX_ALLOC], xt[NX_ALLOC];
-    double dt = h / n;
-    int i, j;
-    model_get_states(d, x);
-    for (i = 0; i < n; i++) {
-        double ti = t + dt * i;
-        model_derivatives(d, ti, x, k1);
-        for (j = 0; j < NX; j++) xt[j] = x[j] + 0.5 * dt * k1[j];
-        model_derivatives(d, ti + 0.5 * dt, xt, k2);
-        for (j = 0; j < NX; j++) xt[j] = x[j] + 0.5 * dt * k2[j];
-        model_derivatives(d, ti + 0.5 * dt, xt, k3);
-        for (j = 0; j < NX; j++) xt[j] = x[j] + dt * k3[j];
-        model_derivatives(d, ti + dt, xt, k4);
-        for (j = 0; j < NX; j++) x[j] += dt / 6.0 * (k1[j] + 2.0 * (k2[j] + k3[j]) + k4[j]);
-    }
-    model_set_states(d, x);
-}
-#endif
-
 fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
                       fmi2Real communicationStepSize, fmi2Boolean noSetFMUStatePriorToCurrentPoint)
 {
-    double t, h;
-    COMP
+    double t = currentCommunicationPoint, h = communicationStepSize;
+    BEGIN(DoStep)
     (void)noSetFMUStatePriorToCurrentPoint;
-    ASSERT_STATE("fmi2DoStep", M_STEP)
-    t = currentCommunicationPoint;
-    h = communicationStepSize;
     if (!(h > 0.0)) {
         logError(comp, "fmi2DoStep: communication step size must be > 0 (is %g)", h);
         return fmi2Error;
@@ -667,59 +608,49 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
                  t, comp->s.time);
         return fmi2Error;
     }
-    model_begin_step(&comp->s.d, t, h);
-#if NX > 0
-    {
-        int n = model_substeps(&comp->s.d, t, h);
-        if (n < 1) n = 1;
-        rk4(&comp->s.d, t, h, n);
-    }
-#endif
-    comp->s.time = t + h;
-    model_update_outputs(&comp->s.d, comp->s.time);
-    model_sample(&comp->s.d, comp->s.time);
-    comp->s.isDirtyValues = 0;
+    solver_do_step(comp, t, h);
     return fmi2OK;
 }
 
 fmi2Status fmi2CancelStep(fmi2Component c)
 {
-    COMP
-    logError(comp, "fmi2CancelStep: fmi2DoStep never returns fmi2Pending");
+    BEGIN(CancelStep)   /* refused in every state */
     return fmi2Error;
 }
 
 fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *value)
 {
-    COMP
+    BEGIN(GetStatus)
     (void)s; (void)value;
     return fmi2Discard;
 }
 
 fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *value)
 {
-    COMP
-    if (s == fmi2LastSuccessfulTime && value) { *value = comp->s.time; return fmi2OK; }
+    BEGIN(GetRealStatus)
+    NOT_NULL(GetRealStatus, value)
+    if (s == fmi2LastSuccessfulTime) { *value = comp->s.time; return fmi2OK; }
     return fmi2Discard;
 }
 
 fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind s, fmi2Integer *value)
 {
-    COMP
+    BEGIN(GetIntegerStatus)
     (void)s; (void)value;
     return fmi2Discard;
 }
 
 fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boolean *value)
 {
-    COMP
-    if (s == fmi2Terminated && value) { *value = fmi2False; return fmi2OK; }
+    BEGIN(GetBooleanStatus)
+    NOT_NULL(GetBooleanStatus, value)
+    if (s == fmi2Terminated) { *value = fmi2False; return fmi2OK; }
     return fmi2Discard;
 }
 
 fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2String *value)
 {
-    COMP
+    BEGIN(GetStringStatus)
     (void)s; (void)value;
     return fmi2Discard;
 }

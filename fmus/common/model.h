@@ -1,7 +1,18 @@
 /*
- * Generic FMI 2.0 glue shared by every native FMU of the project
- * (structured like the Modelica Reference FMUs: this header plus
- * fmi2Functions.c are written once; each model supplies config.h and model.c).
+ * Contract between the generic FMI 2.0 glue shared by every native FMU of the
+ * project and a model (structured like the Modelica Reference FMUs: the glue
+ * is written once, each model supplies config.h and model.c).
+ *
+ * The glue, one responsibility per file:
+ *   fmi2Functions.c  the FMI 2.0 adapter: the state machine (one mask of allowed
+ *                    states per function, in one table), argument checks,
+ *                    logging, get/set of every type from one macro
+ *   variables.c      get/set by value reference: the parameters from the table
+ *                    generated from the modelDescription, the rest from model.c
+ *   solver.c         time: RK4 on equal sub-steps for Co-Simulation, the time
+ *                    events of Model Exchange
+ *   fmustate.c       the FMU state: a byte copy of the snapshot, serialized with
+ *                    a checksum
  *
  * config.h (per model) must define
  *   MODEL_IDENTIFIER      the FMI modelIdentifier (bare token)
@@ -9,8 +20,11 @@
  *   HAS_MODEL_EXCHANGE    1 if the FMU also offers Model Exchange
  *   ModelData             POD struct holding every parameter, input, state,
  *                         output and discrete memory of the model (no pointers:
- *                         the FMU state is a byte copy of it)
- * The build generates fmu_guid.h with MODEL_GUID (a hash of the sources).
+ *                         the FMU state is a byte copy of it), with the
+ *                         parameters in a member `Params p`
+ * The build generates fmu_variables.h from the modelDescription (VR_<name>,
+ * START_/MIN_/MAX_<name>, the struct Params and the parameter lists
+ * FMU_PARAMETERS_<Type>) and fmu_guid.h with MODEL_GUID (a hash of the sources).
  */
 #ifndef SERVOAXIS_MODEL_H
 #define SERVOAXIS_MODEL_H
@@ -55,17 +69,24 @@ typedef struct {
 
 enum { LOG_EVENTS = 1, LOG_STATUS_ERROR = 2, LOG_STATUS_WARNING = 4, LOG_ALL = 8 };
 
+/* result of a get/set of one variable */
+enum { VAR_OK = 0, VAR_UNKNOWN = 1, VAR_NOT_SETTABLE = 2, VAR_OUT_OF_RANGE = 3 };
+
 /* ---- logging helper for model.c ------------------------------------ */
 void logError(ModelInstance *comp, const char *fmt, ...);
 void logEvent(ModelInstance *comp, const char *fmt, ...);
 
 /* ---- functions every model.c implements ---------------------------- */
-/* start values of every variable (called by fmi2Instantiate and fmi2Reset) */
+/* start values of the inputs and of the model's own memory (called by
+ * fmi2Instantiate and fmi2Reset after the snapshot was zeroed and the
+ * parameters were set to their start values) */
 void model_set_start_values(ModelData *d);
 /* exit of initialization mode: compute derived parameters, initial states,
  * first sample of discrete outputs; return 0 on success */
 int model_initialize(ModelInstance *comp, double t);
-/* get/set by value reference; return 0 ok, 1 unknown vr, 2 not settable */
+/* get/set of the inputs, outputs and locals by value reference (parameters are
+ * handled by variables.c); return VAR_OK or VAR_UNKNOWN. An output that is
+ * refused by model_set_* but found by model_get_* is reported as not settable. */
 int model_get_real(ModelInstance *comp, fmi2ValueReference vr, double *value);
 int model_set_real(ModelInstance *comp, fmi2ValueReference vr, double value);
 int model_get_integer(ModelInstance *comp, fmi2ValueReference vr, int *value);
