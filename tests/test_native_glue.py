@@ -6,7 +6,8 @@
   table, so a function added without a check or a mask fails it);
 * get/set by value reference from the generated tables: unknown, not settable,
   out of range, fixed and tunable parameters;
-* the generated header follows the modelDescription; the <SourceFiles> are checked.
+* the generated header follows the modelDescription; the <SourceFiles> are checked;
+* the build fails on a compiler warning and every binary declares libm.
 """
 from __future__ import annotations
 
@@ -289,3 +290,29 @@ def test_source_files_must_list_what_is_shipped():
         native.check_source_files(xml, {**sources, "extra.c": b""}, "PositionController")
     with pytest.raises(ValueError, match="SourceFiles"):
         native.check_source_files(xml.replace('<File name="solver.c"/>', ""), sources, "PositionController")
+
+
+# ---------------------------------------------------------------------------
+# the build: warnings are errors, libm is declared
+# ---------------------------------------------------------------------------
+
+def test_a_compiler_warning_fails_the_build(controller, tmp_path):
+    src = tmp_path / "PositionController"
+    shutil.copytree(controller.dir, src)
+    shutil.rmtree(src / "binaries")
+    with open(src / "sources" / "model.c", "a") as f:
+        f.write("\nint model_unused_probe(int a) { int b; return a; }\n")
+    (tmp_path / "build").mkdir()
+    with pytest.raises(RuntimeError, match=r"unused variable .b. \[-Werror=unused-variable\]"):
+        native.compile_binary(src, tmp_path / "build", tmp_path / "build.log")
+
+
+@pytest.mark.skipif(shutil.which("readelf") is None, reason="no readelf")
+@pytest.mark.parametrize("model", native.MODELS)
+def test_binary_declares_libm(fmu_paths, tmp_path, model):
+    with zipfile.ZipFile(fmu_paths[model]) as zf:
+        so = tmp_path / f"{model}.so"
+        so.write_bytes(zf.read(f"binaries/linux64/{model}.so"))
+    dyn = subprocess.run(["readelf", "-d", str(so)], capture_output=True, text=True, check=True).stdout
+    needed = re.findall(r"\(NEEDED\)\s+Shared library: \[([^]]+)\]", dyn)
+    assert "libm.so.6" in needed, f"{model}.so declares only {needed}"

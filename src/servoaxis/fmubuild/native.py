@@ -11,7 +11,9 @@ For each model (``HydraulicServoAxis``, ``PositionController``) this
    modelDescription, so the C code cannot drift from the XML);
 2. sets the GUID to a hash of all of that (sources, headers, modelDescription);
 3. compiles the binary with ``fmpy.build.build_platform_binary`` (system
-   compiler through CMake, fmpy's own CMakeLists, Release);
+   compiler through CMake, fmpy's own CMakeLists, Release) with ``COMPILE_FLAGS``
+   (every warning an error) and ``LINK_LIBRARIES`` (libm, so that the binary
+   declares it: ``NEEDED libm.so.6``);
 4. zips ``<out>/<Model>.fmu`` deterministically (sorted entries, fixed
    timestamps and permissions).
 
@@ -38,6 +40,11 @@ from xml.etree import ElementTree as ET
 from ..paths import COMMON_C, FMU_DIR, model_description, model_dir
 
 MODELS = ("HydraulicServoAxis", "PositionController")
+#: C flags of the native binaries besides CMake's Release ``-O3 -DNDEBUG``: a warning fails the build
+COMPILE_FLAGS = "-Wall -Wextra -Werror"
+#: linked into every native binary: the models call exp, sin, tanh ... from libm, and a binary
+#: that does not declare it only loads into a host that happens to have libm loaded already
+LINK_LIBRARIES = "-lm"
 ZIP_DATE = (1980, 1, 1, 0, 0, 0)
 _GUID_RE = re.compile(r'guid="[^"]*"')
 
@@ -169,12 +176,14 @@ def check_source_files(xml_text: str, sources: dict[str, bytes], model: str = ""
 
 def compile_binary(unzipdir: Path, build_dir: Path, log: Path, verbose: bool = False) -> None:
     """Compile the platform binary of the source FMU in ``unzipdir`` into its ``binaries/``
-    (fmpy's CMake build); raises RuntimeError with the end of the compiler's output if it fails."""
+    (fmpy's CMake build with ``COMPILE_FLAGS`` and ``LINK_LIBRARIES``); raises RuntimeError
+    with the end of the compiler's output if it fails (a warning does)."""
     from fmpy.build import build_platform_binary
 
+    options = {"CMAKE_C_FLAGS:STRING": COMPILE_FLAGS, "CMAKE_C_STANDARD_LIBRARIES:STRING": LINK_LIBRARIES}
     try:
         with _quiet(log, verbose):
-            build_platform_binary(unzipdir, build_dir=build_dir)
+            build_platform_binary(unzipdir, build_dir=build_dir, cmake_options=options)
     except Exception as exc:
         text = log.read_text(errors="replace") if log.exists() else ""
         raise RuntimeError(f"building {unzipdir.name}.fmu failed:\n{text[-4000:]}") from exc
