@@ -6,8 +6,12 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 FMUS   := build/fmus/HydraulicServoAxis.fmu build/fmus/PositionController.fmu build/fmus/FaultManager.fmu
 FMU_SOURCES := $(shell find fmus src/faultmanager src/servoaxis/fmubuild -type f -not -name "*.pyc" 2>/dev/null) build_fmu.py
+# fmusim, the Reference FMUs' C importer (tests/test_fmu_importers.py), from the shared folder
+# beside the checkout; built once into build/tools (its script installs its Debian build deps)
+FMUSIM_SH := $(wildcard ../shared/tools/fmusim/build.sh)
+TOOLS := $(if $(FMUSIM_SH),build/tools/fmusim)
 
-.PHONY: all venv fmus demo test bench clean
+.PHONY: all venv fmus tools demo test bench clean
 
 all: fmus
 
@@ -25,10 +29,15 @@ build/fmus/.stamp: $(STAMP) $(FMU_SOURCES)
 
 fmus: build/fmus/.stamp
 
+build/tools/fmusim: $(FMUSIM_SH)
+	bash $(FMUSIM_SH) build/tools
+
+tools: $(TOOLS)
+
 demo: fmus
 	$(VENV)/bin/servoaxis demo --out out/demo
 
-test: fmus
+test: fmus tools
 	$(PY) -m pytest -q
 
 bench: fmus
