@@ -2,7 +2,7 @@
 <!-- Authored modelDescription of the position controller; the single source of
      its interface.  The gains (start values of K_p, K_ff_ext, K_ff_ret,
      u_overlap, e_overlap) and the margins in the description are written by
-     servoaxis/design/controller_design.py (python -m servoaxis.design.controller_design, option write);
+     servoaxis/design/controller_design.py (servoaxis controller-design, option write);
      tests/test_controller.py checks that they equal what the design computes.
      The build replaces the guid by a hash of the sources. -->
 <fmiModelDescription
