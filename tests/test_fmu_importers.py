@@ -180,7 +180,10 @@ def test_fmusim_me_plant_agrees_with_the_cs_reference(fmusim, fmus, tmp_path):
     ref = read_csv(str(PLANT_DIR / "HydraulicServoAxis_ref.csv"))
     r = last_of_each_time(run_fmusim(fmusim, fmu, tmp_path, "me", 2.0, PLANT_DIR / "HydraulicServoAxis_in.csv",
                                      ["--solver", "cvode", "--tolerance", "1e-7"]))
-    at = lambda n: np.interp(ref["time"], r["time"], r[n])   # noqa: E731
+
+    def at(name):
+        return np.interp(ref["time"], r["time"], r[name])
+
     dy = np.max(np.abs(at("y_true") - ref["y_true"]))
     dp = max(np.max(np.abs(at(n) - ref[n])) for n in ("p_A_true", "p_B_true", "p_S_true", "p_P_true"))
     assert dy < 0.1e-3 and dp < 0.5e5, f"{fmu.name} (ME) in fmusim: |dy| {dy * 1e3:.3g} mm, |dp| {dp / 1e5:.3g} bar"

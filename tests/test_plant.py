@@ -216,7 +216,10 @@ def test_mass_balance_of_the_cylinder(plant, chamber):
                       outputs=["Q_A_true", "Q_B_true", "Q_leak_true", "E_A_true", "E_B_true",
                                "p_A_true", "p_B_true", "y_true", "v_true"],
                       start_values={"y_start": 0.1})
-    dpdt = lambda p: (p[2:] - p[:-2]) / (2 * h)
+
+    def dpdt(p):
+        return (p[2:] - p[:-2]) / (2 * h)
+
     s = slice(1, -1)
     if chamber == "A":
         V = V0A + A_A * r["y_true"][s]
@@ -340,7 +343,10 @@ def test_noise_levels_and_seeds(plant):
     for n in ("y_true", "p_A_true"):
         assert np.array_equal(a[n], c[n]), n      # noise does not act on the physics
     # noise levels: 0.075 % of 160 bar on pressures, 3 um on y, 1 um on y_V, 0.05 K
-    sd = lambda m, t: np.std(a[m] - a[t])
+
+    def sd(m, t):
+        return np.std(a[m] - a[t])
+
     assert sd("p_A", "p_A_true") == pytest.approx(7.5e-4 * 160e5, rel=0.15)
     assert sd("y", "y_true") == pytest.approx(3e-6, rel=0.15)
     assert sd("y_V", "y_V_true") == pytest.approx(1e-6, rel=0.15)
@@ -439,7 +445,7 @@ def test_internal_leakage_closed_loop_hold(plant, controller):
 
 def _run_steps(plant, s, t, n, outs):
     rows = []
-    for k in range(n):
+    for _ in range(n):
         s.setReal([plant.vr["u"]], [_u_sine(t)])
         s.doStep(t, T0)
         t = round(t + T0, 12)
