@@ -10,7 +10,8 @@ INTERFACE = ["fault_free", "supply_line_congestion", "return_line_congestion", "
 def test_codes_and_names():
     assert [n for _, n in CLASSES[:14]] == INTERFACE
     assert [c for c, _ in CLASSES[:14]] == list(range(14))
-    assert CLASSES[-1] == (99, "unknown")
+    # appended after unknown: value references and output order stay
+    assert CLASSES[23:] == [(99, "unknown"), (98, "model_not_valid"), (23, "y_suspect_pos"), (24, "y_suspect_neg")]
     codes = [c for c, _ in CLASSES]
     assert len(set(codes)) == len(codes)
     names = [n for _, n in CLASSES]

@@ -41,8 +41,9 @@ def _inputs(N, seed=0, y_offset=0.0, k_fault=None):
 
 # The synthetic inputs here are not a consistent hydraulic motion, so the logic is tested
 # with wide thresholds (5 mm); the residuals' thresholds proper come from commissioning and
-# are tested with the plant FMU (test_core_plant.py).
-WIDE = dict(thresholds=(5e-3,) * 5)
+# are tested with the plant FMU (test_core_plant.py). The model vouches for itself after 0.5 s
+# without a symptom here (the synthetic motion is slow; FitMonitor has tests of its own).
+WIDE = dict(thresholds=(5e-3,) * 5, t_fit=0.5, fit_travel=0.0, use_envelope=False)
 
 
 @pytest.fixture
@@ -76,7 +77,9 @@ def test_pickle_round_trip_is_bit_identical(manager):
         m2.step(*s)
         assert (m.y_C, m.y_hat, m.r, m.degrees, m.theta_pos, m.fault_class) == \
                (m2.y_C, m2.y_hat, m2.r, m2.degrees, m2.theta_pos, m2.fault_class)
-    assert pickle.dumps(m) == pickle.dumps(m2)
+    # the same state, byte for byte (each through one more round trip: pickle's memo shares equal
+    # strings only where they were one object, which a live manager and a loaded one differ in)
+    assert pickle.dumps(pickle.loads(pickle.dumps(m))) == pickle.dumps(pickle.loads(pickle.dumps(m2)))
 
 
 @pytest.mark.parametrize("index,name", [(0, "p_S"), (1, "p_P"), (2, "p_A"), (3, "p_B"), (4, "T_P"),
@@ -130,7 +133,8 @@ def test_long_window_from_the_commissioning_file_and_off_without_it():
 
     m = Manager(Params())
     assert m.long is not None and m.long["W"] == Params().W_long
-    assert len(m.long["thresholds"]) == 5 and m.diagnoser.long is not None
+    rows = m.long["thresholds"]
+    assert len(rows) == len(m.regimes.edges) + 1 and all(len(r) == 5 for r in rows) and m.diagnoser.long is not None
     assert Manager(Params(W_long=0)).long is None          # W_long differs from the file's: unused
     assert Manager(Params(W_long=0)).diagnoser.long is None
 
@@ -140,12 +144,17 @@ def test_placeholder_inputs_at_start_are_held_not_diagnosed():
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         m = Manager(Params(**WIDE))
-    data = _inputs(400)
+    data = _inputs(800)
     m.step(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)   # T_P = 0 K is impossible
     for s in data:
         m.step(*s)
         assert math.isfinite(m.y_C)
-    assert not m.fault_detected and m.fault_class == CODE["fault_free"]
+    assert not m.fault_detected and m.fault_class == CODE["fault_free"] and m.model_valid
+    m = Manager(Params(thresholds=(5e-3,) * 5, use_envelope=False))
+    for s in data[:400]:
+        m.step(*s)
+    # the model has not run long enough without a symptom to vouch for itself: not valid yet
+    assert not m.fault_detected and m.fault_class == CODE["model_not_valid"] and not m.model_valid
 
 
 def test_sensor_invalid_from_the_start_is_diagnosed_after_start_up():

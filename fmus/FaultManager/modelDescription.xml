@@ -485,6 +485,22 @@
     <ScalarVariable name="y_V_threshold_slope" valueReference="85" description="slope of the spool residual's threshold per metre of model spool travel in the window" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.0" max="1.0" start="0.02"/>
     </ScalarVariable>
+    <!-- 103 -->
+    <ScalarVariable name="degree_model_not_valid" valueReference="86" description="fuzzy degree of class 98 (model_not_valid): 1 while the commissioned model does not vouch for the operating point" causality="output" variability="discrete">
+      <Real unit="1" min="0.0" max="1.0"/>
+    </ScalarVariable>
+    <!-- 104 -->
+    <ScalarVariable name="degree_y_suspect_pos" valueReference="87" description="fuzzy degree of class 23 (y_suspect_pos): the five residuals deflect together (+) without a step; ambiguous, y_C stays y" causality="output" variability="discrete">
+      <Real unit="1" min="0.0" max="1.0"/>
+    </ScalarVariable>
+    <!-- 105 -->
+    <ScalarVariable name="degree_y_suspect_neg" valueReference="88" description="fuzzy degree of class 24 (y_suspect_neg): the five residuals deflect together (-) without a step; ambiguous, y_C stays y" causality="output" variability="discrete">
+      <Real unit="1" min="0.0" max="1.0"/>
+    </ScalarVariable>
+    <!-- 106 -->
+    <ScalarVariable name="model_valid" valueReference="4" description="true while operation is inside the commissioned envelope and the model has fitted this axis (else fault_class 98, no diagnosis from residuals)" causality="output" variability="discrete">
+      <Boolean/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -539,6 +555,10 @@
       <Unknown index="56" dependencies=""/>
       <Unknown index="96" dependencies=""/>
       <Unknown index="97" dependencies=""/>
+      <Unknown index="103" dependencies=""/>
+      <Unknown index="104" dependencies=""/>
+      <Unknown index="105" dependencies=""/>
+      <Unknown index="106" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="8" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
@@ -592,6 +612,10 @@
       <Unknown index="56" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
       <Unknown index="96" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
       <Unknown index="97" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="103" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="104" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="105" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="106" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,6 +1,12 @@
 """Fault classes of the diagnosis, in output order.
 
-Codes 0-13 and 99 are the rows of the paper's Table 1 (INTERFACE.md). Codes
+Codes 0-13 and 99 are the rows of the paper's Table 1 (INTERFACE.md); 98,
+``model_not_valid``, says that the commissioned model does not vouch for the
+operating point (no sensor or process fault is diagnosed from residuals while
+it holds; docs/core.md, "Commissioned envelope"); 23/24 ``y_suspect_pos/neg``
+report a pattern of a position-sensor fault that does not exclude every
+explanation under which the soft sensor would be wrong (no switch; docs/core.md,
+"Never harm"). Codes
 14-22 go beyond the paper and are diagnosed directly, without the parity
 equations' rules: a sensor whose value is non-finite (NaN, inf) or
 physically impossible (outside the plausibility range of ``Params``) as
@@ -41,6 +47,10 @@ CLASSES = [
     (21, "y_V_offset_pos"),
     (22, "y_V_offset_neg"),
     (99, "unknown"),
+    # appended after unknown (the output order of the degree_* variables; value references stay)
+    (98, "model_not_valid"),
+    (23, "y_suspect_pos"),
+    (24, "y_suspect_neg"),
 ]
 
 CODES = [c for c, _ in CLASSES]
@@ -57,6 +67,9 @@ INVALID_CLASS = {s: s + "_invalid" for s in SENSORS}
 
 #: Classes decided without the fault-symptom rules (Diagnoser.step's ``direct_class``).
 DIRECT_CLASSES = tuple(n for n in NAMES if n.endswith("_invalid") or n.startswith("y_V_offset_"))
+
+#: The position-sensor classes reported instead while the switch is refused (ambiguous evidence).
+SUSPECT_CLASS = {"y_offset_pos": "y_suspect_pos", "y_offset_neg": "y_suspect_neg"}
 
 #: Classes that mean "the piston position sensor is faulty": switch to the soft sensor.
 POSITION_SENSOR_CLASSES = frozenset({"y_offset_pos", "y_offset_neg", "y_invalid"})

@@ -14,9 +14,46 @@ to the file's thresholds); without a file the nominal model and wide
 thresholds are used, with a warning.
 """
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from .parity import ParitySet, load_commissioning, nominal_theta
+
+#: what a commissioning file says it is; a file of another format or version is refused
+FORMAT = "servoaxis-commissioning"
+VERSION = 2
+#: the axis's geometry a file is commissioned for: it must agree with the Params (relative tolerance)
+GEOMETRY = ("A_A", "A_B", "V_0A", "V_0B", "stroke", "p_sensor_range", "y_V_max")
+GEOMETRY_RTOL = 1e-6
+
+
+class CommissioningError(ValueError):
+    """A commissioning file that this core cannot use; the message names the field."""
+
+
+def geometry_of(p) -> dict:
+    """The geometry fields of Params ``p`` as a commissioning file records them."""
+    return {k: float(getattr(p, k)) for k in GEOMETRY}
+
+
+def check_file(data, p, path) -> None:
+    """Refuse a file of another format or version, or one whose geometry contradicts ``p``."""
+    fmt, version = data.get("format"), data.get("version")
+    if fmt != FORMAT or version != VERSION:
+        raise CommissioningError(f"{path}: format {fmt!r} version {version!r}; this FaultManager reads "
+                                 f"{FORMAT!r} version {VERSION} (commission the axis again with servoaxis commission)")
+    geo = data.get("geometry")
+    if not isinstance(geo, dict):
+        raise CommissioningError(f"{path}: no 'geometry' entry")
+    for k in GEOMETRY:
+        if k not in geo:
+            raise CommissioningError(f"{path}: geometry lacks {k}")
+        want, have = float(geo[k]), float(getattr(p, k))
+        if abs(want - have) > GEOMETRY_RTOL * max(abs(want), abs(have)):
+            raise CommissioningError(f"{path}: geometry field {k} = {want!r}, but the FaultManager's parameter "
+                                     f"{k} = {have!r}: set {k} to the file's value (or use the file of this axis)")
+    if int(data.get("W", p.W)) != int(p.W) and p.thresholds is None:
+        raise CommissioningError(f"{path}: commissioned with W = {data['W']}, the parameter W = {p.W}: "
+                                 "commission again or give thresholds")
 
 
 @dataclass
@@ -30,20 +67,43 @@ class Commissioned:
     spread: tuple | None
     long: dict | None
     from_file: bool
+    envelope: dict | None = None      #: the region the model was fitted on (faultmanager.envelope)
+    spool: dict | None = None         #: the fitted spool drive and its residual's thresholds
+    regime_edges: tuple = ()          #: opening classes of the thresholds' regimes (faultmanager.regimes)
+
+
+def spool_params(p, spool):
+    """Params for the spool residual: the commissioned drive and thresholds where the file has them
+    (recorded with u), else the parameters' data-sheet values. The commissioned floor is never below
+    the data-sheet floor y_V_threshold (the drive may drift with temperature beyond the recordings)."""
+    if not spool:
+        return p
+    return replace(p, f_V=float(spool["f_V"]), zeta_V=float(spool["zeta_V"]), y_V_max=float(spool["y_V_max"]),
+                   y_V_threshold=max(float(spool["y_V_threshold"]), p.y_V_threshold),
+                   y_V_threshold_slope=float(spool["y_V_threshold_slope"]))
+
+
+def params_from_file(path, **overrides):
+    """Params whose geometry (and T_0) are those of the commissioning file ``path``."""
+    from .params import Params
+
+    data = load_commissioning(path)
+    p = Params(commissioning_file=str(path), T_0=float(data.get("T_0", 1e-3)))
+    return replace(p, **{k: float(v) for k, v in data.get("geometry", {}).items() if k in GEOMETRY}, **overrides)
 
 
 def _from_file(data, p, path):
-    if int(data.get("W", p.W)) != int(p.W) and p.thresholds is None:
-        raise ValueError(f"{path} was commissioned with W = {data['W']}, Params.W = {p.W}: "
-                         "commission again or give thresholds")
-    spread = (data["spread_threshold"], data.get("spread_slope", 0.0)) if "spread_threshold" in data else None
+    check_file(data, p, path)
+    spread = (list(zip(_flat(data["spread_threshold"]), _flat(data.get("spread_slope", 0.0))))
+              if "spread_threshold" in data else None)
     long = None             # the long window's thresholds (only from a file commissioned with W_long)
     if p.W_long and int(data.get("W_long", 0)) == int(p.W_long) and "long_thresholds" in data:
         long = {"thresholds": data["long_thresholds"], "slopes": data["long_threshold_slopes"],
-                "spread": (data["long_spread_threshold"], data["long_spread_slope"]),
+                "spread": list(zip(_flat(data["long_spread_threshold"]), _flat(data["long_spread_slope"]))),
                 "W": int(p.W_long)}
     return Commissioned(ParitySet(data["temperatures"], data["theta"]), float(data.get("y_V_overlap", 0.0)),
-                        data["thresholds"], data.get("threshold_slopes"), spread, long, True)
+                        data["thresholds"], data.get("threshold_slopes"), spread, long, True,
+                        data.get("envelope"), data.get("spool"), tuple(data.get("regime_edges", ())))
 
 
 def _nominal(p):
@@ -63,14 +123,30 @@ def resolve(p) -> Commissioned:
         data = None
     c = _from_file(data, p, path) if data is not None else _nominal(p)
     if p.thresholds is not None:
-        c.thresholds = list(p.thresholds)
-        c.slopes = None
-        c.spread = None       # the commissioned spread bound belongs to the commissioned thresholds
-        c.long = None
+        # given thresholds hold for every window (one regime); the commissioned spread bound and long
+        # window belong to the commissioned thresholds
+        c.thresholds, c.slopes, c.spread, c.long, c.regime_edges = [list(p.thresholds)], None, None, None, ()
     if p.threshold_slopes is not None:
-        c.slopes = list(p.threshold_slopes)
+        c.slopes = [list(p.threshold_slopes)] * len(_rows(c.thresholds))
     if p.spread_threshold > 0.0:
-        c.spread = (p.spread_threshold, p.spread_slope)
-    c.thresholds = [float(t) for t in c.thresholds]
-    c.slopes = [float(t) for t in c.slopes] if c.slopes is not None else [0.0] * 5
+        c.spread = [(p.spread_threshold, p.spread_slope)] * len(_rows(c.thresholds))
+    c.thresholds = _rows(c.thresholds)
+    if min(min(row) for row in c.thresholds) <= 0.0:
+        raise CommissioningError("every threshold floor must be positive (thresholds)")
+    c.slopes = _rows(c.slopes) if c.slopes is not None else [[0.0] * 5 for _ in c.thresholds]
+    if len(c.thresholds) != len(c.regime_edges) + 1:
+        raise CommissioningError(f"{len(c.thresholds)} threshold rows for {len(c.regime_edges) + 1} regimes")
     return c
+
+
+def _flat(v):
+    """A per-regime list of floats (a single float is one regime)."""
+    return [float(x) for x in v] if isinstance(v, (list, tuple)) else [float(v)]
+
+
+def _rows(values):
+    """Per-regime rows of 5 floats (a flat list of 5 is one row)."""
+    values = list(values)
+    if values and not isinstance(values[0], (list, tuple)):
+        values = [values]
+    return [[float(v) for v in row] for row in values]

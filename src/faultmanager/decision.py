@@ -9,10 +9,15 @@ class ``best_i`` with degree ``best`` and the runner-up degree ``second``
 1. latched: nothing changes (single-fault assumption);
 2. a class diagnosed without the rules (an invalid sensor, the spool residual):
    reported at once and latched;
-3. no symptom: ``fault_free`` (0);
+3. no symptom: ``fault_free`` (0), or ``model_not_valid`` (98) while the
+   commissioned model does not vouch for the operating point (``valid`` false:
+   outside the commissioned envelope, or the model has not fitted this axis);
 4. a position-sensor class at ``level``, no other class in the running (its
    equal residuals take precedence) and all five residuals stepped together in
-   this sample: a step of y, reported at once (:func:`step_of_y`);
+   this sample: a step of y, reported at once (:func:`step_of_y`), valid or not
+   (a step needs no model);
+4a. the model not valid: ``model_not_valid``, the decision waits (the dwell
+   count stays where it was);
 5. otherwise the best class is *clear* (:func:`is_clear`) when its degree is at
    ``level`` and no other class reaches ``level``, or, both directions seen, it
    leads the runner-up by ``margin``; with the long memory alone, both
@@ -31,6 +36,7 @@ from collections.abc import Callable
 
 UNKNOWN = 99
 FAULT_FREE = 0
+MODEL_NOT_VALID = 98
 
 
 def step_of_y(best_is_position: bool, best: float, second: float, level: float, jump: bool) -> bool:
@@ -65,7 +71,7 @@ def decide(latched: bool, direct_code: int | None, detected: bool, best_i: int, 
            jump: bool, both_seen: bool, long_alone: bool, candidate: int, cand_n: int,
            codes: list[int], position: list[bool], level: float, level_alone: float, margin: float,
            dwell: int, tie_dwell: int, latch: bool,
-           tie_break: Callable[[], tuple[int, bool]]) -> tuple[int | None, bool, int, int]:
+           tie_break: Callable[[], tuple[int, bool]], valid: bool = True) -> tuple[int | None, bool, int, int]:
     """One sample's decision (rules 1-8 above).
 
     ``codes[i]``/``position[i]``: the code of class index i and whether it is a position-sensor
@@ -76,10 +82,12 @@ def decide(latched: bool, direct_code: int | None, detected: bool, best_i: int, 
     if direct_code is not None:
         return direct_code, latch, candidate, cand_n
     if not detected:
-        return FAULT_FREE, False, candidate, cand_n
+        return (FAULT_FREE if valid else MODEL_NOT_VALID), False, candidate, cand_n
     best_is_position = best_i >= 0 and position[best_i]
     if step_of_y(best_is_position, best, second, level, jump):
         return codes[best_i], latch, candidate, cand_n
+    if not valid:
+        return MODEL_NOT_VALID, False, candidate, cand_n
     clear = is_clear(best, second, level, margin, both_seen, long_alone)
     need = dwell
     if not clear and best >= level and both_seen and not long_alone:

@@ -86,14 +86,30 @@ _CODES = [c for c, _ in CLASSES]
 _UNKNOWN = INDEX["unknown"]
 
 
+def per_regime(values, n=N_RES):
+    """Thresholds per regime (faultmanager.regimes): a list of lists of ``n`` floats; one flat list
+    of ``n`` floats is one regime for all windows."""
+    values = list(values)
+    if values and not isinstance(values[0], (list, tuple)):
+        values = [values]
+    return [[float(v) for v in row] for row in values]
+
+
+def _spreads(spread):
+    """The spread bound (s0, s1) per regime, or None (the old bound 2 max_i thr_i)."""
+    if spread is None:
+        return None
+    return [(float(a), float(b)) for a, b in per_regime(spread, 2)]
+
+
 def _long_config(long):
-    """The long window (parity.py): None, or a dict with thresholds/slopes (thr_L = c0 + c1 D_L),
-    spread (s0, s1) and W_long (the direction must have lasted that long before a long deflection
-    enters the direction memory)."""
+    """The long window (parity.py): None, or a dict with thresholds/slopes (thr_L = c0 + c1 D_L)
+    and spread (s0, s1), each per regime of the long window, and W_long (the direction must have
+    lasted that long before a long deflection enters the direction memory)."""
     if long is None:
         return None
-    return {"thr0": [float(t) for t in long["thresholds"]], "thr1": [float(t) for t in long["slopes"]],
-            "spread": (float(long["spread"][0]), float(long["spread"][1])), "W": int(long["W"])}
+    return {"thr0": per_regime(long["thresholds"]), "thr1": per_regime(long["slopes"]),
+            "spread": _spreads(long["spread"]), "W": int(long["W"])}
 
 
 class Diagnoser:
@@ -102,15 +118,16 @@ class Diagnoser:
     def __init__(self, thresholds, table, level=0.5, width=0.15, settle=50, latch=True, y_V_min=2e-5,
                  slopes=None, margin=0.3, dwell=25, spread=None, long=None, long_table=None, tie_dwell=None,
                  level_alone=None):
-        # thresholds thr_i = c0_i + c1_i D of the short window, and the bound of the residual spread
-        # max(r) - min(r) for the position-sensor rules: (s0, s1) of s_thr = s0 + s1 D from
-        # fault-free data (commissioning); None: 2 max_i thr_i
-        self.thr0 = [float(t) for t in thresholds]
-        self.thr1 = [float(t) for t in slopes] if slopes is not None else [0.0] * N_RES
-        self.thr = list(self.thr0)
-        self.spread = (float(spread[0]), float(spread[1])) if spread is not None else None
+        # thresholds thr_i = c0_i + c1_i D of the short window per regime of the window
+        # (faultmanager.regimes), and the bound of the residual spread max(r) - min(r) for the
+        # position-sensor rules: (s0, s1) of s_thr = s0 + s1 D per regime from fault-free data
+        # (commissioning); None: 2 max_i thr_i
+        self.thr0 = per_regime(thresholds)
+        self.thr1 = per_regime(slopes) if slopes is not None else [[0.0] * N_RES for _ in self.thr0]
+        self.thr = list(self.thr0[0])
+        self.spread = _spreads(spread)
         self.long = _long_config(long)
-        self.thrL = list(self.long["thr0"]) if self.long else [1.0] * N_RES
+        self.thrL = list(self.long["thr0"][0]) if self.long else [1.0] * N_RES
         self.level = float(level)
         self.w = float(width)
         self.settle = int(settle)
@@ -151,6 +168,8 @@ class Diagnoser:
         self._zm = [0.0] * N_RES
         self._r_prev = [0.0] * N_RES
         self.jump = False           # this sample: every residual stepped by more than its threshold
+        self.any_symptom = False    # this sample: some residual beyond its threshold
+        self.valid = True           # this sample: the commissioned model vouched for the residuals
         # the classes diagnosed without the rules (Manager.step): invalid sensors, the spool sensor;
         # consecutive in CLASSES (tests/test_core_classes.py), zeroed every sample in one store
         lo = INDEX[DIRECT_CLASSES[0]]
@@ -158,20 +177,27 @@ class Diagnoser:
         self._direct_zeros = [0.0] * len(DIRECT_CLASSES)
 
     # ------------------------------------------------------------------ one sample
-    def step(self, r, y_V, direct_class=None, D=0.0, rL=None, DL=0.0):
+    def step(self, r, y_V, direct_class=None, D=0.0, rL=None, DL=0.0, regime=0, regime_long=0, valid=True):
         """One sample: residuals r, spool travel y_V, a class diagnosed without the rules (an
         invalid sensor, the spool sensor's own residual; None: none),
         and D, the distance travelled in the residual window (adaptive thresholds); rL, DL: the
-        long window's residuals and travel (None: not evaluated this sample)."""
-        thr = adaptive_thresholds(self.thr, self.thr0, self.thr1, D)
+        long window's residuals and travel (None: not evaluated this sample); the regimes of the
+        two windows (their thresholds, faultmanager.regimes); ``valid``: the commissioned model
+        vouches for the residuals (faultmanager.envelope). While it does not, only what needs no
+        model is evidence: a class diagnosed without the rules, and five residuals that stepped
+        together (a step of y); the symptom memory takes nothing and the decision waits."""
+        thr = adaptive_thresholds(self.thr, self.thr0[regime], self.thr1[regime], D)
         self.jump = all_stepped(r, self._r_prev, thr)
         self._r_prev[:] = r
         self.run = run = spool_run(self.run, y_V, self.y_V_min)
-        zL, one_dir = self._long_deflections(rL, DL, run)
+        zL, one_dir = self._long_deflections(rL, DL, run, regime_long)
         any_sym, ff, fused = fuzzify(r, thr, zL, one_dir, self.w, self._z, self._zm, self._mus, self.symptoms)
-        detected = self._detection(any_sym or direct_class is not None)
+        self.any_symptom = any_sym
+        self.valid = valid
+        evidence = (any_sym if valid else self.jump) or direct_class is not None
+        detected = self._detection(evidence)
         self.degrees[0] = ff
-        if detected:
+        if detected and valid:
             self.memory.update(direction_of(run, self.settle), self._zm, zL if one_dir else None,
                                self.long_patterns)
         mem = self.memory
@@ -179,8 +205,8 @@ class Diagnoser:
         short_hit = mem.hit[0] or mem.hit[1]
         self.use_long = long_hit and not short_hit
         self.both_mem = long_hit and short_hit
-        mu_eq = equality_degree(r, self._spread_bound(D), 1.0 / self.w, rL if zL is not None else None,
-                                self._long_spread_bound(DL))
+        mu_eq = equality_degree(r, self._spread_bound(D, regime), 1.0 / self.w, rL if zL is not None else None,
+                                self._long_spread_bound(DL, regime_long))
         best_i, best, second = self._class_degrees(detected, ff, fused, mu_eq)
         deg = self.degrees
         deg[self._direct] = self._direct_zeros
@@ -189,12 +215,12 @@ class Diagnoser:
         deg[_UNKNOWN] = (1.0 - best) if detected and direct_class is None else 0.0
         self._decide(direct_class, detected, best_i, best, second)
 
-    def _long_deflections(self, rL, DL, run):
+    def _long_deflections(self, rL, DL, run, regime):
         """(z_L or None, the long window lies wholly in one direction) of this sample."""
         lg = self.long
         if lg is None or rL is None:
             return None, False
-        t = adaptive_thresholds(self.thrL, lg["thr0"], lg["thr1"], DL)
+        t = adaptive_thresholds(self.thrL, lg["thr0"][regime], lg["thr1"][regime], DL)
         zL = self._zL
         zL[:] = (rL[0] / t[0], rL[1] / t[1], rL[2] / t[2], rL[3] / t[3], rL[4] / t[4])
         W_long = lg["W"]
@@ -212,15 +238,18 @@ class Diagnoser:
         self.detected = detected
         return detected
 
-    def _spread_bound(self, D):
+    def _spread_bound(self, D, regime):
         sp = self.spread
-        return (sp[0] + sp[1] * D) if sp is not None else 2.0 * max(max(self.thr), 0.0)
+        if sp is None:
+            return 2.0 * max(max(self.thr), 0.0)
+        s0, s1 = sp[regime]
+        return s0 + s1 * D
 
-    def _long_spread_bound(self, DL):
+    def _long_spread_bound(self, DL, regime):
         if self.long is None:
             return 1.0
-        sp = self.long["spread"]
-        return sp[0] + sp[1] * DL
+        s0, s1 = self.long["spread"][regime]
+        return s0 + s1 * DL
 
     def _class_degrees(self, detected, ff, fused, mu_eq):
         """Every rule's degree into self.degrees; returns (best class index, its degree, the
@@ -313,7 +342,7 @@ class Diagnoser:
             self.latched, None if direct_class is None else _CODES[INDEX[direct_class]], detected,
             best_i, best, second, self.jump, both, self.use_long, self.candidate, self.cand_n,
             _CODES, self._position, self.level, self.level_alone, self.margin, self.dwell, self.tie_dwell,
-            self.latch, self._tie_break)
+            self.latch, self._tie_break, self.valid)
         if code is not None:
             self.fault_class = code
             self.latched = latched

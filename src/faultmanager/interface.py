@@ -16,6 +16,7 @@ OUTPUTS.update({f"theta_pos_{j}": f"m.theta_pos[{j}]" for j in range(4)})
 OUTPUTS.update({f"theta_neg_{j}": f"m.theta_neg[{j}]" for j in range(4)})
 OUTPUTS.update({"G_AB_hat": "m.G_AB_hat", "kappa_A_hat": "m.kappa_A_hat"})
 OUTPUTS.update({"r_V": "m.r_V", "symptom_V": "m.symptom_V"})
+OUTPUTS.update({"model_valid": "m.model_valid"})
 
 _RENAMED = {"lambda": "lambda_"}
 _THRESHOLDS = tuple(f"threshold_{i}" for i in range(1, 6))

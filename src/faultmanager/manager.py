@@ -26,20 +26,31 @@ Order within a sample:
 The whole state is plain Python objects: ``pickle`` round trips restore it
 bit-identically (the FMU's get/set FMU state relies on this).
 """
-from . import commissioning, tables
-from .classes import CLASSES, POSITION_SENSOR_CLASSES
+from . import commissioning, position, tables
+from .classes import CLASSES, INDEX, POSITION_SENSOR_CLASSES, SUSPECT_CLASS
+from .envelope import Envelope, Validity
 from .estimator import ValveEstimator
 from .fuzzy import Diagnoser
 from .model import ssqrt
 from .params import Params
 from .parity import ParityBank
 from .plausibility import Plausibility
+from .regimes import RegimeTracker
 from .softsensor import SoftSensor
 from .spool import SpoolResidual
 
 _NAME_OF_CODE = {c: n for c, n in CLASSES}
+_CODE = {n: c for c, n in CLASSES}
 #: codes of the classes that switch y_C to the soft sensor
 _POSITION_SENSOR_CODES = frozenset(c for c, n in CLASSES if n in POSITION_SENSOR_CLASSES)
+_Y_INVALID = _CODE["y_invalid"]
+#: a y class reported as suspect while the switch is refused: code -> (suspect code, its degree's index,
+#: the y class's degree index)
+_SUSPECT = {_CODE[y]: (_CODE[s], INDEX[s], INDEX[y]) for y, s in SUSPECT_CLASS.items()}
+_I_Y = (INDEX["y_offset_pos"], INDEX["y_offset_neg"])
+_I_MODEL = INDEX["model_not_valid"]
+#: sensors the soft sensor reads (eq. 10/11: chamber A with p_S), by their index in SENSORS
+_SOFT_INPUTS = (0, 2, 3, 4, 5)
 
 
 class Manager:
@@ -59,7 +70,15 @@ class Manager:
         self.diagnoser = self._diagnoser(p, c)
         self.estimator = ValveEstimator(p)
         self.soft = SoftSensor(p.T_0, p.d, p.stroke)
-        self.spool = SpoolResidual(p) if p.u_available else None
+        self.spool = SpoolResidual(commissioning.spool_params(p, c.spool)) if p.u_available else None
+        self.regimes = RegimeTracker(p.W, p.W_long or p.W, p.y_V_max, c.regime_edges)
+        # never harm: the commissioned envelope, whether the model has fitted this axis, and what the
+        # equal deflections of a position-sensor pattern show (faultmanager.envelope, .position)
+        self.envelope = (Envelope(c.envelope, p.A_A, p.A_B, p.y_V_max, p.y_V_min)
+                         if c.envelope and p.use_envelope else None)
+        self.validity = Validity(max(int(p.W), int(p.W_long)))
+        self.fit = position.FitMonitor(int(round(p.t_fit / p.T_0)), p.fit_travel)
+        self.evidence = position.PositionEvidence()
         self.plausibility = Plausibility(p)
         self.invalid = self.plausibility.invalid
         self._p_A_prev = None
@@ -97,6 +116,8 @@ class Manager:
         self.v_hat = 0.0
         self.r_V = 0.0
         self.symptom_V = 0
+        self.model_valid = False        # the model has not fitted this axis yet (FitMonitor)
+        self.switch_refused = False     # a position-sensor class whose evidence is ambiguous
 
     @property
     def fault_name(self):
@@ -149,17 +170,30 @@ class Manager:
         # start-up: the plant starts out of equilibrium (pressures not balanced); the
         # residuals are evaluated once their window no longer reaches into that transient
         rL = pb.rL if 0 <= self._n_startup_long <= k else None
+        reg, reg_long = self.regimes.update(y_V)
+        env_valid = self.validity.update(self.envelope.inside(p_S, p_A, p_B, pb.T_f, y_V, pb.D)
+                                         if self.envelope is not None else True)
+        valid = env_valid and self.fit.fits
         dg = self.diagnoser
-        dg.step(r if k >= self._n_startup else self._zeros, y_V, direct, pb.D, rL, pb.DL)
+        dg.step(r if k >= self._n_startup else self._zeros, y_V, direct, pb.D, rL, pb.DL, reg, reg_long, valid)
+        if k == self._n_startup - 1:
+            # the step test of the first evaluated sample compares with the last start-up sample's
+            # residuals, not with the zeros fed meanwhile (else every start would look like a step of y)
+            dg._r_prev[:] = r
+        if k >= max(self._n_startup, self._n_startup_long):
+            self.fit.update(env_valid, not dg.any_symptom, pb.D / pb.W)
+        self.model_valid = valid
         detected = dg.detected
         fault_class = dg.fault_class
         self.fault_detected = detected
-        self.fault_class = fault_class
+        if detected and dg.degrees[_I_Y[0]] + dg.degrees[_I_Y[1]] >= dg.level:
+            self._position_evidence(r, pb.sums[1], valid)
+        self.degrees[_I_MODEL] = 0.0 if valid else 1.0
         # 3. estimation on d-delayed data; stops at the first detection
         if self.estimator.active:
             self._estimate(detected, p_S, p_A, p_B, y_V, y, k)
-        # 4. soft sensor
-        self._soft_step(p_S, p_A, p_B, y_V, y, detected, fault_class, k)
+        # 4. soft sensor, and the switch to it (never harm)
+        self.fault_class = self._soft_step(p_S, p_A, p_B, y_V, y, detected, fault_class, k, valid)
         self._k = k + 1
 
     def _direct_class(self, invalid_class, y_V, u, k):
@@ -192,7 +226,26 @@ class Manager:
             if k % self.params.theta_refresh == 0:
                 self._refresh()
 
-    def _soft_step(self, p_S, p_A, p_B, y_V, y, detected, fault_class, k):
+    def _position_evidence(self, r, D_signed, valid):
+        """A sample with the equal deflection of a position-sensor pattern: what it shows (a step is
+        evidence everywhere; the direction and size of the deflection only where the model vouches)."""
+        dg = self.diagnoser
+        if valid:
+            self.evidence.update((r[0] + r[1] + r[2] + r[3] + r[4]) / 5.0, D_signed, min(dg.thr), dg.jump)
+        elif dg.jump:
+            self.evidence.step = True
+
+    def _may_switch(self, fault_class, valid):
+        """The never-harm decision of faultmanager.position for a diagnosed position-sensor class."""
+        ev = self.evidence
+        inv = self.invalid
+        inputs_ok = not any(inv[i] for i in _SOFT_INPUTS) and not (self.spool is not None and self.symptom_V)
+        return position.may_switch(position.kind(ev.sign, ev.rho_max, ev.step), fault_class == _Y_INVALID,
+                                   self.fit.fits, valid, self.spool is not None, inputs_ok)
+
+    def _soft_step(self, p_S, p_A, p_B, y_V, y, detected, fault_class, k, valid):
+        """The soft sensor's sample; returns the class to report (a refused switch reports the
+        position-sensor class as suspect)."""
         p_A_prev = self._p_A_prev
         if p_A_prev is None:
             p_A_prev = p_A
@@ -203,13 +256,24 @@ class Manager:
         v = self._velocity(p_S, p_A, p_B, y_V, y_model, dp_A)
         self.v_hat = v
         soft.step(y, v, detected)      # after a detection, eq. (13) takes no new (suspect) position
+        refused = False
         if not soft.active and fault_class in _POSITION_SENSOR_CODES:
-            soft.switch()
+            if self._may_switch(fault_class, valid):
+                soft.switch()
+            else:
+                refused = True
+        self.switch_refused = refused
         active = soft.active
         y_hat = soft.y_hat
         self.soft_sensor_active = active
         self.y_hat = y_hat
         self.y_C = y_hat if active else y
+        deg = self.degrees
+        for code, (_s, i_s, i_y) in _SUSPECT.items():
+            deg[i_s] = deg[i_y] if refused and fault_class == code else 0.0
+        if refused and fault_class in _SUSPECT:
+            return _SUSPECT[fault_class][0]
+        return fault_class
 
     def _refresh(self):
         est = self.estimator

@@ -45,6 +45,12 @@ class Params:
                                  #: of ~0.1 K must not re-select them every sample)
     W_long: int = 400            #: the second, longer residual window [samples]; its thresholds come from
                                  #: the commissioning file (commissioned with the same W_long), else unused
+    t_fit: float = 2.0           #: never harm: the model must have run this long inside the commissioned
+                                 #: envelope without a symptom before its residuals diagnose anything [s]
+    fit_travel: float = 0.02     #: ... and have travelled this far meanwhile [m] (a standing axis shows
+                                 #: nothing of its flow model)
+    use_envelope: bool = True    #: False: the commissioned envelope is not checked (synthetic data in
+                                 #: tests and experiments; never for operation)
 
     # spool residual (spool.py; beyond the paper): needs the valve command u from the host
     u_available: bool = False    #: the host gives u(k-1) at Manager.step (FMU input u connected)

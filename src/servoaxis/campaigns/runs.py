@@ -42,15 +42,24 @@ def symptom_metrics(result, plant):
 
 
 def run_scenario(scenario, fmu_dir=None):
-    """Default run function: simulate ``scenario`` (dict of Scenario fields) and return its metrics."""
+    """Default run function: simulate ``scenario`` (dict of Scenario fields) and return its metrics.
+    With ``compare_without`` in the scenario, the same run without a FaultManager too: its control
+    error beside (``tracking_rms_after_without``, ``tracking_rms_all_without``: never harm)."""
     from ..sim.master import Scenario, simulate
     from ..sim.metrics import run_metrics
 
+    scenario = dict(scenario)
+    compare = scenario.pop("compare_without", False)
     sc = Scenario.from_dict(scenario)
     result = simulate(sc, fmu_dir=fmu_dir)
     names = class_names() if sc.use_fault_manager != "none" else None
     m = run_metrics(result, sc.plant, names)
     m.update(symptom_metrics(result, sc.plant))
+    if compare:
+        sc.use_fault_manager = "none"
+        base = run_metrics(simulate(sc, fmu_dir=fmu_dir), sc.plant, None)
+        for k in ("tracking_rms_after", "tracking_rms_all"):
+            m[k + "_without"] = base.get(k)
     return m
 
 

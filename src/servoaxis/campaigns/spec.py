@@ -159,6 +159,7 @@ _AXES = {  # axis key -> default
     "process_magnitudes": [0.3],
     "temperatures_C": [40.0],
     "trajectories": [None],
+    "loads": [None],
     "noise_seeds": [1],
 }
 
@@ -217,6 +218,7 @@ def _make_run(spec, group, fault, point):
     controller = _merge(defaults.get("controller"), spec.get("controller"), group.get("controller"))
     trajectory = _trajectory(point["trajectories"] or group.get("trajectory") or spec.get("trajectory")
                              or defaults.get("trajectory") or {"kind": "sine"})
+    load = point["loads"] or group.get("load") or spec.get("load") or defaults.get("load")
     stop_time = float(group.get("stop_time", spec.get("stop_time", defaults.get("stop_time", 20.0))))
     T_0 = float(group.get("T_0", spec.get("T_0", defaults.get("T_0", 1e-3))))
     mode = group.get("use_fault_manager", spec.get("use_fault_manager", "fmu"))
@@ -256,6 +258,10 @@ def _make_run(spec, group, fault, point):
 
     scenario = _clean({"stop_time": stop_time, "T_0": T_0, "trajectory": trajectory, "plant": plant,
                        "fault_manager": fm, "controller": controller, "use_fault_manager": mode})
+    if load:                      # only then: the ids of runs without a load stay what they were
+        scenario["load"] = _clean(dict(load))
+    if group.get("compare_without", spec.get("compare_without")):
+        scenario["compare_without"] = True
     rid = run_id_of(scenario)
     scenario["name"] = rid
     p.update(run_id=rid, label=label,

@@ -51,7 +51,9 @@ def isolation_correct(expected, diagnosed, strict=False):
     ambiguity partner of Table 1 (supply_line_congestion / internal_leakage).
     Other sensor fault kinds (expected ``<sensor>_fault``): an offset class of
     that sensor, either sign, or its ``<sensor>_invalid`` class (a class the
-    core adds beyond the paper for non-finite or out-of-range readings).
+    core adds beyond the paper for non-finite or out-of-range readings); for y
+    also ``y_suspect_pos/neg``, the pattern of a y fault reported as ambiguous
+    (no switch: the evidence does not exclude a model that is off).
     """
     if not isinstance(diagnosed, str) or not isinstance(expected, str):
         return False
@@ -59,7 +61,8 @@ def isolation_correct(expected, diagnosed, strict=False):
         return True
     if expected.endswith("_fault"):
         sensor = expected[:-len("_fault")]
-        return diagnosed.startswith(sensor + "_offset_") or diagnosed == sensor + "_invalid"
+        return (diagnosed.startswith(sensor + "_offset_") or diagnosed == sensor + "_invalid"
+                or diagnosed.startswith(sensor + "_suspect_"))
     if not strict:
         return any({expected, diagnosed} <= pair for pair in AMBIGUOUS)
     return False

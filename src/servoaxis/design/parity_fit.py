@@ -91,12 +91,13 @@ def travel(R, theta, W):
     return window_sums(np.abs(R[:, 1, :] @ np.asarray(theta[1])), W)
 
 
-def windowed(rec, params, x0, mask=None):
-    """(Rw[N, 5, 14], target[N]) of one recording: window-summed regressors and y(k) - y(k - W);
-    ``mask``: the samples to keep (e.g. those whose whole window lies in the fitting part)."""
+def windowed(rec, params, x0, mask=None, W=None):
+    """(Rw[N, 5, 14], target[N]) of one recording: window-summed regressors and y(k) - y(k - W)
+    (default W: the residual window); ``mask``: the samples to keep (e.g. those whose whole window
+    lies in the fitting part)."""
     y = np.asarray(rec["y"], float)
     R = regressors(rec["y_V"], rec["p_S"], rec["p_P"], rec["p_A"], rec["p_B"], y, params, x0)
-    W = params.W
+    W = int(W or params.W)
     Rw = window_sums(R, W)
     target = y - np.concatenate([np.full(W, y[0]), y[:-W]])
     keep = np.zeros(len(y), dtype=bool) if mask is None else np.asarray(mask, bool).copy()
@@ -136,6 +137,30 @@ def fit_overlap(recs_masks, params, bounds=(0.0, 60e-6)):
 
     res = minimize_scalar(cost, bounds=bounds, method="bounded", options={"xatol": 0.5e-6})
     return float(res.x)
+
+
+#: [m] of model travel in a window below which an error is taken as floor, not as a relative error
+D_SLOPE_MIN = 1e-3
+
+
+def floor_and_slope(absr, D, q_large=0.5, D_min=D_SLOPE_MIN, floor=0.0):
+    """The threshold line c0 + c1 D of a residual as its two physical parts: the slope c1, the
+    model's relative flow error, the largest share of |r| above ``floor`` (the error at rest: the
+    sensors' noise) per metre of travel among the windows with the larger travels (the upper
+    ``1 - q_large`` of D, and at least ``D_min``: over a smaller travel an error is noise, not a
+    relative error), and the floor c0, the largest |r| - c1 D of all. A line above every point by
+    construction; the relative error measured at the largest travels carries over to larger ones,
+    where a least line fitted to the bulk of the data would not hold (held-out data of one regime are
+    few at its largest travels)."""
+    absr = np.asarray(absr, float)
+    D = np.asarray(D, float)
+    if not len(D):
+        return floor, 0.0
+    large = (D >= float(np.quantile(D, q_large))) & (D >= D_min)
+    c1 = float(np.max((absr[large] - floor) / D[large])) if large.any() else 0.0
+    c1 = max(c1, 0.0)
+    c0 = float(np.max(absr - c1 * D))
+    return max(c0, floor), c1
 
 
 def envelope_line(absr, D, bins=400):

@@ -25,32 +25,37 @@ def commissioning_program(stroke=0.3, seed=0, load=0.0):
 
     ``load``: the largest load force [N] to apply (0: none; the axis's own loads are better:
     record what it meets in operation). Segments, each exciting what the model must cover:
-    a multisine over most of the stroke (the valve curve, both directions, every speed), slow and
-    medium constant-speed moves (the spool just beyond its overlap), motion and standstill under
-    load steps (chamber pressures far from the unloaded ones), and fast moves near saturation."""
+    a multisine over most of the stroke (the valve curve, both directions, every speed), slow
+    constant-speed moves (the spool just beyond its overlap), point-to-point steps (the valve
+    thrown open from rest), motion and standstill under load steps (chamber pressures far from
+    the unloaded ones), and fast moves into saturation."""
     mid = 0.5 * stroke
     speeds = []
-    for v in (0.003, 0.01, 0.03):
+    for v in (0.003, 0.012):
         amp = min(0.1 * stroke, 2.5 * v)
         move = 2.0 * amp / v
         speeds.append({"kind": "trapezoid", "offset": mid, "amplitude": amp, "speed": v, "dwell": 0.5,
                        "start": 0.0, "duration": 2.0 * (move + 0.5)})
     traj = [{"kind": "multisine", "offset": mid, "amplitude": 0.3 * stroke,
-             "frequencies": [0.13, 0.31, 0.57, 1.1], "seed": seed, "duration": 25.0},
+             "frequencies": [0.13, 0.31, 0.57, 1.1], "seed": seed, "duration": 18.0},
             *speeds,
+            {"kind": "steps", "levels": [mid + f * stroke for f in (0.1, -0.1, 0.2, -0.2, 0.05, -0.15)],
+             "period": 1.2, "duration": 7.2},
             {"kind": "multisine", "offset": mid, "amplitude": 0.2 * stroke,
-             "frequencies": [0.2, 0.45, 0.9, 1.7], "seed": seed + 100, "duration": 22.0},
+             "frequencies": [0.2, 0.45, 0.9, 1.7], "seed": seed + 100, "duration": 16.0},
             {"kind": "constant", "offset": mid, "duration": 8.0},
             {"kind": "multisine", "offset": mid, "amplitude": 0.15 * stroke,
-             "frequencies": [0.5, 1.1, 1.7, 2.3], "seed": seed + 200, "duration": 8.0}]
-    t_speeds = sum(s["duration"] for s in speeds)
-    loads = [{"kind": "constant", "force": 0.0, "duration": 25.0 + t_speeds},
-             {"kind": "steps", "levels": [0.0, load, -load, 0.5 * load, -0.5 * load], "period": 2.2,
-              "start": 0.0, "duration": 22.0},
+             "frequencies": [0.5, 1.1, 1.7, 2.3], "seed": seed + 200, "duration": 8.0},
+            {"kind": "sine", "offset": mid, "amplitude": 0.2 * stroke, "frequency": 1.0, "duration": 6.0},
+            {"kind": "sine", "offset": mid, "amplitude": 0.05 * stroke, "frequency": 3.0, "duration": 6.0}]
+    t_before = 18.0 + sum(s["duration"] for s in speeds) + 7.2
+    loads = [{"kind": "constant", "force": 0.0, "duration": t_before},
+             {"kind": "steps", "levels": [0.0, load, -load, 0.5 * load, -0.5 * load], "period": 1.6,
+              "start": 0.0, "duration": 16.0},
              {"kind": "steps", "levels": [0.0, load, -load, 0.0], "period": 2.0, "start": 0.0, "duration": 8.0},
-             {"kind": "constant", "force": 0.0, "duration": 8.0}]
+             {"kind": "constant", "force": 0.0, "duration": 20.0}]
     duration = sum(s["duration"] for s in traj)
-    return ({"kind": "sequence", "segments": traj},
+    return ({"kind": "sequence", "segments": traj, "blend": 1.0},
             {"kind": "sequence", "segments": loads} if load else None, duration)
 
 

@@ -29,11 +29,19 @@ from pathlib import Path
 import numpy as np
 
 from faultmanager import Manager, Params
-from faultmanager.classes import PAPER_TABLE, TABLE_CLASSES
+from faultmanager.classes import PAPER_TABLE, SENSORS, TABLE_CLASSES
 from faultmanager.fuzzy import physics_table
 
 from ..paths import CORE_DATA, DOCS
-from .commission import SENSORS, simulate
+from ..sim.master import Scenario
+from ..sim.master import simulate as _simulate
+
+
+def simulate(trajectory, stop_time, plant=None, fmu_dir=None):
+    """One closed-loop run of the plant (its faults in ``plant``) without a FaultManager."""
+    sc = Scenario(name="symptom-table", stop_time=stop_time, trajectory=dict(trajectory), plant=dict(plant or {}),
+                  use_fault_manager="none")
+    return _simulate(sc, fmu_dir=fmu_dir)
 
 FS = 160e5
 #: the operating points: every trajectory kind of servoaxis/sim/trajectories.py (with the campaigns'

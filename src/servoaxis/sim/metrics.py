@@ -66,6 +66,12 @@ def run_metrics(result, plant=None, class_names=None):
         if window.any():
             err = result["y_true"][window] - result["y_ref"][window]
             m["tracking_rms"] = float(np.sqrt(np.mean(err ** 2)))
+        # the control error of the whole run and after the onset (never harm: against the same run
+        # without a FaultManager)
+        err = result["y_true"] - result["y_ref"]
+        m["tracking_rms_all"] = float(np.sqrt(np.mean(err[settle] ** 2))) if settle.any() else None
+        after = t >= (t_fault if t_fault is not None else math.inf)
+        m["tracking_rms_after"] = float(np.sqrt(np.mean(err[after] ** 2))) if after.any() else None
 
     if "fault_detected" not in names:
         return m
@@ -82,7 +88,7 @@ def run_metrics(result, plant=None, class_names=None):
         m["detected"] = t_det is not None
         m["detection_delay"] = None if t_det is None else t_det - t_fault
         cls = result["fault_class"]
-        diagnosed = (cls > 0) & (cls != 99)
+        diagnosed = (cls > 0) & (cls != 99) & (cls != 98)     # 98: model not valid (no diagnosis)
         t_iso = first_time(t, diagnosed, after=t_fault)
         m["isolation_delay"] = None if t_iso is None else t_iso - t_fault
         if t_iso is not None:
@@ -90,6 +96,9 @@ def run_metrics(result, plant=None, class_names=None):
             m["diagnosed"] = class_names.get(code, str(code)) if class_names else code
         else:
             m["diagnosed"] = "unknown" if (detected & (t >= t_fault)).any() else "fault_free"
+
+    if "model_valid" in names:
+        m["model_not_valid_time"] = float(np.count_nonzero(result["model_valid"] < 0.5) * _dt(t))
 
     if "soft_sensor_active" in names:
         active = result["soft_sensor_active"] > 0.5

@@ -71,17 +71,29 @@ def ramp(t, start_position=0.05, end_position=0.25, speed=0.01, start=0.5):
     return start_position + sign * travel
 
 
-def sequence(t, segments=()):
+def sequence(t, segments=(), blend=0.0):
     """Segments one after the other: each a trajectory dict with its ``duration`` [s], evaluated
-    on its own time axis (starting at 0 where the segment starts); the last one holds on."""
+    on its own time axis (starting at 0 where the segment starts); the last one holds on.
+    ``blend`` [s]: each segment fades in from where the previous one ended (a linear blend over
+    that time), so the set point has no jump between segments."""
     t = np.asarray(t, dtype=float)
     out = np.empty_like(t)
     t0 = 0.0
+    last = None
     for i, seg in enumerate(segments):
         seg = dict(seg)
         duration = float(seg.pop("duration"))
         sel = (t >= t0) & ((t < t0 + duration) | (i == len(segments) - 1))
-        out[sel] = make(seg, t[sel] - t0)
+        local = t[sel] - t0
+        y = make(dict(seg), local)
+        if blend > 0.0 and last is not None:
+            w = np.clip(local / blend, 0.0, 1.0)
+            y = (1.0 - w) * last + w * y
+        out[sel] = y
+        if blend > 0.0:       # where this segment ends: the start of the next one's blend
+            end = float(make(dict(seg), np.array([duration]))[0])
+            w_end = min(duration / blend, 1.0)
+            last = end if last is None else (1.0 - w_end) * last + w_end * end
         t0 += duration
     out[t < 0.0] = out[t >= 0.0][0] if np.any(t >= 0.0) else 0.0
     return out

@@ -1,0 +1,122 @@
+"""Never harm: when a diagnosed position-sensor fault may hand y_C to the soft sensor (pure functions).
+
+The FaultManager's only authority over the axis is y_C, so it switches only
+when the evidence excludes every explanation under which the soft sensor
+would be wrong (docs/core.md, "Never harm"). An error of y enters the five
+residuals identically; so does, nearly, an error of the flow model that every
+residual and the soft sensor share:
+
+* a valve flow off by a fraction eps makes every model travel (1 + eps) times
+  the true travel: r = y(k) - y(k - W) - model = -eps/(1 + eps) D_s, with D_s
+  the model's signed travel in the window. The residual follows the sign of
+  the motion, and so does a gain error of y. A soft sensor integrating that
+  model is wrong by the same eps;
+* a drift of y adds the same rate whatever the motion: the residual keeps its
+  sign in both directions and shows at standstill too. Without the valve
+  command u, an offset of the spool sensor y_V does the same (the model's
+  flow at rest is no longer zero), so a drift is unambiguous only with u;
+* a stuck y gives r = -D_s (|rho| = 1 with rho = r / D_s): no plausible model
+  error is that large, so a gross |rho| is unambiguous;
+* a step of y shows its whole size in one sample in all five residuals
+  (:func:`faultmanager.symptoms.all_stepped`): unambiguous everywhere.
+
+:class:`PositionEvidence` keeps, for the samples whose residuals show the
+equal deflection, the sign of the deflection per motion direction of the model
+(extending, retracting, standstill) and the largest |rho|; :func:`kind`
+classifies it, :func:`may_switch` decides.
+"""
+STEP, DRIFT, SCALE, GROSS = "step", "drift", "scale", "gross"
+
+#: |rho| beyond which no plausible error of the flow model explains the deflection (a catalogue
+#: valve's flow tolerance is +-10 %, the temperature and the load move it by a few % more)
+RHO_GROSS = 0.5
+
+
+class PositionEvidence:
+    """The equal deflections of the five residuals, per motion direction of the model."""
+
+    def __init__(self) -> None:
+        self.sign = {1: 0, -1: 0, 0: 0}    # deflection sign seen while the model extends/retracts/rests
+        self.rho_max = 0.0
+        self.step = False
+
+    def reset(self) -> None:
+        self.__init__()
+
+    def update(self, r_mean: float, D_signed: float, still: float, stepped: bool) -> None:
+        """One sample whose five residuals deflect together (mean ``r_mean``); ``D_signed``: the
+        model's signed travel in the window; ``still``: |D_signed| below it counts as standstill;
+        ``stepped``: the five stepped together in this sample."""
+        if stepped:
+            self.step = True
+        s = 1 if r_mean > 0.0 else -1
+        if -still < D_signed < still:
+            self.sign[0] = s
+            return
+        direction = 1 if D_signed > 0.0 else -1
+        self.sign[direction] = s
+        rho = r_mean / D_signed
+        rho = rho if rho >= 0.0 else -rho
+        if rho > self.rho_max:
+            self.rho_max = rho
+
+
+def kind(sign: dict, rho_max: float, step: bool, rho_gross: float = RHO_GROSS) -> str | None:
+    """What the evidence shows: STEP, GROSS (|rho| beyond any model error), DRIFT (the same sign in
+    both directions, or at standstill), SCALE (the sign follows the motion: a gain of y or a flow
+    model off), or None (one direction seen only)."""
+    if step:
+        return STEP
+    if rho_max >= rho_gross:
+        return GROSS
+    if sign[0] != 0 or (sign[1] != 0 and sign[1] == sign[-1]):
+        return DRIFT
+    if sign[1] != 0 and sign[-1] != 0:
+        return SCALE
+    return None
+
+
+def may_switch(evidence: str | None, invalid_y: bool, fits: bool, valid: bool, u_available: bool,
+               inputs_ok: bool) -> bool:
+    """Whether y_C may come from the soft sensor now (see the module docstring).
+
+    ``invalid_y``: the reading of y is gone (non-finite or impossible): the soft sensor is the only
+    position left. Otherwise the model must have fitted this axis (``fits``) and the soft sensor's
+    own inputs must not be in doubt (``inputs_ok``); a step is unambiguous anywhere, a gross
+    deflection inside the commissioned envelope (``valid``), a drift only there and with u."""
+    if invalid_y:
+        return True
+    if not (fits and inputs_ok):
+        return False
+    if evidence == STEP:
+        return True
+    if not valid:
+        return False
+    if evidence == GROSS:
+        return True
+    return evidence == DRIFT and u_available
+
+
+class FitMonitor:
+    """Whether the commissioned model has fitted this axis: ``fits`` once it ran ``n_fit`` samples
+    inside the envelope with no symptom and the model travelled ``travel_fit`` [m] meanwhile (a
+    standing axis shows nothing of its model). A symptom before that starts the stretch again: a model
+    that does not fit (another valve, a mismatched plant) never gets there."""
+
+    def __init__(self, n_fit: int, travel_fit: float) -> None:
+        self.n_fit = int(n_fit)
+        self.travel_fit = float(travel_fit)
+        self.n = 0
+        self.travel = 0.0
+        self.fits = False
+
+    def update(self, valid: bool, quiet: bool, travel: float) -> bool:
+        if self.fits:
+            return True
+        if not quiet:
+            self.n, self.travel = 0, 0.0
+        elif valid:
+            self.n += 1
+            self.travel += travel
+        self.fits = self.n >= self.n_fit and self.travel >= self.travel_fit
+        return self.fits

@@ -1,0 +1,101 @@
+"""The smallest sensor offsets the commissioned thresholds detect, by adding them to the held-out recordings.
+
+A sensor offset changes nothing of the motion in closed loop when the
+controller does not read that sensor (the pressures), so adding it to a
+recording of fault-free operation is exact. For each held-out chunk (5 s of
+operation) an offset counts as detected if some residual of the short or the
+long window crosses its adaptive threshold within the chunk; the smallest
+detectable offset of a sensor and sign is the smallest tested fraction of full
+scale detected in at least :data:`RATE` of the chunks (and every larger one).
+An offset of y is a step at the chunk's start (it shows in all five residuals
+for one window).
+"""
+import numpy as np
+
+from faultmanager.parity import ParitySet
+from faultmanager.regimes import window_regimes
+
+from . import parity_fit
+
+RATE = 0.95
+PRESSURES = ("p_S", "p_P", "p_A", "p_B")
+
+
+def _chunks(mask, min_len):
+    """(start, stop) of the runs of True in mask at least ``min_len`` samples long."""
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], mask.astype(int), [0]])))
+    return [(a, b) for a, b in zip(edges[::2], edges[1::2]) if b - a >= min_len]
+
+
+def _theta(sets_T, sets_theta, T):
+    return np.array(ParitySet(sets_T, sets_theta).at(float(T)))
+
+
+def _windowed(sig, params, x0, theta, W):
+    R = parity_fit.regressors(sig["y_V"], sig["p_S"], sig["p_P"], sig["p_A"], sig["p_B"], sig["y"], params, x0)
+    dy = sig["y"] - np.concatenate([np.full(W, sig["y"][0]), sig["y"][:-W]])
+    r = dy[:, None] - np.einsum("nij,ij->ni", parity_fit.window_sums(R, W), theta)
+    return r, parity_fit.window_sums(np.abs(R[:, 1, :] @ theta[1]), W)
+
+
+def _threshold(c0, c1, D, reg):
+    """thr[k, i] = c0[reg[k]][i] + c1[reg[k]][i] D[k] (thresholds per regime)."""
+    return np.asarray(c0)[reg] + np.asarray(c1)[reg] * D[:, None]
+
+
+def _detected(chunk, params, x0, theta, thr, sensor, delta):
+    """Whether an offset ``delta`` on ``sensor`` shows beyond some threshold in this chunk."""
+    sig = {k: np.asarray(v, float).copy() for k, v in chunk.items()}
+    skip = params.W_long + 1
+    if sensor == "y":
+        W = params.W
+        r, D = _windowed(sig, params, x0, theta, W)
+        seg = slice(skip, skip + W)          # a step at sample ``skip`` shows in the short window for W samples
+        t = _threshold(thr["c0"], thr["c1"], D, window_regimes(sig["y_V"], W, params.y_V_max))[seg]
+        return bool(np.any(np.abs(r[seg] + delta) > t))
+    sig[sensor] = sig[sensor] + delta
+    for W, c0, c1 in ((params.W, thr["c0"], thr["c1"]), (params.W_long, thr["L0"], thr["L1"])):
+        r, D = _windowed(sig, params, x0, theta, W)
+        t = _threshold(c0, c1, D, window_regimes(sig["y_V"], W, params.y_V_max))
+        if np.any(np.abs(r[skip:]) > t[skip:]):
+            return True
+    return False
+
+
+def smallest_offsets(recs, val, sets_T, sets_theta, params, x0, fractions):
+    """{sensor: {"pos": fs or None, "neg": fs or None, "chunks": n}} (see the module docstring)."""
+    thr = {"c0": val["thresholds"]["thresholds"], "c1": val["thresholds"]["threshold_slopes"],
+           "L0": val["thresholds"]["long_thresholds"], "L1": val["thresholds"]["long_threshold_slopes"]}
+    chunks = []
+    for rec, (_r, _D, _rL, _DL, vs, _vl) in zip(recs, val["cache"]):
+        mask = np.zeros(len(rec.time), dtype=bool)
+        mask[:] = vs
+        for a, b in _chunks(mask, 2 * params.W_long + params.W):
+            c = {k: rec[k][max(0, a - params.W):b] for k in ("p_S", "p_P", "p_A", "p_B", "y_V", "y", "T_P")}
+            chunks.append((c, _theta(sets_T, sets_theta, float(np.mean(c["T_P"])))))
+    out = {}
+    for sensor in (*PRESSURES, "y"):
+        fs = params.p_sensor_range if sensor in PRESSURES else params.stroke
+        out[sensor] = {"chunks": len(chunks)}
+        for sign, key in ((1.0, "pos"), (-1.0, "neg")):
+            out[sensor][key] = _smallest(chunks, params, x0, thr, sensor, sign * fs, fractions)
+    return out
+
+
+def _smallest(chunks, params, x0, thr, sensor, scale, fractions):
+    """Bisection over the sorted fractions for the first detected in >= RATE of the chunks
+    (detection grows with the offset, so the first passing one is the smallest)."""
+    def passes(f):
+        hits = sum(_detected(c, params, x0, th, thr, sensor, f * scale) for c, th in chunks)
+        return hits >= RATE * len(chunks)
+
+    lo, hi = 0, len(fractions) - 1
+    if not chunks or not passes(fractions[hi]):
+        return None
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if passes(fractions[mid]):
+            hi = mid
+        else:
+            lo = mid + 1
+    return fractions[lo]

@@ -1,0 +1,114 @@
+"""Plant variants commissioned from their own recordings: the campaign run function of campaigns/variants.toml.
+
+A user's axis is not the project's plant. For a campaign over plant variants
+each variant (a set of plant parameters: valve, fluid, load, geometry) is
+commissioned exactly as a user would commission an axis, from its own
+recordings alone:
+
+1. the PositionController's gains designed for the variant (``servoaxis
+   controller-design`` on the variant's parameters: its flow gain and mass differ);
+2. ``servoaxis record``'s commissioning program at three start temperatures
+   (20, 40, 60 degC; 91 s each, so 4.6 minutes of recording);
+3. ``servoaxis commission`` on those recordings with the variant's geometry
+   (bore, rod, stroke, dead volumes, sensor range) as from its data sheet.
+
+The result is kept under ``out/variants/<key>/`` (key: a hash of the
+variant's parameters), made once by whichever worker needs it first (a file
+lock), and every run of that variant uses its commissioning file and
+controller gains. The variant's own runs use other trajectories and noise
+seeds than its recordings.
+"""
+import fcntl
+import hashlib
+import json
+import math
+import time
+from pathlib import Path
+
+from ..paths import OUT
+
+#: plant parameters that make a variant (the rest of a scenario's plant dict is the run's own)
+RUN_KEYS = {"fault_sensor", "fault_kind", "fault_magnitude", "fault_time", "process_fault",
+            "process_fault_magnitude", "process_fault_time", "noise_seed", "T_P_start", "y_start"}
+TEMPERATURES_C = (20.0, 40.0, 60.0)
+ROOT = OUT / "variants"
+
+
+def variant_of(plant):
+    """The variant's own parameters of a scenario's plant dict."""
+    return {k: v for k, v in sorted((plant or {}).items()) if k not in RUN_KEYS}
+
+
+def key_of(variant):
+    return hashlib.sha256(json.dumps(variant, sort_keys=True).encode()).hexdigest()[:12]
+
+
+def geometry_of(variant):
+    """The geometry a user would take from the data sheets (the plant's defaults where not varied)."""
+    g = {"d_piston": 0.050, "d_rod": 0.032, "stroke": 0.300, "V_0A": 1.0e-4, "V_0B": 1.2e-4,
+         "p_sensor_range": 160e5}
+    g.update({k: float(v) for k, v in variant.items() if k in g})
+    return g
+
+
+def max_force(variant):
+    """p_S A_A of the variant [N] (its supply pressure set point and bore)."""
+    d = float(variant.get("d_piston", 0.050))
+    return float(variant.get("p_S_set", 80e5)) * math.pi / 4.0 * d * d
+
+
+def commissioned(variant, fmu_dir=None):
+    """(commissioning file, controller parameters, info) of a variant, made on first use."""
+    from ..paths import FMU_DIR
+
+    key = key_of(variant)
+    folder = ROOT / key
+    folder.mkdir(parents=True, exist_ok=True)
+    done = folder / "variant.json"
+    with open(folder / ".lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        if not done.exists():
+            _commission(variant, folder, Path(fmu_dir or FMU_DIR))
+    info = json.loads(done.read_text())
+    return folder / "axis.json", info["controller"], info
+
+
+def _commission(variant, folder, fmu_dir):
+    from .commission import commission
+    from .controller_design import design
+    from .record import record
+
+    t0 = time.perf_counter()
+    plant_fmu = fmu_dir / "HydraulicServoAxis.fmu"
+    ctrl = design(plant_fmu, start_values=variant).xml_values()
+    t_design = time.perf_counter() - t0
+    recs = [record(plant_fmu, folder / f"rec_{int(T)}C.csv", T_start=273.15 + T, params=dict(variant),
+                   controller=ctrl, seed=int(T)) for T in TEMPERATURES_C]
+    t_record = time.perf_counter() - t0 - t_design
+    data = commission(recs, geometry_of(variant), folder / "axis.json", folder / "axis.html", verbose=False)
+    info = {"variant": variant, "controller": ctrl, "geometry": geometry_of(variant),
+            "recorded_s": sum(r["seconds"] for r in data["recordings"]),
+            "seconds": {"design": round(t_design, 1), "record": round(t_record, 1),
+                        "commission": data["seconds"], "total": round(time.perf_counter() - t0, 1)}}
+    tmp = folder / "variant.json.tmp"
+    tmp.write_text(json.dumps(info, indent=1))
+    tmp.replace(folder / "variant.json")
+
+
+def run(scenario, fmu_dir=None):
+    """Campaign run function: the scenario with its variant's commissioning and controller."""
+    from faultmanager.commissioning import params_from_file
+
+    from ..campaigns.runs import run_scenario
+
+    variant = variant_of(scenario.get("plant"))
+    path, ctrl, info = commissioned(variant, fmu_dir)
+    p = params_from_file(path)
+    fm = dict(scenario.get("fault_manager") or {})
+    fm.update({"commissioning_file": str(path), "A_A": p.A_A, "A_B": p.A_B, "V_0A": p.V_0A, "V_0B": p.V_0B,
+               "stroke": p.stroke, "p_sensor_range": p.p_sensor_range, "y_V_max": p.y_V_max, "p_S_nom": p.p_S_nom})
+    sc = dict(scenario, fault_manager=fm, controller={**ctrl, **(scenario.get("controller") or {})})
+    m = run_scenario(sc, fmu_dir)
+    m["variant"] = key_of(variant)
+    m["commission_seconds"] = info["seconds"]["total"]
+    return m

@@ -1,0 +1,65 @@
+"""The commissioned envelope (faultmanager.envelope) and the regimes of the thresholds (faultmanager.regimes)."""
+import numpy as np
+import pytest
+
+from faultmanager.envelope import N_BINS, P_MARGIN, Envelope, Validity, edge_drops, opening_bin, record, widen
+from faultmanager.regimes import RegimeTracker, opening_class, window_regimes
+
+A_A, A_B, YMAX, YMIN = 1.9635e-3, 1.1592e-3, 1e-3, 2e-5
+
+
+def _samples():
+    """Extending at 40 % opening, retracting at 20 %, standstill; 40 degC; moderate loads."""
+    out = []
+    for k in range(200):
+        out.append((80e5, 30e5 + 1e3 * k, 50e5, 313.15, 4e-4, 0.01))
+        out.append((80e5, 35e5, 60e5 - 1e3 * k, 313.15 + 0.01 * k, -2e-4, 0.008))
+        out.append((80e5, 32e5, 55e5, 313.15, 0.0, 0.0))
+    return out
+
+
+@pytest.fixture
+def env():
+    return Envelope(record(_samples(), A_A, A_B, YMAX, YMIN), A_A, A_B, YMAX, YMIN)
+
+
+def test_record_keeps_the_ranges_per_direction_and_opening():
+    data = record(_samples(), A_A, A_B, YMAX, YMIN)
+    j = opening_bin(0.4)
+    assert data["cells"]["pos"][j][:2] == [80e5 - 30e5 - 199e3, 50e5] and data["cells"]["pos"][j][2:4] == [50e5, 50e5]
+    assert sum(c is not None for c in data["cells"]["pos"]) == 1 and len(data["cells"]["pos"]) == N_BINS
+    assert data["T_P"] == [313.15, pytest.approx(313.15 + 1.99)] and data["travel_max"] == 0.01
+    assert data["p_chamber_min"] == 30e5
+
+
+def test_inside_where_recorded_outside_elsewhere(env):
+    assert env.inside(80e5, 31e5, 50e5, 313.15, 4e-4, 0.009)            # recorded
+    assert env.inside(80e5, 32e5, 55e5, 313.15, 0.0, 0.0)               # at rest
+    assert not env.inside(80e5, 31e5, 50e5, 283.15, 4e-4, 0.009)        # a cold start
+    assert not env.inside(80e5, 31e5, 50e5, 313.15, 9e-4, 0.009)        # an opening never recorded
+    assert not env.inside(80e5, 31e5, 50e5, 313.15, 4e-4, 0.02)         # faster than recorded
+    assert not env.inside(80e5, 31e5, 70e5, 313.15, 4e-4, 0.009)        # outlet drop beyond its range
+    assert not env.inside(80e5, 1e5, 50e5, 313.15, 4e-4, 0.009)         # near cavitation
+    assert not env.inside(80e5, 75e5, 10e5, 313.15, 0.0, 0.0)           # a load pressure never recorded
+
+
+def test_ranges_widen_by_their_span_and_at_least_the_margin():
+    assert widen(10e5, 20e5, P_MARGIN) == (8e5, 22e5)
+    assert widen(10e5, 100e5, P_MARGIN) == (1e5, 109e5)
+    assert edge_drops(80e5, 30e5, 50e5, 1e-4) == (50e5, 50e5) and edge_drops(80e5, 30e5, 50e5, -1e-4) == (30e5, 30e5)
+
+
+def test_validity_holds_a_window_after_the_last_sample_outside():
+    v = Validity(3)
+    assert v.update(True)
+    assert [v.update(x) for x in (False, True, True, True, True)] == [False, False, False, True, True]
+
+
+def test_regime_tracker_equals_the_windowed_maximum():
+    rng = np.random.default_rng(1)
+    yv = np.clip(np.cumsum(rng.normal(0, 4e-5, 5000)), -1.05e-3, 1.05e-3)
+    tr = RegimeTracker(50, 400, 1e-3)
+    got = np.array([tr.update(v) for v in yv])
+    assert (got[:, 0] == window_regimes(yv, 50, 1e-3)).all() and (got[:, 1] == window_regimes(yv, 400, 1e-3)).all()
+    assert [opening_class(a) for a in (0.0, 0.1, 0.2, 0.35, 0.95)] == [0, 1, 1, 2, 3]
+    assert RegimeTracker(50, 400, 1e-3, edges=()).update(1e-3) == (0, 0)      # one regime

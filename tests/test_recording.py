@@ -1,0 +1,88 @@
+"""Recordings (servoaxis.design.recording): each bad input is refused with its message; CSV and Parquet round trip."""
+import numpy as np
+import pytest
+
+from servoaxis.design import recording as R
+
+
+def _rec(n=31000, T_0=1e-3, **change):
+    t = np.arange(n) * T_0
+    y_V = 6e-4 * np.sin(2 * np.pi * 0.7 * t) + 2e-4 * np.sin(2 * np.pi * 1.9 * t)
+    y = 0.15 + 0.05 * np.sin(2 * np.pi * 0.7 * t - 1.5)
+    sig = {"p_S": np.full(n, 80e5), "p_P": np.full(n, 79.5e5), "p_A": 35e5 + 5e5 * np.sin(t),
+           "p_B": 50e5 + 5e5 * np.cos(t), "T_P": np.full(n, 313.15), "y_V": y_V, "y": y, "u": y_V / 1e-3}
+    sig.update(change)
+    return R.Recording("rec.csv", change.pop("time", t), sig)
+
+
+def test_a_good_recording_passes():
+    r = _rec()
+    R.check(r)
+    R.check_excitation([r, _rec()])
+
+
+@pytest.mark.parametrize("change, message", [
+    ({"p_S": np.full(31000, 80.0)}, "p_S looks like bar"),
+    ({"T_P": np.full(31000, 40.0)}, "T_P looks like degC"),
+    ({"y": np.full(31000, 150.0)}, "y looks like mm"),
+    ({"y": np.full(31000, 0.45)}, "y leaves the stroke"),
+    ({"y_V": np.full(31000, 0.02)}, "y_V reaches"),
+])
+def test_units_and_ranges(change, message):
+    with pytest.raises(R.RecordingError, match=message):
+        R.check(_rec(**change))
+
+
+def test_time_must_increase_uniformly_at_T_0():
+    r = _rec()
+    r.time[100] = r.time[99]
+    with pytest.raises(R.RecordingError, match="time does not increase at row 101"):
+        R.check(r)
+    r = _rec()
+    r.time[5000:] += 0.05
+    with pytest.raises(R.RecordingError, match="not uniform"):
+        R.check(r)
+    with pytest.raises(R.RecordingError, match="sampled every 2 ms"):
+        R.check(_rec(T_0=2e-3))
+
+
+def test_non_finite_values_are_refused_with_where():
+    y = _rec()["y"].copy()
+    y[2500] = np.nan
+    with pytest.raises(R.RecordingError, match=r"column y has 1 non-finite value.*t = 2\.5 s"):
+        R.check(_rec(y=y))
+
+
+def test_too_short():
+    with pytest.raises(R.RecordingError, match="each recording needs at least"):
+        R.check(_rec(n=5000))
+    with pytest.raises(R.RecordingError, match="commissioning needs at least 60 s"):
+        R.check_excitation([_rec()])
+
+
+def test_motion_in_both_directions_and_enough_excitation():
+    one_way = _rec()
+    one_way.signals["y_V"] = np.abs(one_way["y_V"])
+    with pytest.raises(R.RecordingError, match="hardly ever retracted"):
+        R.check_excitation([one_way, one_way])
+    narrow = _rec()
+    narrow.signals["y_V"] = 5e-5 * np.sign(np.sin(narrow.time * 3.0)) + 1e-6 * np.sin(narrow.time * 50)
+    with pytest.raises(R.RecordingError, match="too little excitation"):
+        R.check_excitation([narrow, narrow])
+
+
+def test_missing_columns_are_named(tmp_path):
+    p = tmp_path / "bad.csv"
+    p.write_text("time,p_S,p_A\n0,1,2\n")
+    with pytest.raises(R.RecordingError, match="missing column.*p_P.*p_B"):
+        R.read(p)
+
+
+@pytest.mark.parametrize("suffix", [".csv", ".parquet"])
+def test_round_trip(tmp_path, suffix):
+    r = _rec(n=2000)
+    path = R.write(tmp_path / f"r{suffix}", r)
+    back = R.read(path)
+    assert np.allclose(back.time, r.time) and np.allclose(back["p_A"], r["p_A"], rtol=1e-9)
+    assert set(back.signals) == set(r.signals)
+    assert not list(tmp_path.glob(".*tmp"))
