@@ -19,6 +19,8 @@ COMMANDS = {
     "report": (__name__ + ":report", "HTML report of a campaign results file"),
     "regression": (__name__ + ":regression", "re-run the reference scenarios and compare (or --update them)"),
     "bench": (__name__ + ":bench", "benchmarks: table on the terminal, out/bench/bench.json"),
+    "results": ("servoaxis.reports.results",
+                "markdown summary of a committed campaign (variants, envelope, never_harm) against its targets"),
     "record": ("servoaxis.design.record",
                "run a plant FMU in closed loop and write a recording to commission from"),
     "commission": ("servoaxis.design.commission",
