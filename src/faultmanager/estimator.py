@@ -7,8 +7,8 @@ Per spool branch one :class:`~faultmanager.dsfi.DSFI` estimates
 with ``dp = p_S - p_A`` for ``y_V > 0`` (eq. 10, theta_pos = a_02 ... a_32) and
 ``dp = p_A - p_T`` for ``y_V < 0`` (eq. 11, theta_neg = a_01 ... a_31), and
 G_AB and kappa_A in both. The derivatives come from a state-variable filter
-``F(s) = w0^2/(s + w0)^2`` (zero-order-hold discretisation, designed with
-scipy once at construction); every regressor and the output pass through the
+``F(s) = w0^2/(s + w0)^2`` (zero-order-hold discretisation, in closed form once at
+construction); every regressor and the output pass through the
 same filter, so the linear-in-parameters relation holds for the filtered
 signals too (kappa term: the filtered pdot_A times the filtered V_A, exact up
 to the slow variation of V_A within the filter's memory).
@@ -69,26 +69,35 @@ estimates; the manager stops the estimator once a fault is detected.
 Internally the columns are scaled to order one (flows by ``Q_ref``, the
 spool travel by ``y_V_max``...); :meth:`refresh` returns SI values.
 """
-from math import ceil, pi, sqrt
+from math import ceil, exp, pi, sqrt
 
-from .dsfi import DSFI
+from .dsfi import DSFI, _rotate_in
 
 
 def svf_design(f0, T_0):
     """ZOH discretisation of F(s) = w0^2/(s+w0)^2 as x(k+1) = Phi x(k) + Gamma u(k).
 
-    State x = (filtered u, its derivative). Returns (Phi (2x2 nested tuple), Gamma (2-tuple)).
+    State x = (filtered u, its derivative): A = [[0, 1], [-w0^2, -2 w0]], B = (0, w0^2).
+    A has the double eigenvalue -w0, so exp(A T) = e^(-w0 T) (I + (A + w0 I) T) in closed form;
+    the steady state of a held u is (u, 0), so Gamma = (I - Phi) (1, 0)^T (unit DC gain by
+    construction). Plain ``math``: the FMU needs no numpy or scipy at run time.
+    Returns (Phi (2x2 nested tuple), Gamma (2-tuple)).
     """
-    import numpy as np
-    from scipy.signal import cont2discrete
-
     w0 = 2.0 * pi * f0
-    A = np.array([[0.0, 1.0], [-w0 * w0, -2.0 * w0]])
-    B = np.array([[0.0], [w0 * w0]])
-    C = np.eye(2)
-    D = np.zeros((2, 1))
-    Ad, Bd, _, _, _ = cont2discrete((A, B, C, D), T_0, method="zoh")
-    return ((float(Ad[0, 0]), float(Ad[0, 1])), (float(Ad[1, 0]), float(Ad[1, 1]))), (float(Bd[0, 0]), float(Bd[1, 0]))
+    e = exp(-w0 * T_0)
+    wt = w0 * T_0
+    phi = ((e * (1.0 + wt), e * T_0), (-e * w0 * wt, e * (1.0 - wt)))
+    return phi, (1.0 - phi[0][0], -phi[1][0])
+
+
+def _triangularise(rows, targets, n):
+    """(R, Q^T y) of the rows by Givens rotations (the DSFI's own, without forgetting): R upper
+    triangular with R^T R = rows^T rows; rows with targets y."""
+    S = [[0.0] * n for _ in range(n)]
+    b = [0.0] * n
+    for r, y in zip(rows, targets):
+        _rotate_in(S, b, list(r), float(y), 1.0, n)
+    return S, b
 
 
 N_CH = 11   # filter channels: 4 pos valve columns, 4 neg, leakage, p_A, y
@@ -242,27 +251,27 @@ class ValveEstimator:
 
     # -- prior ------------------------------------------------------------
     def _prior_design(self, p):
-        """Pseudo-measurement rows of the valve prior, compressed once by QR.
+        """Pseudo-measurement rows of the valve prior, compressed by the DSFI's Givens rotations.
 
         Row i (opening x_i = y_V,i / y_V_max, weight w = 1/N_PRIOR, scaled as the data):
         sqrt(w) g [1, x_i, x_i^2, x_i^3, 0, 0] theta = sqrt(w) g b_V,0(y_V,i) / b_ref
         with g = sqrt(p_S/2) b_ref / Q_ref: a data pair of eq. (10)/(11) without the leakage
-        and compressibility terms. Psi = Q R_0: the DSFI gets the 4 rows of R_0 and
-        c_0 = Q^T y (the rest of the pseudo-residual does not depend on theta), so the
-        prior costs 4 rotations per branch and refresh instead of N_PRIOR."""
-        import numpy as np
-
+        and compressibility terms. Rotated into an empty square root (:func:`_triangularise`)
+        they give R_0 and c_0 = Q^T y: the DSFI gets the 4 rows of R_0 (the rest of the
+        pseudo-residual does not depend on theta), so the prior costs 4 rotations per branch
+        and refresh instead of N_PRIOR. The rows are fixed; c_0 is rotated anew whenever the
+        commissioned curve changes (:meth:`set_prior`, when T_P moves)."""
         sw = sqrt(1.0 / N_PRIOR)                 # all N_PRIOR rows together: one data pair
         g = sw * sqrt(0.5 * p.p_S_nom) * self._k_valve
         self._prior_scale = sw * sqrt(0.5 * p.p_S_nom) / self.Q_ref    # b_V [SI] -> target
         self._prior_y = [(i + 1) / N_PRIOR * p.y_V_max for i in range(N_PRIOR)]
         self._prior = {}
         for sign in (1.0, -1.0):
-            x = sign * np.array(self._prior_y) / p.y_V_max
-            Psi = g * np.vander(x, 4, increasing=True)
-            Q, R = np.linalg.qr(Psi)
-            rows = [[float(v) for v in R[i]] + [0.0, 0.0] for i in range(4)]
-            self._prior[sign] = (rows, [[float(v) for v in Q[:, i]] for i in range(4)])
+            rows = []
+            for yv in self._prior_y:
+                x = sign * yv / p.y_V_max
+                rows.append((g, g * x, g * x * x, g * x * x * x))
+            self._prior[sign] = rows
         self._prior_src = None
 
     def set_prior(self, theta, x0=0.0):
@@ -281,8 +290,8 @@ class ValveEstimator:
             for yv in self._prior_y:
                 x = min(max(yv - x0, 0.0), xm) * sign
                 y.append((a0 + x * (a1 + x * (a2 + x * a3))) * A * sc)
-            rows, Qt = self._prior[sign]
-            est.set_prior(rows, [sum(q * v for q, v in zip(col, y)) for col in Qt])
+            R, c = _triangularise(self._prior[sign], y, 4)
+            est.set_prior([r + [0.0, 0.0] for r in R], c)
 
     # -- results -----------------------------------------------------------
     def _unscale(self, th):
@@ -300,5 +309,16 @@ class ValveEstimator:
         self.a_neg, self.G_neg, self.kappa_neg = self._unscale(self.neg.theta)
         G = [g for g, r in ((self.G_pos, self.ready_pos), (self.G_neg, self.ready_neg)) if r]
         K = [g for g, r in ((self.kappa_pos, self.ready_pos), (self.kappa_neg, self.ready_neg)) if r]
-        self.G_AB = sum(G) / len(G) if G else 0.0
-        self.kappa_A = sum(K) / len(K) if K else 0.0
+        # plain loops, not sum(): Python 3.12's float sum() is compensated (other last bits)
+        self.G_AB = _mean(G)
+        self.kappa_A = _mean(K)
+
+
+def _mean(values):
+    """The mean of a short list (0.0 if empty), left to right as in every Python version."""
+    if not values:
+        return 0.0
+    s = 0.0
+    for v in values:
+        s += v
+    return s / len(values)

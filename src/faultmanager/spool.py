@@ -97,8 +97,14 @@ class SpoolResidual:
         self.ring[j] = e
         self.dring[j] = dy
         if j == self.W - 1:         # fresh sums once per turn: no round-off drift
-            self.sum = sum(self.ring)
-            self.dsum = sum(self.dring)
+            # plain loops, not sum(): Python 3.12's float sum() is compensated (other last bits)
+            s = ds = 0.0
+            for v in self.ring:
+                s += v
+            for v in self.dring:
+                ds += v
+            self.sum = s
+            self.dsum = ds
         self.r = r = self.sum / self.W
         self.thr = thr = self.c0 + self.c1 * self.dsum
         if self.k < self.W:
