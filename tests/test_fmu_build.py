@@ -60,6 +60,10 @@ def test_authored_model_description_is_complete():
     assert [int(u.get("index")) for u in ms.find("Outputs")] == [index[n] for n in outputs]
     assert all(u.get("dependencies") == "" for u in ms.find("Outputs"))  # no direct feedthrough
     assert {int(u.get("index")) for u in ms.find("InitialUnknowns")} == {index[n] for n in outputs}
+    # y_C and y_hat are the measured y until the first step
+    init = {int(u.get("index")): u.get("dependencies").split() for u in ms.find("InitialUnknowns")}
+    for n in ("y_C", "y_hat"):
+        assert str(index["y"]) in init[index[n]], n
 
 
 def test_interface_names_and_units_match_interface_md():
@@ -143,13 +147,48 @@ def test_two_builds_are_byte_identical_and_guid_is_a_content_hash(tmp_path, fmu)
         guid = re.search(r' guid="([^"]+)"', md).group(1)
         assert guid != pyfmu.GUID_PLACEHOLDER
         info = json.loads(z.read("resources/build_info.json"))
-        for key in ("python", "packages", "compiler", "pythonfmu_runtime_sha256", "module"):
+        for key in ("python", "packages", "compiler", "package", "stdlib_modules"):
             assert info[key]
-        assert info["packages"]["pythonfmu"] == "0.7.0" and info["packages"]["numpy"]
-        cfg = z.read("resources/python.cfg").decode()
-        assert f"executable={info['python']['executable']}" in cfg and "libpython=" in cfg
-        assert z.read("resources/slavemodule.txt").decode() == info["module"]
-        assert info["module"].startswith("FaultManager_") and f"resources/{info['module']}.py" in names
+        cfg = z.read("resources/pyfmu.cfg").decode()
+        assert f"package={info['package']}" in cfg and "libpython=python/libpython3.11-" in cfg
+        assert info["package"].startswith("FaultManager_") and f"resources/{info['package']}/xmlslave.py" in names
+
+
+def test_the_fmu_carries_its_interpreter_and_nothing_of_the_build_machine(fmu):
+    # libpython, the stdlib it uses, the core and the glue; no pythonfmu; under 20 MB
+    from servoaxis.fmubuild.pyruntime import BUILD_PATHS
+
+    assert fmu.stat().st_size < 20e6
+    with zipfile.ZipFile(fmu) as z:
+        names = z.namelist()
+        assert any(n.startswith("resources/python/libpython3.11-") for n in names)
+        assert "resources/python/python311.zip" in names
+        assert any(n.startswith("resources/python/lib-dynload/_pickle.") for n in names)
+        assert not any("pythonfmu" in n for n in names)
+        found = {(n, p.decode()) for n in names for p in BUILD_PATHS if p in z.read(n)}
+        # members of the stdlib zip too
+        import io
+        with zipfile.ZipFile(io.BytesIO(z.read("resources/python/python311.zip"))) as std:
+            found |= {(n, p.decode()) for n in std.namelist() for p in BUILD_PATHS if p in std.read(n)}
+    assert found == set()
+
+
+def test_shim_declares_every_library_it_links(fmu, tmp_path):
+    import shutil
+    import subprocess
+
+    readelf = shutil.which("readelf")
+    if readelf is None:
+        pytest.skip("no readelf")
+    so = tmp_path / "FaultManager.so"
+    so.write_bytes(zipfile.ZipFile(fmu).read("binaries/linux64/FaultManager.so"))
+    dyn = subprocess.run([readelf, "-d", "--dyn-syms", "-W", str(so)], capture_output=True, text=True).stdout
+    needed = set(re.findall(r"\(NEEDED\)\s+Shared library: \[([^\]]+)\]", dyn))
+    assert needed <= {"libc.so.6", "libm.so.6", "libdl.so.2", "libpthread.so.0"} and "libc.so.6" in needed
+    assert "python" not in dyn.lower()  # no Python symbol, no libpython: dlsym only
+    exported = set(re.findall(r"GLOBAL\s+DEFAULT\s+\d+\s+(\w+)", dyn))
+    assert {"fmi2Instantiate", "fmi2DoStep", "fmi2GetReal"} <= exported
+    assert all(e.startswith("fmi2") for e in exported), exported
 
 
 def test_module_name_changes_with_the_sources(tmp_path):
@@ -158,8 +197,8 @@ def test_module_name_changes_with_the_sources(tmp_path):
     a = pyfmu.build_faultmanager(tmp_path / "a")
     b = pyfmu.build_python_fmu("FaultManager", xml, "faultmanager_slave", "FaultManagerSlave",
                                {"faultmanager": ROOT / "src" / "faultmanager"}, tmp_path / "b")
-    ma = zipfile.ZipFile(a).read("resources/slavemodule.txt")
-    mb = zipfile.ZipFile(b).read("resources/slavemodule.txt")
+    ma = zipfile.ZipFile(a).read("resources/pyfmu.cfg")
+    mb = zipfile.ZipFile(b).read("resources/pyfmu.cfg")
     assert ma != mb
 
 

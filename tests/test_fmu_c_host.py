@@ -1,7 +1,7 @@
 """FaultManager.fmu in a plain C host (fmus/pyruntime/fmu_c_host.c), run under ``env -i``.
 
-No LD_PRELOAD, PYTHONPATH, PYTHONHOME, not even PATH: the FMU must start the
-Python of the environment it was built from by itself (resources/python.cfg).
+No LD_PRELOAD, PYTHONPATH, PYTHONHOME, not even PATH: the FMU starts the
+interpreter it carries (resources/python/) by itself.
 """
 import shutil
 import subprocess
@@ -60,7 +60,7 @@ def test_runs_in_a_plain_c_host_with_an_empty_environment(host, fmu_dir):
     assert r.returncode == 0, r.stdout + r.stderr
     assert out["init"] == ["0"] and out["terminate"] == ["0"]
     y = values(out["out"][0])
-    assert all(v == v for v in y)  # finite results: numpy and scipy were found (the core imports them)
+    assert all(v == v for v in y)  # finite results
     assert "Traceback" not in r.stderr and "Warning" not in r.stderr  # warnings go to the FMI logger
     logs = "\n".join(out.get("log", []))
     assert "logEvents" in logs  # logging was asked for (loggingOn): the events arrive
@@ -118,15 +118,10 @@ def test_thousand_instantiate_run_free_cycles_do_not_grow(host, fmu_dir):
     assert rss[-1] - rss[len(rss) // 2] < 1000, rss
 
 
-def test_points_at_another_environment_through_the_environment(host, fmu_dir, tmp_path):
-    r, out = run(host, fmu_dir, "run", 10, env={"FAULTMANAGER_PYTHON": "/nonexistent/bin/python"})
-    assert r.returncode != 0
-    assert "instantiate_failed" in out
-    assert "/nonexistent/bin/python" in "\n".join(out.get("log", []))
-    r, out = run(host, fmu_dir, "run", 10, env={"FAULTMANAGER_LIBPYTHON": "/nonexistent/libpython3.11.so"})
-    assert r.returncode != 0 and "cannot load the Python library" in "\n".join(out.get("log", []))
-    # the build environment named explicitly works like the recorded one
-    cfg = (fmu_dir / "resources" / "python.cfg").read_text()
-    exe = next(line.split("=", 1)[1] for line in cfg.splitlines() if line.startswith("executable="))
-    r, out = run(host, fmu_dir, "run", 10, env={"FAULTMANAGER_PYTHON": exe})
+def test_the_hosts_python_variables_are_ignored(host, fmu_dir):
+    # the FMU starts the interpreter it carries, isolated: whatever the environment says
+    env = {"PYTHONHOME": "/nonexistent", "PYTHONPATH": "/nonexistent", "PYTHONSTARTUP": "/nonexistent",
+           "PYTHONNOUSERSITE": "0", "FAULTMANAGER_PYTHON": "/nonexistent/bin/python"}
+    r, out = run(host, fmu_dir, "run", 10, env=env)
     assert r.returncode == 0, r.stdout + r.stderr
+    assert out["init"] == ["0"] and out["terminate"] == ["0"]

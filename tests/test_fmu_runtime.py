@@ -203,7 +203,7 @@ PROBE_XML = """<?xml version="1.0" encoding="UTF-8"?>
     <ScalarVariable name="x" valueReference="0" description="in" causality="input" variability="continuous"><Real unit="1" start="0.0"/></ScalarVariable>
     <ScalarVariable name="y" valueReference="1" description="out" causality="output" variability="discrete"><Real unit="1"/></ScalarVariable>
     <ScalarVariable name="T_0" valueReference="2" description="sample time" causality="parameter" variability="fixed" initial="exact"><Real unit="s" start="0.001" min="1e-6" max="1"/></ScalarVariable>
-    <ScalarVariable name="mode" valueReference="0" description="0 ok, 1 core raises, 2 get_real raises past the facade" causality="parameter" variability="fixed" initial="exact"><Integer start="0" min="0" max="2"/></ScalarVariable>
+    <ScalarVariable name="mode" valueReference="0" description="0 ok, 1 core raises, 2 step raises past the facade" causality="parameter" variability="fixed" initial="exact"><Integer start="0" min="0" max="2"/></ScalarVariable>
   </ModelVariables>
   <ModelStructure><Outputs><Unknown index="2" dependencies=""/></Outputs>
     <InitialUnknowns><Unknown index="2" dependencies="3 4"/></InitialUnknowns></ModelStructure>
@@ -233,10 +233,10 @@ class ProbeSlave(XmlSlave):
     def make_core(self, params):
         return Core(params["mode"])
 
-    def get_real(self, vrs):
+    def step(self):
         if self._core is not None and self._core.mode == 2:
-            raise RuntimeError("escapes into pythonfmu's runtime")
-        return XmlSlave.get_real(self, vrs)
+            raise RuntimeError("escapes the facade")
+        return XmlSlave.step(self)
 '''
 
 
@@ -282,7 +282,8 @@ def test_all_python_fmus_of_the_project_load_in_one_process(fm, probes):
             f.doStep(k * 1e-3, 1e-3)
     assert pa.getReal([1]) == [2.0 * 99] and pb.getReal([1]) == [3.0 * 99]
     assert math.isfinite(a.f.getReal([a.vr["y_C"]])[0])
-    mods = {zipfile.ZipFile(p[0]).read("resources/slavemodule.txt").decode() for p in (fm, *probes)}
+    cfgs = [zipfile.ZipFile(p[0]).read("resources/pyfmu.cfg").decode() for p in (fm, *probes)]
+    mods = {line.split("=", 1)[1] for c in cfgs for line in c.splitlines() if line.startswith("package=")}
     assert len(mods) == 3 and all(m in sys.modules for m in mods)
     for f in (pa, pb):
         f.terminate()
@@ -304,18 +305,53 @@ def test_python_exception_becomes_fmi2error_with_its_message(probes):
     f.freeInstance()
 
 
-def test_an_exception_inside_pythonfmus_runtime_does_not_crash_the_host(probes):
+def test_an_exception_that_escapes_the_facade_is_an_fmi2error_and_reset_recovers(probes):
+    # the shim holds nothing but references to Python objects: an exception that escapes the
+    # facade (a bug in a subclass) is reported with its text, the instance goes to the error
+    # state (FMI 2.0), fmi2Reset brings it back, nothing is freed twice
     msgs = []
     f = probe(probes[0], "boom", mode=2, logger=lambda e, n, s, c, m: msgs.append((s, m.decode())))
+    f.setReal([0], [1.0])
     with pytest.raises(FMICallException):
-        f.getReal([1])
-    assert any("escapes into pythonfmu's runtime" in m for _s, m in msgs)
-    with pytest.raises(FMICallException):  # the instance is unusable now, and says so
         f.doStep(0.0, 1e-3)
-    assert any("unusable" in m for _s, m in msgs)
-    f.freeInstance()  # must not crash (the runtime freed its objects already)
+    assert any(s == 3 and "escapes the facade" in m for s, m in msgs)
+    with pytest.raises(FMICallException):  # the error state refuses a step, and says so
+        f.doStep(0.0, 1e-3)
+    assert any("not allowed in state 'error'" in m for _s, m in msgs)
+    assert f.getReal([1]) == [0.0]  # reading in the error state is allowed
+    f.reset()
+    f.setupExperiment(startTime=0.0)
+    f.enterInitializationMode()
+    f.exitInitializationMode()  # mode 0 again: the start value
+    f.setReal([0], [2.0])
+    f.doStep(0.0, 1e-3)
+    assert f.getReal([1]) == [4.0]
+    f.freeInstance()
     g = probe(probes[0], "after")  # other instances are fine
     g.setReal([0], [2.0])
     g.doStep(0.0, 1e-3)
     assert g.getReal([1]) == [4.0]
     g.freeInstance()
+
+
+def test_many_instantiate_free_cycles_in_a_python_host(fm):
+    # pythonfmu's runtime lost a reference to its entry module per fmi2Instantiate (a segfault
+    # after ~300 cycles) and leaked ~1 kB per instance: neither here
+    import gc
+    import resource
+
+    def cycle():
+        a = Inst(fm, "cycle")
+        a.init()
+        for k in range(5):
+            a.step(k)
+        a.free()
+
+    for _ in range(50):
+        cycle()
+    gc.collect()
+    rss0 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    for _ in range(450):
+        cycle()
+    gc.collect()
+    assert resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - rss0 < 20000  # kB

@@ -23,6 +23,10 @@ class FaultManagerSlave(XmlSlave):
     OUTPUTS = OUTPUTS
     SAMPLE_TIME = "T_0"
     EVENTS = ("m.fault_detected", "m.fault_class", "m.soft_sensor_active")
+    #: before the first step the consolidated position (and the soft sensor, not yet started)
+    #: is the measured one: a master that reads y_C before stepping feeds its controller y,
+    #: not 0 (modelDescription.xml: InitialUnknowns y_C, y_hat depend on y)
+    INITIAL = {"y_C": "y", "y_hat": "y"}
 
     def make_core(self, params):
         p = params_from_interface(params)

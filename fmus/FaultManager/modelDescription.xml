@@ -1,7 +1,8 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- The authored interface of FaultManager.fmu: the single source of its variables.
-     harness/fmubuild/pyfmu.py replaces the guid with a hash of the FMU's content;
-     the Python facade (fmu_src/facade) registers its variables from this file. -->
+     servoaxis/fmubuild/pyfmu.py replaces the guid with a hash of the FMU's content and
+     writes the variables into the facade's _interface.py. y_C and y_hat (indices 8, 9) take
+     the input y (index 7) at initialisation: InitialUnknowns list it. -->
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="FaultManager"
@@ -10,7 +11,7 @@
   author="servoaxis project"
   version="0.1.0"
   license="BSD-2-Clause"
-  generationTool="servoaxis (harness/fmubuild/pyfmu.py) on the pythonfmu 0.7.0 runtime"
+  generationTool="servoaxis (servoaxis/fmubuild/pyfmu.py), a C shim on CPython's stable ABI, CPython 3.11 bundled"
   variableNamingConvention="flat"
   numberOfEventIndicators="0">
   <CoSimulation
@@ -561,8 +562,8 @@
       <Unknown index="106" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="8" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
-      <Unknown index="9" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="8" dependencies="7 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="9" dependencies="7 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
       <Unknown index="10" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
       <Unknown index="11" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
       <Unknown index="12" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>

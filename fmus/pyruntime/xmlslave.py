@@ -1,162 +1,139 @@
-"""Generic pythonfmu slave whose interface comes from the authored modelDescription.
+"""Generic facade of a Python-backed FMU: the object the FMU's C shim calls, one per instance.
 
-Part of every Python-backed FMU of the project (copied into the FMU's private
-package ``<unique>_pkg`` next to the core; it imports pythonfmu from there as
-``.pythonfmu``). A subclass says only how FMI variables map to its core
-(:attr:`XmlSlave.INPUT_ARGS`, :attr:`XmlSlave.OUTPUTS`, :meth:`make_core`);
-this class does the rest:
+Part of every Python-backed FMU of the project (copied into the FMU's private package
+``<unique>_pkg`` next to the core). No FMI library is involved: the shim
+(``fmus/pyruntime/pyfmu_*.c``) implements the FMI 2.0 Co-Simulation API itself and calls the
+methods below through CPython's stable ABI; each returns an ``fmi2Status`` (0 ok, 1 warning,
+3 error), plus :data:`MESSAGES` when log messages are waiting (:meth:`XmlSlave.pop_log`).
 
-* reads ``resources/modelDescription.xml`` (the authored file, with the
-  build's GUID) and registers exactly its variables, value references and
-  start values, so the XML and the code cannot disagree;
-* keeps one value array per FMI type indexed by value reference (Real,
-  Integer and Boolean in ctypes arrays, i.e. C memory); ``get_*`` is a
-  lookup, ``do_step`` calls generated code that writes every output once
-  (no per-step name lookups, no per-step allocation beyond the core's own);
-* hands those arrays to the FMU's shim after initialisation (:func:`_fast_claim`):
-  the shim then serves fmi2Set/Get* of inputs and outputs from C memory and
-  calls :meth:`XmlSlave._fast_step` for fmi2DoStep, one Python call per step
-  instead of pythonfmu's two per FMI call (docs/performance.md);
-* garbage collection: no collector pause inside a step (see :meth:`_fast_step`);
-* never lets an exception escape to pythonfmu's runtime (which would
-  release the instance's Python objects and leave dangling pointers): it
-  reports it as an fmi2Error message, which the FMU's shim turns into the
-  fmi2Error status of the call;
-* checks causality/variability on every set, min/max of parameters, and
-  that the communication step size equals the sample time ``T_0``;
-* FMU state = the pickled core plus the value lists: get/set/serialize
-  capture everything the core holds.
+A subclass says only how FMI variables map to its core (:attr:`XmlSlave.INPUT_ARGS`,
+:attr:`XmlSlave.OUTPUTS`, :meth:`XmlSlave.make_core`); this class does the rest:
+
+* the variables are those of the FMU's modelDescription.xml, as the build wrote them into
+  ``_interface.py`` beside this file (the authored XML stays the single source; no XML parser
+  at run time);
+* one value array per FMI type indexed by value reference (Real, Integer and Boolean in
+  ``array.array``, i.e. C memory whose addresses :meth:`XmlSlave.layout` hands to the shim,
+  which then serves fmi2Get*, fmi2Set* of inputs and the step's time and size as memory
+  copies); ``step`` calls generated code that writes every output once;
+* garbage collection: no collector pause inside a step (see :meth:`XmlSlave.step`);
+* nothing escapes: an exception becomes an fmi2Error with its text;
+* checks causality/variability on every set, min/max of parameters, and that the
+  communication step size equals the sample time ``T_0``;
+* outputs listed in :attr:`XmlSlave.INITIAL` take the value of an input at initialisation
+  (before the first step), as the modelDescription's InitialUnknowns declare;
+* FMU state = the pickled core plus the value arrays.
+
+Pure Python 3.10+, standard library only (``array``, ``gc``, ``pickle``, ``warnings``): it runs
+in whichever interpreter the shim found, the host's or the one the FMU carries.
 """
-import ctypes
 import gc
-import math
 import pickle
-import traceback
 import warnings
-import xml.etree.ElementTree as ET
-from pathlib import Path
+from array import array
 
-from .pythonfmu.enums import Fmi2Status
-from .pythonfmu.fmi2slave import Fmi2Slave
+from . import _interface
 
 TYPES = ("Real", "Integer", "Boolean", "String")
-_STATE_FORMAT = 1
-_PARSED = {}  # resources path -> parsed interface (shared by the instances of one FMU)
-_MESSAGES = {}  # text -> the one str object handed to the runtime for it
-_CTYPES = {"Real": ctypes.c_double, "Integer": ctypes.c_int, "Boolean": ctypes.c_int}
-_SERVED_BY_SHIM = ("get_real", "get_integer", "get_boolean", "set_real")
-_FAST = []  # the instance whose initialisation just succeeded, until the shim claims it
-
-
-def _fast_claim():
-    """Called by the FMU's shim right after fmi2ExitInitializationMode succeeded (under its lock).
-
-    Returns (step, address of the Real array, its length, Integer address, length,
-    Boolean address, length, settable flags of the Real value references in step
-    mode) or None. The arrays live as long as the instance (never replaced; the
-    shim drops them before fmi2Reset and fmi2FreeInstance).
-    """
-    if not _FAST:
-        return None
-    slave = _FAST.pop()
-    _FAST.clear()
-    cls = type(slave)
-    if any(getattr(cls, name) is not getattr(XmlSlave, name) for name in _SERVED_BY_SHIM):
-        return None  # a subclass that overrides them wants its own get/set called
-    rv, iv, bv = slave._rv, slave._iv, slave._bv
-    settable = slave._settable_run["Real"]
-    flags = bytes(1 if vr in settable else 0 for vr in range(len(rv)))
-    return (slave._fast_step, ctypes.addressof(rv), len(rv), ctypes.addressof(iv), len(iv),
-            ctypes.addressof(bv), len(bv), flags)
+OK, WARNING, ERROR = 0, 1, 3
+#: added to a status when messages are waiting
+MESSAGES = 0x10
+_STATE_FORMAT = 2
+_TYPECODE = {"Real": "d", "Integer": "i", "Boolean": "i"}
+_ZERO = {"Real": 0.0, "Integer": 0, "Boolean": 0, "String": ""}
+_gc_isenabled, _gc_disable, _gc_enable = gc.isenabled, gc.disable, gc.enable
 
 
 class Variable:
-    __slots__ = ("name", "vr", "type", "causality", "variability", "initial", "start", "min", "max",
-                 "description", "unit")
+    __slots__ = ("name", "vr", "type", "causality", "variability", "initial", "start", "min", "max")
 
-    def __init__(self, sv):
-        self.name = sv.get("name")
-        self.vr = int(sv.get("valueReference"))
-        self.causality = sv.get("causality", "local")
-        self.variability = sv.get("variability", "continuous")
-        self.initial = sv.get("initial")
-        self.description = sv.get("description", "")
-        t = next(iter(sv))
-        self.type = t.tag
-        conv = {"Real": float, "Integer": int, "Boolean": lambda s: s in ("true", "1"), "String": str}[t.tag]
-        self.start = conv(t.get("start")) if t.get("start") is not None else None
-        self.min = conv(t.get("min")) if t.get("min") is not None and t.tag != "Boolean" else None
-        self.max = conv(t.get("max")) if t.get("max") is not None and t.tag != "Boolean" else None
-        self.unit = t.get("unit")
+    def __init__(self, name, vr, type_, causality, variability, initial, start, min_, max_):
+        self.name, self.vr, self.type = name, vr, type_
+        self.causality, self.variability, self.initial = causality, variability, initial
+        self.start, self.min, self.max = start, min_, max_
 
 
 class Interface:
-    """The variables of a modelDescription.xml, grouped for the slave."""
+    """The variables of the FMU's modelDescription.xml (from ``_interface.py``)."""
 
-    def __init__(self, path):
-        root = ET.parse(path).getroot()
-        self.guid = root.get("guid")
-        self.model_name = root.get("modelName")
-        self.variables = [Variable(sv) for sv in root.find("ModelVariables")]
+    def __init__(self, module):
+        self.model_name = module.MODEL_NAME
+        self.variables = [Variable(*v) for v in module.VARIABLES]
         self.by_name = {v.name: v for v in self.variables}
         self.size = {t: 0 for t in TYPES}
         for v in self.variables:
             self.size[v.type] = max(self.size[v.type], v.vr + 1)
-        de = root.find("DefaultExperiment")
-        self.step_size = float(de.get("stepSize")) if de is not None and de.get("stepSize") else None
-        cats = root.find("LogCategories")
-        self.log_categories = {c.get("name"): c.get("description", "") for c in cats} if cats is not None else {}
+        self.step_size = module.STEP_SIZE
 
-    @classmethod
-    def of(cls, resources):
-        path = str(Path(resources) / "modelDescription.xml")
-        iface = _PARSED.get(path)
-        if iface is None:
-            iface = _PARSED[path] = cls(path)
-        return iface
+
+_IFACE = Interface(_interface)
 
 
 def _describe(exc):
-    """One line: the exception and where it was raised (innermost frame)."""
-    tb = traceback.extract_tb(exc.__traceback__)
-    where = f" (at {Path(tb[-1].filename).name}:{tb[-1].lineno} in {tb[-1].name})" if tb else ""
-    return "".join(traceback.format_exception_only(type(exc), exc)).strip() + where
+    """One line: the exception and where it was raised (innermost frame; no traceback module)."""
+    tb = exc.__traceback__
+    while tb is not None and tb.tb_next is not None:
+        tb = tb.tb_next
+    where = ""
+    if tb is not None:
+        code = tb.tb_frame.f_code
+        where = f" (at {code.co_filename.rsplit('/', 1)[-1]}:{tb.tb_lineno} in {code.co_name})"
+    text = str(exc)
+    return f"{type(exc).__name__}: {text}{where}" if text else f"{type(exc).__name__}{where}"
 
 
-class XmlSlave(Fmi2Slave):
-    """pythonfmu slave registered from resources/modelDescription.xml; subclass per FMU."""
+def _guid(resources):
+    try:
+        with open(f"{resources}/modelDescription.xml", "rb") as f:
+            xml = f.read(8192)
+        i = xml.index(b' guid="') + 7
+        return xml[i:xml.index(b'"', i)].decode()
+    except (OSError, ValueError):
+        return None
+
+
+class XmlSlave:
+    """The facade of one instance; subclass per FMU."""
 
     #: names of the Real inputs, in the order of the core's step() arguments
     INPUT_ARGS = ()
     #: output name -> Python expression on the core ``m`` (e.g. ``"m.r[0]"``)
     OUTPUTS = {}
+    #: output name -> input name: the output's value until the first step (InitialUnknowns)
+    INITIAL = {}
     #: expressions on the core ``m`` whose change is logged after a step (category logEvents)
     EVENTS = ()
     #: name of the parameter that is the sample time (the step size must equal it)
     SAMPLE_TIME = "T_0"
     #: relative tolerance on step size == sample time
     STEP_TOL = 1e-9
+    #: no collection inside a step (see step); the benchmark switches it off to compare
+    GC_OFF_IN_STEP = True
 
     # ------------------------------------------------------------------ setup
-    def __init__(self, **kwargs):
+    def __init__(self, resources, instance_name="instance"):
+        self.resources = resources
+        self.instance_name = instance_name
+        self._log = []
         self._broken = None
+        self._core = None
         try:
-            super().__init__(**kwargs)
-            iface = self._iface = Interface.of(self.resources)
-            self.modelName = iface.model_name
-            self.log_categories = dict(iface.log_categories)
-            self._values = {t: (_CTYPES[t] * iface.size[t])() if t in _CTYPES else [None] * iface.size[t]
+            iface = self._iface = _IFACE
+            self._guid = _guid(resources)
+            self._values = {t: array(_TYPECODE[t], [0]) * iface.size[t] if t in _TYPECODE else [""] * iface.size[t]
                             for t in TYPES}
             self._rv, self._iv, self._bv, self._sv = (self._values[t] for t in TYPES)
+            self._inputs = {t: array("B", [0]) * max(iface.size[t], 1) for t in _TYPECODE}
+            self._ctl = array("d", [0.0, 0.0])
             cfg = {t: set() for t in TYPES}
             run = {t: set() for t in TYPES}
             self._params = []
             for v in iface.variables:
-                self._values[v.type][v.vr] = v.start if v.start is not None else {
-                    "Real": 0.0, "Integer": 0, "Boolean": False, "String": ""}[v.type]
                 if v.causality == "input":
                     cfg[v.type].add(v.vr)
                     run[v.type].add(v.vr)
+                    if v.type in self._inputs:
+                        self._inputs[v.type][v.vr] = 1
                 elif v.causality == "parameter" and v.variability != "constant":
                     cfg[v.type].add(v.vr)
                     if v.variability == "tunable":
@@ -164,24 +141,27 @@ class XmlSlave(Fmi2Slave):
                     self._params.append(v)
             self._settable_cfg = {t: frozenset(s) for t, s in cfg.items()}
             self._settable_run = {t: frozenset(s) for t, s in run.items()}
-            self._settable = self._settable_cfg
             self._bounded = {t: {v.vr: v for v in self._params if v.type == t and (v.min is not None or v.max is not None)}
                              for t in TYPES}
+            self._initial = [(iface.by_name[o].vr, iface.by_name[i].vr) for o, i in self.INITIAL.items()]
             self._compile()
-            self._phase = "instantiated"
-            self._time = 0.0
-            self._core = None
-            self._core_params = None
-            self._lazy = True          # outputs are rebuilt from the parameters before reading
-            self._T0 = None
-        except BaseException as exc:  # noqa: BLE001 - nothing may escape to the runtime
+            self._start_values()
+        except BaseException as exc:  # noqa: BLE001 - nothing may escape to the shim
             self._broken = f"instantiation failed: {_describe(exc)}"
-            if not hasattr(self, "log_queue"):
-                self.log_queue = []
             self._error(self._broken)
 
+    def _start_values(self):
+        for v in self._iface.variables:
+            self._values[v.type][v.vr] = v.start if v.start is not None else _ZERO[v.type]
+        self._phase = "instantiated"
+        self._settable = self._settable_cfg
+        self._time = 0.0
+        self._core = None
+        self._core_params = None
+        self._T0 = None
+
     def _compile(self):
-        """Generate the step and output-refresh functions from the interface."""
+        """Generate the step and output functions from the interface."""
         iface = self._iface
         args = []
         for name in self.INPUT_ARGS:
@@ -196,36 +176,34 @@ class XmlSlave(Fmi2Slave):
                              f"sources without an output: {extra}")
         arr = {"Real": "rv", "Integer": "iv", "Boolean": "bv", "String": "sv"}
         lines = ["def _out(m, rv, iv, bv, sv):"]
-        items = sorted((iface.by_name[n].type, iface.by_name[n].vr, expr) for n, expr in self.OUTPUTS.items())
-        # group runs "X[0], X[1], ..." on consecutive value references into one slice assignment
-        i = 0
-        while i < len(items):
-            t, vr, expr = items[i]
+        # one local per list the outputs index into (m.r[0], m.r[1], ... -> r = m.r; r[0], r[1])
+        bases = {}
+        for name in self.OUTPUTS:
+            base, _idx = _indexed(self.OUTPUTS[name])
+            if base is not None and base not in bases:
+                bases[base] = f"_l{len(bases)}"
+                lines.append(f"    {bases[base]} = {base}")
+        for name, expr in sorted(self.OUTPUTS.items(), key=lambda kv: (iface.by_name[kv[0]].type,
+                                                                      iface.by_name[kv[0]].vr)):
+            v = iface.by_name[name]
             base, idx = _indexed(expr)
-            j = i + 1
-            if base is not None and idx == 0:
-                while (j < len(items) and items[j][0] == t and items[j][1] == vr + (j - i)
-                       and _indexed(items[j][2]) == (base, j - i)):
-                    j += 1
-            if j - i > 1:
-                lines.append(f"    {arr[t]}[{vr}:{vr + j - i}] = {base}[0:{j - i}]")
-            else:
-                lines.append(f"    {arr[t]}[{vr}] = {expr}")
-                j = i + 1
-            i = j
+            src = f"{bases[base]}[{idx}]" if base is not None else expr
+            lines.append(f"    {arr[v.type]}[{v.vr}] = {src}")
+        if len(lines) == 1:
+            lines.append("    pass")
         # the step returns the values of the EVENTS expressions if one of them changed (the
         # facade logs it), else None: one comparison per step instead of an extra Python frame
         lines.append("def _step(m, rv, iv, bv, sv, last):")
         lines.append(f"    m.step({', '.join(args)})")
         lines.append("    _out(m, rv, iv, bv, sv)")
         events = "(" + "".join(e + ", " for e in self.EVENTS) + ")"
-        lines.append("def _events(m):")
-        lines.append(f"    return {events}")
         if self.EVENTS:
             lines.append(f"    now = {events}")
             lines.append("    if now != last[0]:")
             lines.append("        last[0] = now")
             lines.append("        return now")
+        lines.append("def _events(m):")
+        lines.append(f"    return {events}")
         ns = {}
         exec(compile("\n".join(lines) + "\n", f"<{iface.model_name} facade>", "exec"), ns)
         self._out_fn = ns["_out"]
@@ -244,21 +222,37 @@ class XmlSlave(Fmi2Slave):
         return f"t = {time:.6f} s: " + ", ".join(f"{e.removeprefix('m.')} = {v}" for e, v in zip(self.EVENTS, values))
 
     # ---------------------------------------------------------------- logging
-    def log(self, msg, status=Fmi2Status.ok, category=None, debug=None):
-        # pythonfmu's runtime never releases its references to a message's text
-        # (PyObject_GetAttr without Py_DECREF): hand it one object per distinct
-        # text, so that repeated messages do not accumulate
-        if len(_MESSAGES) < 2000:
-            msg = _MESSAGES.setdefault(msg, msg)
-        super().log(msg, status, category)
+    def log(self, msg, status=OK, category="logAll"):
+        if len(self._log) < 1000:
+            self._log.append(f"{int(status)}|{category}|{msg}")
 
     def _error(self, msg):
-        self.log(msg, Fmi2Status.error, "logStatusError")
+        self.log(msg, ERROR, "logStatusError")
+        return self._ret(ERROR)
 
     def log_event(self, msg):
-        self.log(msg, Fmi2Status.ok, "logEvents")
+        self.log(msg, OK, "logEvents")
 
-    # ---------------------------------------------------------- core life
+    def _ret(self, status):
+        return status | MESSAGES if self._log else status
+
+    # ----------------------------------------------------- called by the shim
+    def pop_log(self):
+        """The oldest waiting message as "status|category|text", or None."""
+        return self._log.pop(0) if self._log else None
+
+    def status(self):
+        return self._ret(ERROR if self._broken else OK)
+
+    def layout(self):
+        """(address, length) of the Real, Integer, Boolean arrays, the control block [t, h], and
+        the addresses of the per-type input flags (value references the shim may write itself)."""
+        def addr(a):
+            return a.buffer_info()[0]
+        return (addr(self._rv), len(self._rv), addr(self._iv), len(self._iv), addr(self._bv), len(self._bv),
+                addr(self._ctl), addr(self._inputs["Real"]), addr(self._inputs["Integer"]),
+                addr(self._inputs["Boolean"]))
+
     def _param_values(self):
         vals = self._values
         return {v.name: bool(vals[v.type][v.vr]) if v.type == "Boolean" else vals[v.type][v.vr]
@@ -271,22 +265,36 @@ class XmlSlave(Fmi2Slave):
                 warnings.simplefilter("always")
                 self._core = self.make_core(dict(params))
             for w in caught:  # to the FMI logger, not the host's stderr
-                self.log(f"{w.category.__name__}: {w.message}", Fmi2Status.warning, "logStatusWarning")
+                self.log(f"{w.category.__name__}: {w.message}", WARNING, "logStatusWarning")
             self._core_params = params
             self._T0 = float(params[self.SAMPLE_TIME]) if self.SAMPLE_TIME in params else None
             self._events[0] = self._events_fn(self._core)
-        self._out_fn(self._core, self._rv, self._iv, self._bv, self._sv)
+        rv = self._rv
+        self._out_fn(self._core, rv, self._iv, self._bv, self._sv)
+        for out, inp in self._initial:  # before the first step: as the InitialUnknowns say
+            rv[out] = rv[inp]
 
-    # ------------------------------------------------------ FMI: lifecycle
-    def setup_experiment(self, start_time=0.0, *args):
+    def setup_experiment(self, start_time=0.0):
         if self._broken:
             return self._error(self._broken)
         self._time = float(start_time)
+        return self._ret(OK)
 
-    def enter_initialization_mode(self, *args):
+    def enter_initialization_mode(self):
         if self._broken:
             return self._error(self._broken)
         self._phase = "init"
+        return self._ret(OK)
+
+    def refresh(self):
+        """Bring the outputs up to date before a get outside step mode."""
+        if self._phase == "run" or self._broken:
+            return self._ret(OK)
+        try:
+            self._ensure_core()
+            return self._ret(OK)
+        except BaseException as exc:  # noqa: BLE001
+            return self._error(f"reading before initialisation: {_describe(exc)}")
 
     def exit_initialization_mode(self):
         if self._broken:
@@ -295,161 +303,116 @@ class XmlSlave(Fmi2Slave):
             self._ensure_core()
             self._phase = "run"
             self._settable = self._settable_run
-            self._lazy = False
             self.log_event(f"initialised: {self._core_params}")
-            _FAST[:] = [self]
+            return self._ret(OK)
         except BaseException as exc:  # noqa: BLE001
-            self._error(f"exitInitializationMode: {_describe(exc)}")
+            return self._error(f"exitInitializationMode: {_describe(exc)}")
 
-    #: no collection inside a step (see _fast_step); the benchmark switches it off to compare
-    GC_OFF_IN_STEP = True
+    def step(self):
+        """fmi2DoStep: time and step size are in the control block the shim wrote.
 
-    def _fast_step(self, current_time, step_size):
-        """fmi2DoStep through the shim's fast path; True if no message is waiting.
-
-        No collector pause inside a step: the collector is off while the core
-        runs (if the host had it on, it is switched back on before returning,
-        so a collection the step's allocations call for runs in the host,
-        between steps). Nothing process-wide is frozen: in a Python host the
-        host's objects stay collectable.
+        No collector pause inside a step: the collector is off while the core runs (if the
+        host had it on, it is switched back on before returning, so a collection the step's
+        allocations call for runs in the host, between steps). Nothing process-wide is frozen:
+        in a Python host the host's objects stay collectable.
         """
-        if self.GC_OFF_IN_STEP and _gc_isenabled():
-            _gc_disable()
-            try:
-                self.do_step(current_time, step_size)
-            finally:
-                _gc_enable()
-        else:
-            self.do_step(current_time, step_size)
-        return not self.log_queue
-
-    def do_step(self, current_time, step_size):
+        ctl = self._ctl
+        t = ctl[0]
+        h = ctl[1]
         T0 = self._T0
-        if T0 is not None and abs(step_size - T0) > self.STEP_TOL * T0:
-            self._error(f"doStep refused at t = {current_time!r}: communication step size {step_size!r} s "
-                        f"differs from the sample time T_0 = {T0!r} s (the FMU is a sampled system; "
-                        f"set the master's step size to T_0)")
-            return True
+        if T0 is not None and abs(h - T0) > self.STEP_TOL * T0:
+            return self._error(f"doStep refused at t = {t!r}: communication step size {h!r} s "
+                               f"differs from the sample time T_0 = {T0!r} s (the FMU is a sampled system; "
+                               f"set the master's step size to T_0)")
+        off = self.GC_OFF_IN_STEP and _gc_isenabled()
+        if off:
+            _gc_disable()
         try:
             changed = self._step_fn(self._core, self._rv, self._iv, self._bv, self._sv, self._events)
-            self._time = current_time + step_size
+            self._time = t + h
             if changed is not None:
-                self.log_event(self.event_message(current_time + step_size, changed))
+                self.log_event(self.event_message(t + h, changed))
         except BaseException as exc:  # noqa: BLE001
-            self._error(f"doStep at t = {current_time!r}: {_describe(exc)}")
-        return True
+            return self._error(f"doStep at t = {t!r}: {_describe(exc)}")
+        finally:
+            if off:
+                _gc_enable()
+        return MESSAGES if self._log else OK
 
     def terminate(self):
-        pass
+        return self._ret(OK)
 
-    # ----------------------------------------------------- FMI: get / set
-    def _get(self, t, vrs):
-        try:
-            if self._lazy:
-                if self._broken:
-                    raise RuntimeError(self._broken)
-                self._ensure_core()
-            vals = self._values[t]
-            if vrs and min(vrs) < 0:
-                raise IndexError("negative value reference")
-            return list(map(vals.__getitem__, vrs))
-        except BaseException as exc:  # noqa: BLE001
-            self._error(f"get{t}({list(vrs)}): {_describe(exc)}")
-            return [{"Real": math.nan, "Integer": 0, "Boolean": False, "String": ""}[t]] * len(vrs)
+    def reset(self):
+        if self._broken:
+            return self._error(self._broken)
+        self._start_values()
+        self._events[0] = None
+        return self._ret(OK)
 
-    def get_real(self, vrs):
-        rv = self._rv
-        try:
-            return list(map(rv.__getitem__, vrs)) if not self._lazy and min(vrs, default=0) >= 0 else self._get("Real", vrs)
-        except BaseException:  # noqa: BLE001
-            return self._get("Real", vrs)
-
-    def get_integer(self, vrs):
-        return self._get("Integer", vrs)
-
-    def get_boolean(self, vrs):
-        return self._get("Boolean", vrs)
-
-    def get_string(self, vrs):
-        return self._get("String", vrs)
-
-    def _set(self, t, vrs, values):
+    # ----------------------------------------------------- set / get (not per step)
+    def set(self, kind, vrs, values):
+        """fmi2Set<kind> of anything but inputs: ``vrs`` and ``values`` are the C arrays' bytes."""
         try:
             if self._broken:
                 raise RuntimeError(self._broken)
-            settable = self._settable[t]
+            vrs = memoryview(vrs).cast("I").tolist()
+            if kind == "String":
+                values = [s.decode("utf-8", "replace") for s in values.split(b"\0")[:len(vrs)]]
+            else:
+                values = memoryview(values).cast(_TYPECODE[kind]).tolist()
+                if kind == "Boolean":
+                    values = [1 if x else 0 for x in values]
+            settable = self._settable[kind]
             if not settable.issuperset(vrs):
                 bad = [v for v in vrs if v not in settable]
-                names = [v.name for v in self._iface.variables if v.type == t and v.vr in bad]
-                raise ValueError(f"{t} value reference(s) {bad} {names} cannot be set "
+                names = [v.name for v in self._iface.variables if v.type == kind and v.vr in bad]
+                raise ValueError(f"{kind} value reference(s) {bad} {names} cannot be set "
                                  f"{'after initialisation' if self._phase == 'run' else 'at all'} "
                                  f"(only inputs{'' if self._phase == 'run' else ' and parameters'})")
-            vals = self._values[t]
-            bounded = self._bounded[t]
+            vals = self._values[kind]
+            bounded = self._bounded[kind]
             for vr, x in zip(vrs, values):
                 v = bounded.get(vr)
                 if v is not None and ((v.min is not None and not x >= v.min) or (v.max is not None and not x <= v.max)):
                     raise ValueError(f"{v.name} = {x!r} is outside [{v.min!r}, {v.max!r}]")
+            for vr, x in zip(vrs, values):
                 vals[vr] = x
+            return self._ret(OK)
         except BaseException as exc:  # noqa: BLE001
-            self._error(f"set{t}: {_describe(exc)}")
+            return self._error(f"set{kind}: {_describe(exc)}")
 
-    def set_real(self, vrs, values):
-        if self._phase == "run":   # the per-step path: inputs only
-            try:
-                if self._settable_run["Real"].issuperset(vrs):
-                    rv = self._rv
-                    for vr, x in zip(vrs, values):
-                        rv[vr] = x
-                    return
-            except BaseException:  # noqa: BLE001
-                pass
-        self._set("Real", vrs, values)
-
-    def set_integer(self, vrs, values):
-        self._set("Integer", vrs, values)
-
-    def set_boolean(self, vrs, values):
-        self._set("Boolean", vrs, [bool(x) for x in values])
-
-    def set_string(self, vrs, values):
-        self._set("String", vrs, values)
+    def get_string(self, vrs):
+        try:
+            sv = self._sv
+            return (self._ret(OK), *[sv[vr] for vr in memoryview(vrs).cast("I").tolist()])
+        except BaseException as exc:  # noqa: BLE001
+            return (self._error(f"getString: {_describe(exc)}"),)
 
     # ----------------------------------------------------------- FMU state
-    def _get_fmu_state(self):
+    def get_state(self):
         try:
             if self._broken:
                 raise RuntimeError(self._broken)
             values = {t: list(v) for t, v in self._values.items()}
-            return pickle.dumps((_STATE_FORMAT, self._iface.guid, self._phase, self._time, self._core,
-                                 self._core_params, self._T0, self._lazy, values), protocol=5)
+            return pickle.dumps((_STATE_FORMAT, self._guid, self._phase, self._time, self._core,
+                                 self._core_params, self._T0, self._events[0], values), protocol=4)
         except BaseException as exc:  # noqa: BLE001
             self._error(f"getFMUstate: {_describe(exc)}")
             return b""
 
-    def _set_fmu_state(self, state):
+    def set_state(self, state):
         try:
-            fmt, guid, phase, time, core, core_params, T0, lazy, values = pickle.loads(state)
-            if fmt != _STATE_FORMAT or guid != self._iface.guid:
-                raise ValueError(f"the state was saved by another FMU (guid {guid}, this is {self._iface.guid})")
-            self._phase, self._time, self._core, self._core_params, self._T0, self._lazy = (
-                phase, time, core, core_params, T0, lazy)
+            fmt, guid, phase, time, core, core_params, T0, events, values = pickle.loads(state)
+            if fmt != _STATE_FORMAT or guid != self._guid:
+                raise ValueError(f"the state was saved by another FMU (guid {guid}, this is {self._guid})")
+            self._phase, self._time, self._core, self._core_params, self._T0 = phase, time, core, core_params, T0
+            self._events[0] = events
             self._settable = self._settable_run if phase == "run" else self._settable_cfg
-            for t in TYPES:  # in place: the lists stay the ones the generated code gets
-                self._values[t][:] = values[t]
+            for t in TYPES:  # in place: the shim holds the arrays' addresses
+                self._values[t][:] = array(_TYPECODE[t], values[t]) if t in _TYPECODE else values[t]
+            return self._ret(OK)
         except BaseException as exc:  # noqa: BLE001
-            self._error(f"setFMUstate: {_describe(exc)}")
-
-    @staticmethod
-    def _fmu_state_to_bytes(state):
-        return state if isinstance(state, bytes) else bytes(state)
-
-    @staticmethod
-    def _fmu_state_from_bytes(data):
-        return bytes(data)
-
-
-_gc_isenabled, _gc_disable, _gc_enable = gc.isenabled, gc.disable, gc.enable
+            return self._error(f"setFMUstate: {_describe(exc)}")
 
 
 def _indexed(expr):
