@@ -12,6 +12,9 @@
  *   fmu_c_host <fmu_dir> misuse       calls out of order, bad step sizes, NaN inputs
  *   fmu_c_host <fmu_dir> multi N      two instances, different inputs, independent
  *   fmu_c_host <fmu_dir> bench N      cost of one set/doStep/get round trip
+ *   fmu_c_host <fmu_dir> replay IN OUT   IN: CSV "time,<input names>" (u among them: u_available
+ *                                    is set true); sets row k, steps from its time, writes every
+ *                                    output (XML order, %.17g) to OUT: the initial row, then one per step
  *
  * Every line of output is "key value..."; the test parses them.
  */
@@ -31,7 +34,7 @@ typedef struct {
     void *h;
     F(Instantiate); F(FreeInstance); F(SetupExperiment); F(EnterInitializationMode);
     F(ExitInitializationMode); F(Terminate); F(DoStep); F(SetReal); F(GetReal); F(GetInteger);
-    F(GetBoolean); F(SetDebugLogging); F(GetFMUstate); F(SetFMUstate); F(FreeFMUstate);
+    F(GetBoolean); F(SetBoolean); F(SetDebugLogging); F(GetFMUstate); F(SetFMUstate); F(FreeFMUstate);
     F(SerializedFMUstateSize); F(SerializeFMUstate); F(DeSerializeFMUstate); F(Reset);
 } Api;
 
@@ -118,7 +121,7 @@ static void load(const char *dir)
 #define L(name) *(void **)(&api.name) = dlsym(api.h, "fmi2" #name); if (!api.name) exit(4)
     L(Instantiate); L(FreeInstance); L(SetupExperiment); L(EnterInitializationMode);
     L(ExitInitializationMode); L(Terminate); L(DoStep); L(SetReal); L(GetReal); L(GetInteger);
-    L(GetBoolean); L(SetDebugLogging); L(GetFMUstate); L(SetFMUstate); L(FreeFMUstate);
+    L(GetBoolean); L(SetBoolean); L(SetDebugLogging); L(GetFMUstate); L(SetFMUstate); L(FreeFMUstate);
     L(SerializedFMUstateSize); L(SerializeFMUstate); L(DeSerializeFMUstate); L(Reset);
     snprintf(resources_uri, sizeof resources_uri, "file://%s/resources", dir);
     printf("loaded %s guid %s\n", model_id, guid);
@@ -200,6 +203,96 @@ static double now(void)
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
+/* every output of the modelDescription, in its order: name, value reference, type (R, I, B) */
+#define MAX_OUT 512
+static int n_outs;
+static char out_name[MAX_OUT][128], out_type[MAX_OUT];
+static fmi2ValueReference out_ref[MAX_OUT];
+
+static void outputs_of_xml(void)
+{
+    const char *p = xml;
+    char buf[128];
+    while ((p = strstr(p, "<ScalarVariable")) && n_outs < MAX_OUT) {
+        const char *body = strchr(p, '>');
+        if (!body) break;
+        if (!attr(p, "causality", buf, sizeof buf) && !strcmp(buf, "output")) {
+            const char *t = strchr(body, '<');
+            attr(p, "name", out_name[n_outs], sizeof out_name[0]);
+            attr(p, "valueReference", buf, sizeof buf);
+            out_ref[n_outs] = (fmi2ValueReference)strtoul(buf, NULL, 10);
+            out_type[n_outs] = (t && !strncmp(t, "<Real", 5)) ? 'R' : (t && !strncmp(t, "<Integer", 8)) ? 'I' : 'B';
+            n_outs++;
+        }
+        p = body;
+    }
+}
+
+static void write_outputs(FILE *f, double t, fmi2Component c)
+{
+    int i;
+    fprintf(f, "%.17g", t);
+    for (i = 0; i < n_outs; i++) {
+        fmi2Real r;
+        fmi2Integer v;
+        fmi2Boolean b;
+        if (out_type[i] == 'R') { api.GetReal(c, &out_ref[i], 1, &r); fprintf(f, ",%.17g", r); }
+        else if (out_type[i] == 'I') { api.GetInteger(c, &out_ref[i], 1, &v); fprintf(f, ",%d", (int)v); }
+        else { api.GetBoolean(c, &out_ref[i], 1, &b); fprintf(f, ",%d", (int)b); }
+    }
+    fprintf(f, "\n");
+}
+
+static int replay(const char *in_path, const char *out_path)
+{
+    char *text = slurp(in_path), *line, *save = NULL, *tok, *s2;
+    fmi2ValueReference in_refs[64];
+    double row[65];
+    int n_in = 0, k = 0, st, i;
+    FILE *out = fopen(out_path, "w");
+    fmi2Component c;
+    if (!text || !out) { fprintf(stderr, "cannot open %s or %s\n", in_path, out_path); return 2; }
+    outputs_of_xml();
+    line = strtok_r(text, "\n", &save);
+    for (tok = strtok_r(line, ",", &s2), tok = strtok_r(NULL, ",", &s2); tok && n_in < 64;
+         tok = strtok_r(NULL, ",", &s2)) {
+        in_refs[n_in++] = vr_of(tok);
+    }
+    c = make("replay", 0);
+    st = api.SetupExperiment(c, fmi2False, 0, 0.0, fmi2False, 0);
+    if (st == fmi2OK) st = api.EnterInitializationMode(c);
+    if (strstr(xml, "name=\"u_available\"") && strstr(xml, "name=\"u\"")) {
+        for (i = 0; i < n_in; i++)
+            if (in_refs[i] == vr_of("u")) { /* the valve command is given: the spool residual runs */
+                fmi2ValueReference ua = vr_of("u_available");
+                fmi2Boolean yes = fmi2True;
+                if (st == fmi2OK) st = api.SetBoolean(c, &ua, 1, &yes);
+            }
+    }
+    fprintf(out, "time");
+    for (i = 0; i < n_outs; i++) fprintf(out, ",%s", out_name[i]);
+    fprintf(out, "\n");
+    while (st == fmi2OK && (line = strtok_r(NULL, "\n", &save))) {
+        for (i = 0, tok = strtok_r(line, ",", &s2); tok && i <= n_in; tok = strtok_r(NULL, ",", &s2), i++)
+            row[i] = strtod(tok, NULL);
+        if (i != n_in + 1) { fprintf(stderr, "bad row %d\n", k); return 2; }
+        st = api.SetReal(c, in_refs, n_in, row + 1);
+        if (k == 0) {
+            if (st == fmi2OK) st = api.ExitInitializationMode(c);
+            write_outputs(out, row[0], c);
+        }
+        if (st == fmi2OK) st = api.DoStep(c, row[0], 1e-3, fmi2True);
+        if (st == fmi2OK) write_outputs(out, row[0] + 1e-3, c);
+        k++;
+    }
+    fclose(out);
+    printf("replay_steps %d\n", k);
+    printf("replay_status %d\n", st);
+    api.Terminate(c);
+    api.FreeInstance(c);
+    return st == fmi2OK ? 0 : 6;
+}
+
 int main(int argc, char **argv)
 {
     const char *mode;
@@ -210,7 +303,10 @@ int main(int argc, char **argv)
     load(argv[1]);
     vrs();
 
-    if (!strcmp(mode, "run")) {
+    if (!strcmp(mode, "replay")) {
+        if (argc < 5) { fprintf(stderr, "replay IN OUT\n"); return 2; }
+        return replay(argv[3], argv[4]);
+    } else if (!strcmp(mode, "run")) {
         fmi2Component c = make("run", argc > 4);
         printf("init %d\n", init(c));
         for (k = 0; k < n; k++)
