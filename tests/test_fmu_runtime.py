@@ -355,3 +355,21 @@ def test_many_instantiate_free_cycles_in_a_python_host(fm):
         cycle()
     gc.collect()
     assert resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - rss0 < 20000  # kB
+
+
+def test_y_c_and_y_hat_start_at_the_input_y(fm):
+    # a master that reads y_C before the first step must feed its controller y, not 0 (in an
+    # ecospy closed loop a 0 gave u = +1 for one step: a 0.6 mm piston jump)
+    a = Inst(fm)
+    a.f.setupExperiment(startTime=0.0)
+    a.f.enterInitializationMode()
+    a.f.setReal(a.inputs, [80e5, 79.5e5, 40e5, 30e5, 313.15, 1e-5, 0.1234])
+    y_C, y_hat = a.f.getReal([a.vr["y_C"], a.vr["y_hat"]])
+    assert y_C == y_hat == 0.1234                  # in initialisation mode already
+    a.f.exitInitializationMode()
+    assert a.f.getReal([a.vr["y_C"], a.vr["y_hat"]]) == [0.1234, 0.1234]
+    a.f.setReal([a.vr["y"]], [0.2])               # no direct feedthrough while stepping
+    assert a.f.getReal([a.vr["y_C"]]) == [0.1234]
+    a.f.doStep(0.0, 1e-3)
+    assert a.f.getReal([a.vr["y_C"]]) == [0.2]     # the core's, after its first sample
+    a.free()

@@ -12,6 +12,7 @@
  *   fmu_c_host <fmu_dir> misuse       calls out of order, bad step sizes, NaN inputs
  *   fmu_c_host <fmu_dir> multi N      two instances, different inputs, independent
  *   fmu_c_host <fmu_dir> bench N      cost of one set/doStep/get round trip
+ *   fmu_c_host <fmu_dir> coldstart    time from process start to an initialised instance (ms)
  *   fmu_c_host <fmu_dir> replay IN OUT   IN: CSV "time,<input names>" (u among them: u_available
  *                                    is set true); sets row k, steps from its time, writes every
  *                                    output (XML order, %.17g) to OUT: the initial row, then one per step
@@ -297,13 +298,21 @@ int main(int argc, char **argv)
 {
     const char *mode;
     int n, k;
+    double t_start = now();
     if (argc < 3) { fprintf(stderr, "usage: %s fmu_dir mode [n]\n", argv[0]); return 2; }
     mode = argv[2];
     n = argc > 3 ? atoi(argv[3]) : 100;
     load(argv[1]);
     vrs();
 
-    if (!strcmp(mode, "replay")) {
+    if (!strcmp(mode, "coldstart")) {
+        fmi2Component c = make("cold", 0);
+        int st = init(c);
+        double t1 = now();
+        printf("init %d\n", st);
+        printf("coldstart_ms %.3f\n", (t1 - t_start) * 1e3);
+        api.FreeInstance(c);
+    } else if (!strcmp(mode, "replay")) {
         if (argc < 5) { fprintf(stderr, "replay IN OUT\n"); return 2; }
         return replay(argv[3], argv[4]);
     } else if (!strcmp(mode, "run")) {

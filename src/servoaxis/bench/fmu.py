@@ -337,3 +337,89 @@ def percentiles(values):
     def q(p):
         return s[min(len(s) - 1, int(round(p * (len(s) - 1))))]
     return {"median": statistics.median(s), "p99": q(0.99), "p999": q(0.999), "max": s[-1]}
+
+
+# ------------------------------------------------ the self-contained FMU against the old one
+
+#: the landed build-environment FMU (pythonfmu runtime, resources/python.cfg naming the .venv)
+OLD_COMMIT = "bbd1da7"
+
+
+def build_old_fmu(work_dir, commit=OLD_COMMIT):
+    """FaultManager.fmu built from ``commit``'s sources with its own packaging (pythonfmu's
+    runtime, the build environment named in resources/python.cfg), in a subprocess of this
+    Python (which has pythonfmu, numpy, scipy: bench-only dependencies). Cached per commit."""
+    import subprocess
+    import sys
+
+    from ..paths import ROOT
+
+    work_dir = Path(work_dir)
+    out = work_dir / commit / "fmus"
+    fmu = out / "FaultManager.fmu"
+    if fmu.is_file():
+        return fmu
+    src = work_dir / commit / "src"
+    shutil.rmtree(src, ignore_errors=True)
+    src.mkdir(parents=True)
+    archive = subprocess.run(["git", "-C", str(ROOT), "archive", commit], capture_output=True, check=True).stdout
+    subprocess.run(["tar", "-x", "-C", str(src)], input=archive, check=True)
+    code = ("import sys; sys.path.insert(0, sys.argv[1]); from harness.fmubuild import pyfmu; "
+            "print(pyfmu.build_faultmanager(sys.argv[2]))")
+    subprocess.run([sys.executable, "-c", code, str(src), str(out)], check=True, capture_output=True, cwd=src)
+    return fmu
+
+
+def c_host(work_dir):
+    """fmus/pyruntime/fmu_c_host.c compiled into ``work_dir`` (once)."""
+    import subprocess
+
+    import fmpy
+
+    from ..paths import PYRUNTIME
+
+    work_dir = Path(work_dir)
+    work_dir.mkdir(parents=True, exist_ok=True)
+    exe = work_dir / "fmu_c_host"
+    src = PYRUNTIME / "fmu_c_host.c"
+    if not exe.is_file() or exe.stat().st_mtime < src.stat().st_mtime:
+        subprocess.run([shutil.which("cc") or "gcc", "-std=gnu11", "-O2", f"-I{Path(fmpy.__file__).parent / 'c-code'}",
+                        str(src), "-o", str(exe), "-ldl", "-lm"], check=True)
+    return exe
+
+
+def cold_instantiate_ms(fmu_path, host, work_dir):
+    """Milliseconds from a fresh process to an initialised instance of a freshly extracted FMU.
+
+    ``host="c"``: the plain C host under ``env -i`` (the FMU starts an interpreter: its own, or the
+    one python.cfg names); ``host="python"``: a fresh Python process (this one's interpreter)
+    with fmpy, timed from before fmpy loads the binary (interpreter start-up not counted)."""
+    import subprocess
+    import sys
+    import zipfile
+
+    d = Path(tempfile.mkdtemp(prefix="cold_", dir=work_dir))
+    try:
+        with zipfile.ZipFile(fmu_path) as z:
+            z.extractall(d)
+        for so in (d / "binaries" / "linux64").glob("*.so"):
+            so.chmod(0o755)
+        if host == "c":
+            r = subprocess.run(["env", "-i", str(c_host(work_dir)), str(d), "coldstart"], capture_output=True,
+                               text=True, timeout=120)
+            line = next((x for x in r.stdout.splitlines() if x.startswith("coldstart_ms ")), None)
+            if line is None:
+                raise RuntimeError(f"cold start in the C host failed: {r.stdout}{r.stderr}")
+            return float(line.split()[1])
+        code = ("import sys, time\nfrom fmpy import read_model_description\nfrom fmpy.fmi2 import FMU2Slave\n"
+                "md = read_model_description(sys.argv[1] + '/modelDescription.xml')\nt0 = time.perf_counter()\n"
+                "f = FMU2Slave(guid=md.guid, unzipDirectory=sys.argv[1], modelIdentifier='FaultManager')\n"
+                "f.instantiate(); f.setupExperiment(startTime=0.0); f.enterInitializationMode(); "
+                "f.exitInitializationMode()\nprint('coldstart_ms', (time.perf_counter() - t0) * 1e3)\n")
+        r = subprocess.run([sys.executable, "-c", code, str(d)], capture_output=True, text=True, timeout=120)
+        line = next((x for x in r.stdout.splitlines() if x.startswith("coldstart_ms ")), None)
+        if line is None:
+            raise RuntimeError(f"cold start in a Python host failed: {r.stdout}{r.stderr}")
+        return float(line.split()[1])
+    finally:
+        shutil.rmtree(d, ignore_errors=True)

@@ -96,6 +96,56 @@ def campaign_runs_per_min(fmu_dir, workers, n_runs, stop_time, mode="fmu"):
     return n_runs / wall * 60.0
 
 
+def selfcontained_vs_old(out, fm_path, sensors, rows, repeats, record, figures):
+    """The self-contained FaultManager.fmu against today's build-environment FMU (bbd1da7's
+    packaging on pythonfmu's runtime), side by side: size, cold instantiation, round trip per
+    step; and the round trip against the core and the floor (issue 15: <= core + 1.5 x floor;
+    issue 11: not slower than the old FMU by more than 10 %). Repeats interleaved."""
+    from ..paths import BUILD_DIR
+    from . import fmu as bench_fmu
+
+    work = BUILD_DIR / "bench"
+    work.mkdir(parents=True, exist_ok=True)
+    old = bench_fmu.build_old_fmu(work / "old")
+    floor = bench_fmu.build_interface_floor(out / "floor")
+    ins = bench_fmu.INPUTS
+    record("sc_fmu_size_MB", fm_path.stat().st_size / 1e6, "MB", "self-contained FaultManager.fmu, file size (target < 20)")
+    record("old_fmu_size_MB", old.stat().st_size / 1e6, "MB", f"build-environment FaultManager.fmu ({bench_fmu.OLD_COMMIT}), "
+           "file size (needs the .venv beside it)")
+    series = {k: [] for k in ("sc_cold_c", "old_cold_c", "sc_cold_py", "old_cold_py", "sc_rt", "old_rt", "core", "floor")}
+    for _ in range(repeats):
+        series["sc_cold_c"].append(bench_fmu.cold_instantiate_ms(fm_path, "c", work))
+        series["old_cold_c"].append(bench_fmu.cold_instantiate_ms(old, "c", work))
+        series["sc_cold_py"].append(bench_fmu.cold_instantiate_ms(fm_path, "python", work))
+        series["old_cold_py"].append(bench_fmu.cold_instantiate_ms(old, "python", work))
+        series["sc_rt"].append(bench_fmu.round_trip(fm_path, ins, rows, "raw"))
+        series["old_rt"].append(bench_fmu.round_trip(old, ins, rows, "raw"))
+        series["core"].append(core_step_us(sensors))
+        series["floor"].append(bench_fmu.round_trip(floor, ins, rows, "raw"))
+    m = {k: statistics.median(v) for k, v in series.items()}
+    what = {"sc_cold_c": ("ms", "self-contained FMU: fresh C host (env -i) to an initialised instance (target < 300)"),
+            "old_cold_c": ("ms", "old FMU: the same (starts the .venv's interpreter, imports numpy and scipy)"),
+            "sc_cold_py": ("ms", "self-contained FMU: instantiate + initialise in a fresh Python host (fmpy)"),
+            "old_cold_py": ("ms", "old FMU: the same"),
+            "sc_rt": ("us", "self-contained FMU round trip: set 7 + doStep + get all outputs, raw ctypes"),
+            "old_rt": ("us", "old FMU round trip, the same calls"),
+            "core": ("us", "the core's Manager.step, called directly"),
+            "floor": ("us", "floor: FaultManager's interface, inputs copied to outputs, same packaging, same calls")}
+    for k, (unit, text) in what.items():
+        record(f"{k}_{unit}", m[k], unit, text, series[k])
+    record("sc_rt_over_old_rt", m["sc_rt"] / m["old_rt"], "x", "self-contained / old round trip (target <= 1.10)")
+    record("sc_rt_layer_over_floor", (m["sc_rt"] - m["core"]) / m["floor"], "x",
+           "(round trip - core) / floor (target <= 1.5)")
+    rows_ = [("FMU size [MB]", figures["sc_fmu_size_MB"]["value"], figures["old_fmu_size_MB"]["value"]),
+             ("cold instantiate, C host [ms]", m["sc_cold_c"], m["old_cold_c"]),
+             ("cold instantiate, Python host [ms]", m["sc_cold_py"], m["old_cold_py"]),
+             ("round trip per step [us]", m["sc_rt"], m["old_rt"])]
+    print(f"\n{'':36s} {'self-contained':>15s} {'old (' + bench_fmu.OLD_COMMIT + ')':>15s}")
+    for label, a, b in rows_:
+        print(f"{label:36s} {a:15.2f} {b:15.2f}")
+    print(f"{'core step [us]':36s} {m['core']:15.2f}\n{'floor round trip [us]':36s} {m['floor']:15.2f}\n", flush=True)
+
+
 def run_bench(out, quick=False, fmu_dir=None):
     from . import fmu as bench_fmu
 
@@ -119,13 +169,14 @@ def run_bench(out, quick=False, fmu_dir=None):
         return value
 
     fm_path = fmu_dir / "FaultManager.fmu"
+    sensors = recorded_sensors(fmu_dir=fmu_dir)
+    rows = [tuple(float(x) for x in row) for row in sensors]
+    selfcontained_vs_old(out, fm_path, sensors, rows, repeats, record, figures)
     # the floor: FaultManager.fmu's own interface with the inputs copied to the outputs, so that
     # the same call sequence (set 7, doStep, get every output) is timed; and the narrowest floor
     # (one input, one output) for what a single FMI call of each kind costs
     floor_path = bench_fmu.build_interface_floor(out / "floor")
     narrow_path = bench_fmu.build_floor(out / "floor")
-    sensors = recorded_sensors(fmu_dir=fmu_dir)
-    rows = [tuple(float(x) for x in row) for row in sensors]
     narrow_rows = [(r[-1],) for r in rows]
     ins = bench_fmu.INPUTS
 
@@ -143,24 +194,12 @@ def run_bench(out, quick=False, fmu_dir=None):
         lambda: bench_fmu.round_trip(narrow_path, ("x",), narrow_rows, "raw"))
     med("floor_narrow_fmpy_us", "us", "narrowest floor through fmpy",
         lambda: bench_fmu.round_trip(narrow_path, ("x",), narrow_rows, "fmpy"))
-    slow = ("FAULTMANAGER_NO_FASTPATH", "BENCHFLOORFM_NO_FASTPATH")
-    os.environ.update(dict.fromkeys(slow, "1"))
-    try:
-        med("fmu_raw_no_fastpath_us", "us", "FaultManager.fmu raw, shim fast path off (every call through pythonfmu)",
-            lambda: bench_fmu.round_trip(fm_path, ins, rows, "raw"))
-        med("floor_raw_no_fastpath_us", "us", "the floor raw, shim fast path off (pythonfmu's own round trip)",
-            lambda: bench_fmu.round_trip(floor_path, ins, rows, "raw"))
-    finally:
-        for k in slow:
-            del os.environ[k]
     v = lambda k: figures[k]["value"]  # noqa: E731
     record("fmu_over_floor_fmpy", v("fmu_fmpy_us") / v("floor_fmpy_us"), "x",
            "FaultManager FMU / floor, same fmpy call sequence (target <= 6)")
     record("fmu_over_floor_raw", v("fmu_raw_us") / v("floor_raw_us"), "x", "FaultManager FMU / floor, raw calls")
     record("fmu_over_floor_narrow_raw", v("fmu_raw_us") / v("floor_narrow_raw_us"), "x",
            "FaultManager FMU / narrowest floor (y = x), raw calls")
-    record("fmu_over_pythonfmu_floor", v("fmu_raw_us") / v("floor_raw_no_fastpath_us"), "x",
-           "FaultManager FMU (fast path) / the floor through pythonfmu's own round trip")
     record("fmu_over_core", v("fmu_raw_us") / v("core_step_us"), "x", "FaultManager FMU raw / core called directly")
 
     stop = 10.0 if quick else 20.0
@@ -247,7 +286,8 @@ def run_bench(out, quick=False, fmu_dir=None):
     notes = {"quick": quick, "wall_s": time.perf_counter() - t_start,
              "tail_scheduling": ("SCHED_FIFO 50, mlockall" if rt.active else "default (SCHED_FIFO not permitted)")
              + "; 30 ms untimed pause every 0.2 s",
-             "gc": "FaultManager.fmu: collector disabled inside each doStep (re-enabled after; nothing frozen)"}
+             "gc": "FaultManager.fmu: collector disabled inside each doStep (re-enabled after; nothing frozen)",
+             "old_fmu": "built from bbd1da7's sources (pythonfmu runtime) into build/bench/old"}
     (out / "bench.json").write_text(json.dumps({"machine": machine, "repeats": repeats,
                                                 "figures": figures, "notes": notes}, indent=2))
     print(format_table(figures))
