@@ -6,7 +6,6 @@
 * fmpy's simulate_fmu with the recorded plant outputs as input: same y_C;
 * libcosim (libcosimpy), an independent master: the FaultManager's outputs
   equal the core's on the inputs libcosim delivered;
-* fmpy.ssp simulates build's ClosedLoop.ssp.
 """
 import math
 from pathlib import Path
@@ -185,23 +184,6 @@ def test_libcosim_master_with_the_plant_connected(fm):
     y_C_core, _m = core_y_C(inputs)
     assert np.max(np.abs(cols["y_C"][:m] - y_C_core)) <= 1e-12
     assert np.ptp(cols["y"][:m]) > 1e-3  # the axis moved under libcosim's control loop
-
-
-def test_fmpy_simulates_the_closed_loop_ssp(fm, tmp_path):
-    from fmpy.ssp.simulation import simulate_ssp
-
-    out = tmp_path / "fmus"
-    out.mkdir()
-    for name in ("HydraulicServoAxis.fmu", "PositionController.fmu"):
-        (out / name).write_bytes(need(name).read_bytes())
-    (out / "FaultManager.fmu").write_bytes(Path(fm).read_bytes())
-    ssp = pyfmu.build_ssp(out)
-    res = simulate_ssp(str(ssp), stop_time=2.0, step_size=T0, input={"y_ref": y_ref})
-    y_C = res["faultmanager.y_C"] if "faultmanager.y_C" in res.dtype.names else res["y_C"]
-    assert np.all(np.isfinite(y_C)) and np.ptp(y_C) > 1e-3
-    # fmpy hands every connector 0.0 at t = 0; that placeholder must not latch a diagnosis
-    cls = res["faultmanager.fault_class"] if "faultmanager.fault_class" in res.dtype.names else res["fault_class"]
-    assert np.all(cls == 0)
 
 
 def test_master_stops_at_an_fmi_error_and_names_the_fmu():

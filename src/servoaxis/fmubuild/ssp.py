@@ -1,10 +1,27 @@
-"""build/ClosedLoop.ssp: plant -> FaultManager -> PositionController -> plant, as an SSP 1.0 system."""
+"""build/ClosedLoop.ssp: plant -> FaultManager -> PositionController -> plant, as an SSP 1.0 system.
+
+Written so that the importers at hand simulate it as it is meant, the spool residual on:
+
+* no system-level connectors: ecospy (0.7.2) does not resolve connections to the system
+  ("No element named: "); and no connector for an input that nothing drives (fmpy's
+  simulate_ssp writes 0.0 into every input connector each step): the set point y_ref stays
+  the controller's own variable (start value 0.15 m, settable like any variable: ecospy's
+  set_real("controller::y_ref", ...), fmpy's parameter_set ``controller.y_ref``), F_load the
+  plant's (0 N);
+* the FaultManager inside the SSP is FaultManager.fmu built from its authored modelDescription
+  with the one start value ``u_available = true``: ecospy and fmpy's simulate_ssp both ignore
+  ParameterBindings, so the binding below (kept for SSP 1.0 masters that apply it) could not
+  switch the spool residual on. The controller's u feeds the FaultManager's input u.
+"""
+import re
 import sys
+import tempfile
 from pathlib import Path
 
 from faultmanager.classes import SENSORS
 
-from .pyfmu import write_zip
+from ..paths import CORE_DIR, model_description
+from .pyfmu import build_python_fmu, write_zip
 
 SSD_NS = "http://ssp-standard.org/SSP1/SystemStructureDescription"
 SSC_NS = "http://ssp-standard.org/SSP1/SystemStructureCommon"
@@ -13,32 +30,25 @@ SSV_NS = "http://ssp-standard.org/SSP1/SystemStructureParameterValues"
 #: (element name, FMU, [(connector, kind, type)])
 CLOSED_LOOP = [
     ("plant", "HydraulicServoAxis.fmu",
-     [("u", "input", "Real"), ("F_load", "input", "Real")]
+     [("u", "input", "Real")]
      + [(n, "output", "Real") for n in (*SENSORS, "y_true")]),
     ("faultmanager", "FaultManager.fmu",
      [(n, "input", "Real") for n in (*SENSORS, "u")]
      + [("u_available", "parameter", "Boolean")]
      + [("y_C", "output", "Real"), ("y_hat", "output", "Real"), ("soft_sensor_active", "output", "Boolean"),
-        ("fault_detected", "output", "Boolean"), ("fault_class", "output", "Integer")]),
+        ("fault_detected", "output", "Boolean"), ("fault_class", "output", "Integer"), ("r_V", "output", "Real"),
+        ("symptom_V", "output", "Integer")]),
     ("controller", "PositionController.fmu",
-     [("y_ref", "input", "Real"), ("y_C", "input", "Real"), ("u", "output", "Real")]),
+     [("y_C", "input", "Real"), ("u", "output", "Real")]),
 ]
-#: system connectors (kind, type) and the connections ((element or "", connector), (element or "", connector))
-SYSTEM_CONNECTORS = [("y_ref", "input", "Real"), ("F_load", "input", "Real"), ("y_C", "output", "Real"),
-                     ("y_true", "output", "Real"), ("soft_sensor_active", "output", "Boolean"),
-                     ("fault_class", "output", "Integer")]
 #: parameter values bound to an element: {element: [(name, type, value)]}. The FaultManager gets the
-#: valve command (its spool residual); the SSP 1.0 master applies this binding (fmpy's simulate_ssp
-#: does not: there the FaultManager runs as without u)
+#: valve command (its spool residual); its FMU in the SSP has this as its start value too (ecospy
+#: and fmpy's simulate_ssp do not apply bindings)
 PARAMETERS = {"faultmanager": [("u_available", "Boolean", "true")]}
 CONNECTIONS = (
     [(("plant", n), ("faultmanager", n)) for n in SENSORS]
     + [(("faultmanager", "y_C"), ("controller", "y_C")), (("controller", "u"), ("plant", "u")),
-       (("controller", "u"), ("faultmanager", "u")),
-       (("", "y_ref"), ("controller", "y_ref")), (("", "F_load"), ("plant", "F_load")),
-       (("faultmanager", "y_C"), ("", "y_C")), (("plant", "y_true"), ("", "y_true")),
-       (("faultmanager", "soft_sensor_active"), ("", "soft_sensor_active")),
-       (("faultmanager", "fault_class"), ("", "fault_class"))]
+       (("controller", "u"), ("faultmanager", "u"))]
 )
 
 
@@ -57,7 +67,6 @@ def closed_loop_ssd(stop_time=20.0):
          f'name="ClosedLoop" generationTool="servoaxis servoaxis/fmubuild/pyfmu.py">',
          '  <ssd:System name="ClosedLoop" description="Position-controlled hydraulic servo axis with fault-tolerant '
          'position sensing: plant -> FaultManager (y_C) -> PositionController -> plant">']
-    L += connectors(SYSTEM_CONNECTORS, 4)
     L.append("    <ssd:Elements>")
     for name, fmu, items in CLOSED_LOOP:
         L.append(f'      <ssd:Component name="{name}" type="application/x-fmu-sharedlibrary" source="resources/{fmu}">')
@@ -90,16 +99,41 @@ def ssp_path(out):
     return (out.parent if out.name == "fmus" else out) / "ClosedLoop.ssp"
 
 
+def faultmanager_xml_u_available(xml_text):
+    """The authored modelDescription of FaultManager with ``u_available`` starting true."""
+    pat = re.compile(r'(<ScalarVariable name="u_available"[^>]*>\s*<Boolean start=")false(")')
+    new, n = pat.subn(r"\1true\2", xml_text)
+    if n != 1:
+        raise ValueError("no u_available with start=\"false\" in the FaultManager's modelDescription")
+    return new
+
+
+def build_faultmanager_u_available(out_dir):
+    """FaultManager.fmu whose parameter u_available starts true (the SSP's)."""
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    xml = out_dir / "FaultManager.xml"
+    xml.write_text(faultmanager_xml_u_available(model_description("FaultManager").read_text(encoding="utf-8")),
+                   encoding="utf-8")
+    return build_python_fmu("FaultManager", xml, "faultmanager_slave", "FaultManagerSlave",
+                            {"faultmanager": CORE_DIR}, out_dir, facade_dir=model_description("FaultManager").parent)
+
+
 def build_ssp(out):
-    """ClosedLoop.ssp from the three FMUs in ``out``; None (with a message) if one is missing."""
+    """ClosedLoop.ssp from the plant and controller in ``out`` and a FaultManager.fmu with
+    u_available true (built here); None (with a message) if one is missing."""
     out = Path(out)
-    missing = [fmu for _n, fmu, _c in CLOSED_LOOP if not (out / fmu).is_file()]
+    missing = [fmu for n, fmu, _c in CLOSED_LOOP if n != "faultmanager" and not (out / fmu).is_file()]
     if missing:
         print(f"ClosedLoop.ssp not written: {', '.join(missing)} missing in {out}", file=sys.stderr)
         return None
     entries = {"SystemStructure.ssd": closed_loop_ssd().encode()}
-    for _n, fmu, _c in CLOSED_LOOP:
-        entries[f"resources/{fmu}"] = (out / fmu).read_bytes()
+    with tempfile.TemporaryDirectory(prefix="ssp_fm_") as tmp:
+        fm = build_faultmanager_u_available(tmp)
+        entries["resources/FaultManager.fmu"] = fm.read_bytes()
+    for n, fmu, _c in CLOSED_LOOP:
+        if n != "faultmanager":
+            entries[f"resources/{fmu}"] = (out / fmu).read_bytes()
     path = ssp_path(out)
     path.parent.mkdir(parents=True, exist_ok=True)
     write_zip(path, entries)
