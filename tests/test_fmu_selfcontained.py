@@ -192,3 +192,110 @@ def test_fmusim_without_any_python_gives_the_same_outputs(fmusim, fmu, paper_inp
     got = np.array([[float(x) for x in r[1:]] for r in body])
     want = np.array([[float("%.16g" % float(r[i])) for i in order] for r in ref_rows])
     assert np.array_equal(got, want)
+
+
+TWO_FMUS_C = r"""
+#include <dlfcn.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "fmi2Functions.h"
+static void logger(fmi2ComponentEnvironment e, fmi2String n, fmi2Status s, fmi2String c, fmi2String m, ...)
+{ (void)e; printf("log %s %d %s %s\n", n, (int)s, c, m); }
+static fmi2CallbackFunctions cb = {logger, calloc, free, NULL, NULL};
+static char *guid_of(const char *dir)
+{
+    static char buf[2][128]; static int k = 0; char path[4096], *x, *p; FILE *f; long n;
+    snprintf(path, sizeof path, "%s/modelDescription.xml", dir);
+    f = fopen(path, "rb"); fseek(f, 0, SEEK_END); n = ftell(f); fseek(f, 0, SEEK_SET);
+    x = calloc(1, n + 1); if (fread(x, 1, n, f) != (size_t)n) exit(2); fclose(f);
+    p = strstr(x, " guid=\"") + 7; *strchr(p, '"') = 0; snprintf(buf[k], 128, "%s", p); free(x);
+    return buf[k++];
+}
+int main(int argc, char **argv)
+{
+    int i, k; fmi2Component c[2]; void *h[2]; char uri[2][4200];
+    fmi2ValueReference in[7] = {0, 1, 2, 3, 4, 5, 6}, yc = 7;
+    for (i = 0; i < 2; i++) {
+        char so[4200]; fmi2InstantiateTYPE *inst; fmi2SetupExperimentTYPE *setup;
+        fmi2EnterInitializationModeTYPE *enter; fmi2ExitInitializationModeTYPE *ex;
+        snprintf(so, sizeof so, "%s/binaries/linux64/FaultManager.so", argv[1 + i]);
+        snprintf(uri[i], sizeof uri[i], "file://%s/resources", argv[1 + i]);
+        h[i] = dlopen(so, RTLD_NOW | RTLD_LOCAL);
+        if (!h[i]) { printf("dlopen %s\n", dlerror()); return 3; }
+        inst = (fmi2InstantiateTYPE *)dlsym(h[i], "fmi2Instantiate");
+        setup = (fmi2SetupExperimentTYPE *)dlsym(h[i], "fmi2SetupExperiment");
+        enter = (fmi2EnterInitializationModeTYPE *)dlsym(h[i], "fmi2EnterInitializationMode");
+        ex = (fmi2ExitInitializationModeTYPE *)dlsym(h[i], "fmi2ExitInitializationMode");
+        c[i] = inst(i ? "b" : "a", fmi2CoSimulation, guid_of(argv[1 + i]), uri[i], &cb, fmi2False, fmi2False);
+        if (!c[i] || setup(c[i], 0, 0, 0, 0, 0) || enter(c[i]) || ex(c[i])) { printf("init_failed %d\n", i); return 4; }
+    }
+    for (k = 0; k < 2000; k++) {
+        for (i = 0; i < 2; i++) {
+            double t = k * 1e-3, s = sin(2 * M_PI * 0.5 * t + i), u[7] = {80e5, 79.5e5, 40e5 + 5e5 * s, 30e5 - 5e5 * s,
+                                                                           313.15, 2e-4 * s, 0.15 + 0.05 * s};
+            ((fmi2SetRealTYPE *)dlsym(h[i], "fmi2SetReal"))(c[i], in, 7, u);
+            if (((fmi2DoStepTYPE *)dlsym(h[i], "fmi2DoStep"))(c[i], t, 1e-3, fmi2True)) { printf("step_failed\n"); return 5; }
+        }
+    }
+    for (i = 0; i < 2; i++) {
+        double y; ((fmi2GetRealTYPE *)dlsym(h[i], "fmi2GetReal"))(c[i], &yc, 1, &y);
+        printf("y_C %d %.17g\n", i, y);
+    }
+    return 0;
+}
+"""
+
+
+def test_two_builds_in_one_c_host_without_python(fmu, unzipped, tmp_path):
+    """Two FaultManager builds (different packages) side by side in one C process with no Python
+    on the machine, each giving what it gives alone."""
+    import zipfile
+
+    import fmpy
+
+    if CC is None:
+        pytest.skip("no C compiler")
+    xml = tmp_path / "FaultManager.xml"
+    xml.write_text((ROOT / "fmus" / "FaultManager" / "modelDescription.xml").read_text().replace(
+        'version="0.1.0"', 'version="0.1.0-second"'))
+    other = pyfmu.build_python_fmu("FaultManager", xml, "faultmanager_slave", "FaultManagerSlave",
+                                   {"faultmanager": ROOT / "src" / "faultmanager"}, tmp_path / "b",
+                                   facade_dir=ROOT / "fmus" / "FaultManager")
+    b = tmp_path / "b_unzipped"
+    zipfile.ZipFile(other).extractall(b)
+    (b / "binaries" / "linux64" / "FaultManager.so").chmod(0o755)
+    src = tmp_path / "two.c"
+    src.write_text(TWO_FMUS_C)
+    exe = tmp_path / "two"
+    subprocess.run([CC, "-std=gnu11", "-O2", f"-I{Path(fmpy.__file__).parent / 'c-code'}", str(src), "-o", str(exe),
+                    "-ldl", "-lm"], check=True)
+    r = run_without_python([exe, unzipped, b])
+    assert r.returncode == 0, r.stdout + r.stderr
+    both = dict(line.split()[1:] for line in r.stdout.splitlines() if line.startswith("y_C "))
+    # each alone, the other one's inputs: the same instance pair with one of the two FMUs twice
+    r_aa = run_without_python([exe, unzipped, unzipped])
+    alone = dict(line.split()[1:] for line in r_aa.stdout.splitlines() if line.startswith("y_C "))
+    assert r_aa.returncode == 0 and both == alone and both["0"] != both["1"]
+
+
+def test_a_c_host_that_links_another_libpython_keeps_it_and_the_fmu_runs_its_own(c_host, unzipped, tmp_path):
+    """The C host linked with Python 3.12's libpython (not started: its symbols in the global
+    scope): the FMU's bundled 3.11, RTLD_LOCAL | RTLD_DEEPBIND with its extension modules bound to
+    it, runs beside it and gives what it gives in a plain C host."""
+    import fmpy
+
+    libs = sorted(Path("/root/.pyenv/versions").glob("3.12.*/lib/libpython3.12.so"))
+    if not libs or CC is None:
+        pytest.skip("no libpython3.12 to link against (or no C compiler)")
+    exe = tmp_path / "host312"
+    subprocess.run([CC, "-std=gnu11", "-O2", f"-I{Path(fmpy.__file__).parent / 'c-code'}",
+                    str(ROOT / "fmus" / "pyruntime" / "fmu_c_host.c"), "-o", str(exe), "-ldl", "-lm",
+                    "-Wl,--no-as-needed", f"-L{libs[-1].parent}", "-lpython3.12", f"-Wl,-rpath,{libs[-1].parent}"],
+                   check=True)
+    runs = [subprocess.run(["env", "-i", str(h), str(unzipped), "run", "2000"], capture_output=True, text=True)
+            for h in (exe, c_host)]
+    assert all(r.returncode == 0 for r in runs), [r.stdout + r.stderr for r in runs]
+    outs = [[line for line in r.stdout.splitlines() if line.startswith("out ")] for r in runs]
+    assert outs[0] == outs[1] and outs[0]
