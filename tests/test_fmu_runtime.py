@@ -1,9 +1,9 @@
 """FaultManager.fmu (and a probe Python FMU) in a Python host: fmpy, in one process.
 
 State roll-back and serialization, errors from Python -> fmi2Error with a
-message, a Python exception inside pythonfmu's runtime does not crash the
-host, logging categories, several Python FMUs (and two versions of one) in one
-process.
+message, an exception that escapes the facade does not crash the host (reset
+recovers), logging categories, several Python FMUs (and two versions of one) in
+one process, many instantiate/free cycles, y_C and y_hat at initialisation.
 """
 import math
 import sys

@@ -1,6 +1,6 @@
-"""The benchmark's floors: pythonfmu FMUs that copy their inputs to their outputs.
+"""The benchmark's floors: Python-backed FMUs that copy their inputs to their outputs.
 
-Built by ``servoaxis bench`` (harness/bench_fmu.py) with the same packaging,
+Built by ``servoaxis bench`` (servoaxis/bench/fmu.py) with the same packaging,
 shim and generic facade (:mod:`.xmlslave`) as FaultManager.fmu, so that their
 round trip is what the FMI machinery costs before any fault management:
 

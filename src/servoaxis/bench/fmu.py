@@ -1,6 +1,6 @@
 """FMU-level benchmarks: round trip per step, the floor, tail latency, growth with instances.
 
-* :func:`build_floor` builds ``BenchFloor.fmu``: the trivial pythonfmu FMU
+* :func:`build_floor` builds ``BenchFloor.fmu``: the trivial Python-backed FMU
   (facade ``servoaxis/bench/floor_slave.py``: copies ``x`` to ``y``), packaged
   exactly like FaultManager.fmu (same shim, runtime, generic facade);
 * :func:`round_trip` times set inputs + doStep + get outputs per step, either
