@@ -309,9 +309,11 @@ void fmi2FreeInstance(fmi2Component c)
     Shim *s = SHIM(c);
     int g;
     if (!s) return;
-    g = py.GILState_Ensure();
-    pyfmu_detach(s);
-    py.GILState_Release(g);
+    if (py.IsInitialized()) { /* a Python host that has already finalised its interpreter: nothing to release */
+        g = py.GILState_Ensure();
+        pyfmu_detach(s);
+        py.GILState_Release(g);
+    }
     free_shim(s);
 }
 
@@ -489,7 +491,7 @@ fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReferenc
 
 static void drop_state(ShimState *w)
 {
-    if (w && w->state) {
+    if (w && w->state && py.IsInitialized()) {
         int g = py.GILState_Ensure();
         py.DecRef(w->state);
         py.GILState_Release(g);

@@ -240,7 +240,7 @@ fail:
     return -1;
 }
 
-static void *load_bundled(const char *resources, const char *cfg, int *fresh, char *err, size_t errlen)
+static void *load_bundled(const char *resources, const char *cfg, char *err, size_t errlen)
 {
     char path[4096];
     char *rel = pyfmu_cfg_value(cfg, "libpython");
@@ -255,7 +255,6 @@ static void *load_bundled(const char *resources, const char *cfg, int *fresh, ch
     base = strrchr(path, '/') ? strrchr(path, '/') + 1 : path;
     /* another copy of this FMU (another extraction of the same build) may have started it */
     h = dlopen(base, RTLD_NOW | RTLD_LOCAL | RTLD_NOLOAD);
-    *fresh = h == NULL;
     if (!h) h = dlopen(path, RTLD_NOW | RTLD_LOCAL | RTLD_DEEPBIND);
     if (!h) snprintf(err, errlen, "cannot load the FMU's Python library %s: %s", path, dlerror());
     return h;
@@ -293,7 +292,7 @@ static void deepbind_extensions(void)
 int pyfmu_start(const char *resources, char *err, size_t errlen)
 {
     char path[4096];
-    char *cfg = NULL, *v;
+    char *cfg = NULL;
     int (*host_initialized)(void);
     int rc = -1;
 
@@ -332,14 +331,14 @@ int pyfmu_start(const char *resources, char *err, size_t errlen)
                 goto done;
             }
         } else {
-            int fresh = 0, want = 0;
+            int want = 0;
             char *ver = pyfmu_cfg_value(cfg, "python");
             if (ver) {
                 int major = 0, minor = 0;
                 if (sscanf(ver, "%d.%d", &major, &minor) == 2) want = major * 100 + minor;
                 free(ver);
             }
-            h = load_bundled(resources, cfg, &fresh, err, errlen); /* 2. or 3. */
+            h = load_bundled(resources, cfg, err, errlen); /* 2. or 3. */
             if (!h) goto done;
             if (version_of(h) != want) {
                 snprintf(err, errlen, "the FMU's Python library is %d.%d, its configuration says %d.%d",
@@ -354,15 +353,13 @@ int pyfmu_start(const char *resources, char *err, size_t errlen)
                 if (start_bundled(h, resources, cfg, err, errlen) != 0) goto done;
                 deepbind_extensions();
             }
-            (void)fresh;
         }
         started = 1;
     }
     if (add_resources(resources, err, errlen) != 0) goto done;
     rc = 0;
 done:
-    v = cfg;
-    free(v);
+    free(cfg);
     pthread_mutex_unlock(&start_lock);
     return rc;
 }

@@ -197,9 +197,11 @@ class XmlSlave:
             lines.append("    pass")
         # the step returns the values of the EVENTS expressions if one of them changed (the
         # facade logs it), else None: one comparison per step instead of an extra Python frame
+        # (the output stores inlined: one Python frame less per step)
+        body = lines[1:]
         lines.append("def _step(m, rv, iv, bv, sv, last):")
         lines.append(f"    m.step({', '.join(args)})")
-        lines.append("    _out(m, rv, iv, bv, sv)")
+        lines += [x for x in body if x != "    pass"]
         events = "(" + "".join(e + ", " for e in self.EVENTS) + ")"
         if self.EVENTS:
             lines.append(f"    now = {events}")
