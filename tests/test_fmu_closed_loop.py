@@ -8,7 +8,6 @@
   equal the core's on the inputs libcosim delivered;
 """
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest

@@ -44,7 +44,8 @@ def hidden_pythons():
              *glob.glob("/usr/lib/x86_64-linux-gnu/libpython*"), *glob.glob("/usr/local/lib/libpython*")]
     dirs = sorted({os.path.realpath(d) for d in dirs if os.path.isdir(d)} - {"/", "/usr", "/usr/local"})
     dirs = [d for d in dirs if not any(d != o and d.startswith(o + "/") for o in dirs)]  # outermost only
-    files = sorted({os.path.realpath(f) for f in files if os.path.exists(f)} | {f for f in files if os.path.isfile(f)})
+    files = sorted({os.path.realpath(f) for f in files if os.path.exists(f)}
+                   | {f for f in files if os.path.isfile(f)})
     return dirs, files
 
 
@@ -52,7 +53,9 @@ NS_SCRIPT = r'''
 for f in $FILES; do mount --bind /dev/null "$f" 2>/dev/null || true; done
 for d in $DIRS; do mount -t tmpfs -o size=1m,mode=0755 none "$d" || exit 96; done
 for p in python python3 python3.10 python3.11 python3.12 python3.13; do
-  if command -v "$p" >/dev/null 2>&1 && "$p" -c pass >/dev/null 2>&1; then echo "a Python is visible: $p" >&2; exit 97; fi
+  if command -v "$p" >/dev/null 2>&1 && "$p" -c pass >/dev/null 2>&1; then
+    echo "a Python is visible: $p" >&2; exit 97
+  fi
 done
 for d in $DIRS; do [ -z "$(ls -A "$d")" ] || { echo "$d not hidden" >&2; exit 98; }; done
 exec env -i "$@"
@@ -190,7 +193,7 @@ def test_fmusim_without_any_python_gives_the_same_outputs(fmusim, fmu, paper_inp
     # fmusim prints Reals with %.16g: compare at that precision, every output, every step
     order = [ref_names.index(n) for n in header[1:]]
     got = np.array([[float(x) for x in r[1:]] for r in body])
-    want = np.array([[float("%.16g" % float(r[i])) for i in order] for r in ref_rows])
+    want = np.array([[float(f"{float(r[i]):.16g}") for i in order] for r in ref_rows])
     assert np.array_equal(got, want)
 
 
@@ -236,7 +239,10 @@ int main(int argc, char **argv)
             double t = k * 1e-3, s = sin(2 * M_PI * 0.5 * t + i), u[7] = {80e5, 79.5e5, 40e5 + 5e5 * s, 30e5 - 5e5 * s,
                                                                            313.15, 2e-4 * s, 0.15 + 0.05 * s};
             ((fmi2SetRealTYPE *)dlsym(h[i], "fmi2SetReal"))(c[i], in, 7, u);
-            if (((fmi2DoStepTYPE *)dlsym(h[i], "fmi2DoStep"))(c[i], t, 1e-3, fmi2True)) { printf("step_failed\n"); return 5; }
+            if (((fmi2DoStepTYPE *)dlsym(h[i], "fmi2DoStep"))(c[i], t, 1e-3, fmi2True)) {
+                printf("step_failed\n");
+                return 5;
+            }
         }
     }
     for (i = 0; i < 2; i++) {

@@ -10,7 +10,6 @@ import os
 import shutil
 import subprocess
 import zipfile
-from pathlib import Path
 from types import SimpleNamespace
 
 import numpy as np

@@ -145,8 +145,8 @@ class XmlSlave:
                     self._params.append(v)
             self._settable_cfg = {t: frozenset(s) for t, s in cfg.items()}
             self._settable_run = {t: frozenset(s) for t, s in run.items()}
-            self._bounded = {t: {v.vr: v for v in self._params if v.type == t and (v.min is not None or v.max is not None)}
-                             for t in TYPES}
+            self._bounded = {t: {v.vr: v for v in self._params
+                                 if v.type == t and (v.min is not None or v.max is not None)} for t in TYPES}
             self._initial = [(iface.by_name[o].vr, iface.by_name[i].vr) for o, i in self.INITIAL.items()]
             self._compile()
             self._start_values()
@@ -256,9 +256,9 @@ class XmlSlave:
         def addr(a):
             return a.buffer_info()[0]
         arr = self._arrays
-        return (addr(arr["Real"]), len(self._rv), addr(arr["Integer"]), len(self._iv), addr(arr["Boolean"]), len(self._bv),
-                addr(self._ctl), addr(self._inputs["Real"]), addr(self._inputs["Integer"]),
-                addr(self._inputs["Boolean"]))
+        return (addr(arr["Real"]), len(self._rv), addr(arr["Integer"]), len(self._iv),
+                addr(arr["Boolean"]), len(self._bv), addr(self._ctl),
+                addr(self._inputs["Real"]), addr(self._inputs["Integer"]), addr(self._inputs["Boolean"]))
 
     def _param_values(self):
         vals = self._values

@@ -109,10 +109,12 @@ def selfcontained_vs_old(out, fm_path, sensors, rows, repeats, record, figures):
     old = bench_fmu.build_old_fmu(work / "old")
     floor = bench_fmu.build_interface_floor(out / "floor")
     ins = bench_fmu.INPUTS
-    record("sc_fmu_size_MB", fm_path.stat().st_size / 1e6, "MB", "self-contained FaultManager.fmu, file size (target < 20)")
-    record("old_fmu_size_MB", old.stat().st_size / 1e6, "MB", f"build-environment FaultManager.fmu ({bench_fmu.OLD_COMMIT}), "
-           "file size (needs the .venv beside it)")
-    series = {k: [] for k in ("sc_cold_c", "old_cold_c", "sc_cold_py", "old_cold_py", "sc_rt", "old_rt", "core", "floor")}
+    record("sc_fmu_size_MB", fm_path.stat().st_size / 1e6, "MB",
+           "self-contained FaultManager.fmu, file size (target < 20)")
+    record("old_fmu_size_MB", old.stat().st_size / 1e6, "MB",
+           f"build-environment FaultManager.fmu ({bench_fmu.OLD_COMMIT}), file size (needs the .venv beside it)")
+    keys = ("sc_cold_c", "old_cold_c", "sc_cold_py", "old_cold_py", "sc_rt", "old_rt", "core", "floor")
+    series = {k: [] for k in keys}
     for _ in range(repeats):
         series["sc_cold_c"].append(bench_fmu.cold_instantiate_ms(fm_path, "c", work))
         series["old_cold_c"].append(bench_fmu.cold_instantiate_ms(old, "c", work))

@@ -1,7 +1,7 @@
 """The interpreter a Python-backed FMU carries: libpython, the standard library it uses, lib-dynload.
 
 :func:`bundle` returns ``{path inside resources/: bytes}`` for the build's own CPython (3.11,
-shared): 
+shared):
 
 * ``python/libpython3.11-<hash>.so`` - the build's ``libpython3.11.so.1.0``, stripped, its soname
   made unique (``libpython3.11-<hash>.so``: a host that links or loads another libpython of
