@@ -305,3 +305,36 @@ def test_a_c_host_that_links_another_libpython_keeps_it_and_the_fmu_runs_its_own
     assert all(r.returncode == 0 for r in runs), [r.stdout + r.stderr for r in runs]
     outs = [[line for line in r.stdout.splitlines() if line.startswith("out ")] for r in runs]
     assert outs[0] == outs[1] and outs[0]
+
+
+def test_any_user_from_any_folder_without_python(c_host, unzipped, paper_inputs, reference):
+    """As user nobody, the FMU in a folder of its own (read-only for that user), no Python."""
+    import stat
+    import tempfile
+
+    setpriv = shutil.which("setpriv")
+    if setpriv is None or os.geteuid() != 0:
+        pytest.skip("needs root and setpriv (util-linux) to run as another user")
+    d = Path(tempfile.mkdtemp(prefix="fm_anyuser_"))
+    try:
+        shutil.copytree(unzipped, d / "some folder" / "FaultManager")
+        shutil.copyfile(c_host, d / "host")
+        shutil.copyfile(paper_inputs[0], d / "inputs.csv")
+        (d / "out").mkdir()
+        for p in [d, *d.rglob("*")]:
+            mode = stat.S_IRUSR | stat.S_IRGRP | stat.S_IROTH
+            if p.is_dir() or p.name in ("host",) or p.suffix == ".so":
+                mode |= stat.S_IXUSR | stat.S_IXGRP | stat.S_IXOTH
+            p.chmod(mode)
+        (d / "out").chmod(0o777)
+        out = d / "out" / "replay.csv"
+        r = run_without_python([setpriv, "--reuid=65534", "--regid=65534", "--clear-groups", d / "host",
+                                d / "some folder" / "FaultManager", "replay", d / "inputs.csv", out])
+        assert r.returncode == 0, r.stdout + r.stderr
+        names, rows = fmu_replay.read_outputs(out)
+        assert names == reference[0]
+        assert np.array_equal(as_floats(rows), as_floats(reference[1]))
+    finally:
+        for p in [d, *d.rglob("*")]:
+            p.chmod(0o755 if p.is_dir() else 0o644)
+        shutil.rmtree(d, ignore_errors=True)
