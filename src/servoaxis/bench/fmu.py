@@ -423,3 +423,62 @@ def cold_instantiate_ms(fmu_path, host, work_dir):
         return float(line.split()[1])
     finally:
         shutil.rmtree(d, ignore_errors=True)
+
+
+# ------------------------------------------------ instructions per step (deterministic)
+
+def _ir_child():
+    """Child of :func:`instructions_per_step`: argv = kind ("core" or an FMU path), steps, sensors .npy."""
+    import sys
+
+    import numpy as np
+
+    kind, steps, npy = sys.argv[1], int(sys.argv[2]), sys.argv[3]
+    rows = [tuple(float(x) for x in r) for r in np.load(npy)][:max(steps, 1)]
+    if kind == "core":
+        from faultmanager import Manager, Params
+
+        step = Manager(Params()).step
+        for r in rows[:steps]:
+            step(*r)
+        return
+    inst = Instance(kind, INPUTS)
+    set_inputs, do_step, get_outputs = inst.raw()
+    t = 0.0
+    for r in rows[:steps]:
+        set_inputs(r)
+        do_step(t, 1e-3)
+        get_outputs()
+        t += 1e-3
+
+
+def instructions_per_step(kind, sensors, steps=2000, work_dir=None):
+    """Instructions per step executed by this process's CPU (valgrind's callgrind: the same count
+    on a loaded machine as on an idle one), of ``kind``: "core" (Manager.step called directly) or
+    the path of an FMU (set inputs + doStep + get all outputs, raw calls). Two runs, of 200 and
+    200 + ``steps`` steps: their difference is the steps' alone (set-up, warm-up and exit
+    subtracted). None if valgrind is not installed."""
+    import re
+    import subprocess
+    import sys
+
+    import numpy as np
+
+    valgrind = shutil.which("valgrind")
+    if valgrind is None:
+        return None
+    d = Path(tempfile.mkdtemp(prefix="ir_", dir=work_dir))
+    try:
+        npy = d / "sensors.npy"
+        np.save(npy, np.asarray(sensors)[:steps + 200])
+        totals = []
+        for n in (200, 200 + steps):
+            out = d / f"cg.{n}"
+            subprocess.run([valgrind, "--tool=callgrind", f"--callgrind-out-file={out}", sys.executable, "-c",
+                            "from servoaxis.bench.fmu import _ir_child; _ir_child()", str(kind), str(n), str(npy)],
+                           check=True, capture_output=True, timeout=1800)
+            m = re.search(rb"^summary:\s+(\d+)", out.read_bytes(), re.M)
+            totals.append(int(m.group(1)))
+        return (totals[1] - totals[0]) / steps
+    finally:
+        shutil.rmtree(d, ignore_errors=True)

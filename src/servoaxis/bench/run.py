@@ -138,6 +138,16 @@ def selfcontained_vs_old(out, fm_path, sensors, rows, repeats, record, figures):
     record("sc_rt_over_old_rt", m["sc_rt"] / m["old_rt"], "x", "self-contained / old round trip (target <= 1.10)")
     record("sc_rt_layer_over_floor", (m["sc_rt"] - m["core"]) / m["floor"], "x",
            "(round trip - core) / floor (target <= 1.5)")
+    # the same comparison in instructions (callgrind): independent of the machine's load, which
+    # moves the wall-time figures above by tens of percent here (2 CPUs shared)
+    ir = {k: bench_fmu.instructions_per_step(p, sensors, work_dir=work)
+          for k, p in (("sc", fm_path), ("old", old), ("core", "core"), ("floor", floor))}
+    if None not in ir.values():
+        for k, text in (("sc", "self-contained FMU round trip"), ("core", "the core's Manager.step"),
+                        ("old", "old FMU round trip (its own, older core)"), ("floor", "floor round trip")):
+            record(f"{k}_instructions_per_step", ir[k], "ins", f"{text}: instructions per step (callgrind)")
+        record("sc_layer_over_floor_instructions", (ir["sc"] - ir["core"]) / ir["floor"], "x",
+               "(round trip - core) / floor in instructions (the layer's own work; target <= 1.5)")
     rows_ = [("FMU size [MB]", figures["sc_fmu_size_MB"]["value"], figures["old_fmu_size_MB"]["value"]),
              ("cold instantiate, C host [ms]", m["sc_cold_c"], m["old_cold_c"]),
              ("cold instantiate, Python host [ms]", m["sc_cold_py"], m["old_cold_py"]),
@@ -145,7 +155,11 @@ def selfcontained_vs_old(out, fm_path, sensors, rows, repeats, record, figures):
     print(f"\n{'':36s} {'self-contained':>15s} {'old (' + bench_fmu.OLD_COMMIT + ')':>15s}")
     for label, a, b in rows_:
         print(f"{label:36s} {a:15.2f} {b:15.2f}")
-    print(f"{'core step [us]':36s} {m['core']:15.2f}\n{'floor round trip [us]':36s} {m['floor']:15.2f}\n", flush=True)
+    print(f"{'core step [us]':36s} {m['core']:15.2f}\n{'floor round trip [us]':36s} {m['floor']:15.2f}")
+    if None not in ir.values():
+        print(f"{'round trip [instructions]':36s} {ir['sc']:15.0f} {ir['old']:15.0f}")
+        print(f"{'core step, floor [instructions]':36s} {ir['core']:15.0f} {ir['floor']:15.0f}")
+    print(flush=True)
 
 
 def run_bench(out, quick=False, fmu_dir=None):
