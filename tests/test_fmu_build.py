@@ -147,7 +147,7 @@ def test_two_builds_are_byte_identical_and_guid_is_a_content_hash(tmp_path, fmu)
         guid = re.search(r' guid="([^"]+)"', md).group(1)
         assert guid != pyfmu.GUID_PLACEHOLDER
         info = json.loads(z.read("resources/build_info.json"))
-        for key in ("python", "packages", "compiler", "package", "stdlib_modules"):
+        for key in ("python", "packages", "compiler", "package", "bundled_binaries"):
             assert info[key]
         cfg = z.read("resources/pyfmu.cfg").decode()
         assert f"package={info['package']}" in cfg and "libpython=python/libpython3.11-" in cfg

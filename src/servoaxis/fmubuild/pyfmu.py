@@ -179,7 +179,7 @@ def build_python_fmu(model_identifier, xml_path, facade_module, facade_class, pa
         "source_hash": src_hash,
         "python": {"version": platform.python_version(), "implementation": platform.python_implementation(),
                    "bundled": cfg},
-        "stdlib_modules": sorted(k[len("python/"):] for k in runtime if k.endswith(".so")),
+        "bundled_binaries": sorted(k[len("python/"):] for k in runtime if k.endswith(".so")),
         "packages": {p: _version(p) for p in RECORDED},
         "compiler": _compiler_version(),
         "platform": {"system": platform.system(), "machine": platform.machine(),
