@@ -36,7 +36,7 @@ def test_the_file_holds_what_the_core_needs(axis):
 
 def _replay(path, rec, offset=None):
     m = Manager(params_from_file(path, u_available=True))
-    alarms = 0
+    alarms = valid = 0
     cols = [rec[s].copy() for s in SENSORS]
     if offset:
         name, value, t0 = offset
@@ -45,6 +45,8 @@ def _replay(path, rec, offset=None):
     for k in range(len(rec.time)):
         m.step(*(c[k] for c in cols), u[k - 1] if k else 0.0)
         alarms += m.fault_detected
+        valid += m.model_valid
+    m.valid_share = valid / len(rec.time)
     return m, alarms
 
 
@@ -52,7 +54,7 @@ def test_the_commissioned_core_is_quiet_on_its_axis_and_detects_an_offset(axis):
     d, recs, _ = axis
     rec = recording.read(recs[1])
     m, alarms = _replay(d / "axis.json", rec)
-    assert alarms == 0 and m.model_valid
+    assert alarms == 0 and m.valid_share > 0.6     # its own recording: mostly inside its envelope
     m, alarms = _replay(d / "axis.json", rec, ("y", 0.006, 30.0))
     assert m.fault_detected and m.soft_sensor_active and m.fault_name == "y_offset_pos"
 

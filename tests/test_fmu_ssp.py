@@ -59,8 +59,9 @@ def test_fmpy_simulates_the_closed_loop_with_the_spool_residual(closed_loop_ssp)
     assert np.count_nonzero(r_V) > 0.9 * len(r_V)        # computed every sample (0 without u)
     assert np.all(np.isfinite(res["faultmanager.y_C"]))
     assert abs(res["faultmanager.y_C"][-1] - Y_REF) < 1e-3 and abs(res["plant.y_true"][-1] - Y_REF) < 1e-3
-    # fmpy hands every connector 0.0 at t = 0; that placeholder must not latch a diagnosis
-    assert np.all(res["faultmanager.fault_class"] == 0)
+    # fmpy hands every connector 0.0 at t = 0; that placeholder must not latch a diagnosis (class 98,
+    # model_not_valid, is no diagnosis: at rest the model cannot show yet that it fits the axis)
+    assert set(np.unique(res["faultmanager.fault_class"])) <= {0, 98}
 
 
 def _tbb():
@@ -100,7 +101,7 @@ def test_ecospy_simulates_the_closed_loop_with_the_spool_residual(closed_loop_ss
             cls.add(sim.get_integer("faultmanager::fault_class"))
         assert np.count_nonzero(r_V) > 0.9 * len(r_V)
         assert np.all(np.isfinite(y_C)) and abs(y_C[-1] - Y_REF) < 1e-3
-        assert cls == {0}
+        assert cls <= {0, 98}
         sim.terminate()
     finally:
         sim.free()

@@ -74,13 +74,15 @@ class Commissioned:
 
 def spool_params(p, spool):
     """Params for the spool residual: the commissioned drive and thresholds where the file has them
-    (recorded with u), else the parameters' data-sheet values. The commissioned floor is never below
-    the data-sheet floor y_V_threshold (the drive may drift with temperature beyond the recordings)."""
+    (recorded with u), else the parameters' data-sheet values. The commissioned floor and slope are
+    never below the data-sheet ones (y_V_threshold, y_V_threshold_slope): the drive may drift with
+    temperature beyond the recordings, and a host may hand over u a sample earlier or later than the
+    recording's loop did (a lag shows in proportion to the spool's travel)."""
     if not spool:
         return p
     return replace(p, f_V=float(spool["f_V"]), zeta_V=float(spool["zeta_V"]), y_V_max=float(spool["y_V_max"]),
                    y_V_threshold=max(float(spool["y_V_threshold"]), p.y_V_threshold),
-                   y_V_threshold_slope=float(spool["y_V_threshold_slope"]))
+                   y_V_threshold_slope=max(float(spool["y_V_threshold_slope"]), p.y_V_threshold_slope))
 
 
 def params_from_file(path, **overrides):
@@ -89,7 +91,9 @@ def params_from_file(path, **overrides):
 
     data = load_commissioning(path)
     p = Params(commissioning_file=str(path), T_0=float(data.get("T_0", 1e-3)))
-    return replace(p, **{k: float(v) for k, v in data.get("geometry", {}).items() if k in GEOMETRY}, **overrides)
+    values = {k: float(v) for k, v in data.get("geometry", {}).items() if k in GEOMETRY}
+    values.update(overrides)
+    return replace(p, **values)
 
 
 def _from_file(data, p, path):

@@ -58,6 +58,8 @@ GROUP_TOLERANCE = 8.0        # [K] recordings whose mean T_P lie closer form one
 #: the envelope's p_chamber_min keeps operation there outside the commissioned region
 P_CHAMBER_MIN = 3e5
 DETECT_FS = (0.001, 0.002, 0.003, 0.005, 0.0075, 0.01, 0.015, 0.02, 0.03)
+#: [m] of model travel in a window below which the window is at rest (its error: the sensors' noise)
+D_REST = 2e-4
 #: held-out samples a regime needs for thresholds of its own (else those of the regimes above it count)
 N_REGIME_MIN = 2000
 
@@ -171,20 +173,17 @@ def regime_samples(reg, j, n_regimes):
 
 def regime_lines(r, D, reg, margin, n_regimes):
     """Per regime: thresholds (c0, c1 of each residual) and the spread bound (s0, s1). The error of the
-    windows in which the spool hardly opened (regime 0: the sensors' noise, the model at rest) is every
-    regime's floor: the slope counts only what a window's error has beyond it, and a regime whose
-    held-out windows all travelled far would leave its own floor undetermined."""
+    windows at rest (the model travelled less than D_REST: the sensors' noise) is every regime's least
+    floor: the slope counts only what a window's error has beyond it, and a regime whose held-out
+    windows all travelled far would leave its own floor undetermined."""
     c0s, c1s, spreads = [], [], []
-    rest = reg == 0
-    floors = np.max(np.abs(r[rest]), axis=0).tolist() if rest.any() else None
+    rest = D < D_REST
+    floors = np.max(np.abs(r[rest]), axis=0).tolist() if rest.any() else [0.0] * N_RES
     s_floor = float(np.max(np.ptp(r[rest], axis=1))) if rest.any() else 0.0
     for j in range(n_regimes):
         sel = regime_samples(reg, j, n_regimes)
         c0, c1 = thresholds_of(r[sel], D[sel], margin, floors)
         s0, s1 = parity_fit.floor_and_slope(np.ptp(r[sel], axis=1), D[sel], floor=s_floor)
-        if j:
-            c0 = [max(a, b) for a, b in zip(c0, c0s[0])]
-            s0 = max(s0, spreads[0][0] / margin)
         c0s.append(c0)
         c1s.append(c1)
         spreads.append([margin * s0, margin * s1])
@@ -300,8 +299,8 @@ def _validation(recs, masks, core, params, margin):
     # in one direction accumulates it over all its travel, while the held-out long windows mostly hold
     # both directions, whose errors partly cancel. So no long slope is below the short window's.
     L1 = [[max(a, b) for a, b in zip(rowL, row)] for rowL, row in zip(L1, c1)]
-    # nor is a long floor below the short window's at rest (the sensors' noise)
-    L0 = [[max(a, b) for a, b in zip(rowL, c0[0])] for rowL in L0]
+    # nor is a long floor below the short window's of the same regime
+    L0 = [[max(a, b) for a, b in zip(rowL, row)] for rowL, row in zip(L0, c0)]
     spreadL = [[s0, max(s1, spread[j][1])] for j, (s0, s1) in enumerate(spreadL)]
     r, rL = cat["r"], cat["rL"]
     thresholds = {
