@@ -52,7 +52,7 @@ def test_authored_model_description_is_complete():
             assert t.get("unit") in units, sv.get("name")
         if sv.get("causality") == "parameter":
             assert sv.get("initial") == "exact" and t.get("start") is not None, sv.get("name")
-            if t.tag != "Boolean":
+            if t.tag not in ("Boolean", "String"):      # (a String has no min/max in FMI 2.0)
                 assert t.get("min") is not None and t.get("max") is not None, sv.get("name")
     index = {sv.get("name"): i for i, sv in enumerate(svs, start=1)}
     outputs = [sv.get("name") for sv in svs if sv.get("causality") == "output"]
@@ -114,7 +114,7 @@ def test_parameters_are_params_fields_with_the_same_defaults():
             continue
         field = {"lambda": "lambda_"}.get(name, name)
         assert field in names, f"{name}: no Params field {field}"
-        start = {"Real": float, "Integer": int, "Boolean": lambda s: s == "true"}[t.tag](t.get("start"))
+        start = {"Real": float, "Integer": int, "Boolean": lambda s: s == "true", "String": str}[t.tag](t.get("start"))
         assert start == getattr(defaults, field), name
 
 

@@ -502,6 +502,10 @@
     <ScalarVariable name="model_valid" valueReference="4" description="true while operation is inside the commissioned envelope and the model has fitted this axis (else fault_class 98, no diagnosis from residuals)" causality="output" variability="discrete">
       <Boolean/>
     </ScalarVariable>
+    <!-- 107 -->
+    <ScalarVariable name="commissioning_file" valueReference="0" description="path of a commissioning file (servoaxis commission); empty: the data packed inside the FMU. A file of another format version, or one whose geometry contradicts the geometry parameters, is refused at initialisation (fmi2Error naming the field)" causality="parameter" variability="fixed" initial="exact">
+      <String start=""/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>

@@ -42,12 +42,21 @@ class _Simple:
 
 def _build_args(p):
     p.add_argument("--out", default="build/fmus", help="output folder (default build/fmus)")
+    p.add_argument("--commissioning", help="a commissioning file (servoaxis commission) to pack into "
+                                            "FaultManager.fmu instead of the project's; its geometry becomes the "
+                                            "geometry parameters' start values")
 
 
 def _build(args):
+    from faultmanager.commissioning import CommissioningError
+
     from .fmubuild import build_all
 
-    for path in build_all(Path(args.out)):
+    try:
+        paths = build_all(Path(args.out), args.commissioning)
+    except (CommissioningError, FileNotFoundError) as exc:
+        raise SystemExit(f"servoaxis build: {exc}") from None
+    for path in paths:
         print(path)
 
 

@@ -24,6 +24,7 @@ import io
 import json
 import os
 import platform
+import re
 import shutil
 import subprocess
 import tempfile
@@ -224,19 +225,47 @@ def _version(dist):
         return None
 
 
-def build_faultmanager(out):
-    return build_python_fmu(
-        "FaultManager", model_description("FaultManager"),
-        "faultmanager_slave", "FaultManagerSlave",
-        {"faultmanager": CORE_DIR}, out)
+def build_faultmanager(out, commissioning=None):
+    """FaultManager.fmu in ``out``; with ``commissioning`` (a file of ``servoaxis commission``) that
+    axis's data packed inside instead of the project's, and the geometry parameters' start values
+    (and T_0) those of the file. The GUID is a hash of the content, so it changes with the data."""
+    if commissioning is None:
+        return build_python_fmu("FaultManager", model_description("FaultManager"), "faultmanager_slave",
+                                "FaultManagerSlave", {"faultmanager": CORE_DIR}, out)
+    with tempfile.TemporaryDirectory(prefix="fm_axis_") as tmp:
+        core, xml = _with_commissioning(Path(tmp), Path(commissioning))
+        return build_python_fmu("FaultManager", xml, "faultmanager_slave", "FaultManagerSlave",
+                                {"faultmanager": core}, out, facade_dir=model_dir("FaultManager"))
 
 
-def build(out):
+def _with_commissioning(tmp, path):
+    """(a copy of the core with ``path`` as its data/commissioning.json, the modelDescription with the
+    file's geometry and T_0 as start values) in ``tmp``; the file is checked as the core checks it."""
+    from faultmanager.commissioning import GEOMETRY, CommissioningError, check_file, params_from_file
+
+    data = json.loads(path.read_text())
+    check_file(data, params_from_file(path), path)
+    core = tmp / "faultmanager"
+    shutil.copytree(CORE_DIR, core, ignore=shutil.ignore_patterns("__pycache__", "*.pyc"))
+    shutil.copyfile(path, core / "data" / "commissioning.json")
+    xml = model_description("FaultManager").read_text(encoding="utf-8")
+    for name in (*GEOMETRY, "T_0"):
+        value = data["geometry"][name] if name in GEOMETRY else data["T_0"]
+        xml, n = re.subn(r'(<ScalarVariable name="' + name + r'"[^>]*>\s*<Real[^>]*?start=")[^"]*(")',
+                         lambda m, v=value: m.group(1) + repr(float(v)) + m.group(2), xml)
+        if n != 1:
+            raise CommissioningError(f"the FaultManager's modelDescription has no parameter {name}")
+    out = tmp / "modelDescription.xml"
+    out.write_text(xml, encoding="utf-8")
+    return core, out
+
+
+def build(out, commissioning=None):
     """Build FaultManager.fmu into ``out`` and the closed-loop SSP (see :func:`.ssp.ssp_path`); returns the paths."""
     from . import ssp
 
     out = Path(out)
-    paths = [build_faultmanager(out)]
+    paths = [build_faultmanager(out, commissioning)]
     path = ssp.build_ssp(out)
     if path is not None:
         paths.append(path)
