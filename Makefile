@@ -11,14 +11,16 @@ FMU_SOURCES := $(shell find fmus src/faultmanager src/servoaxis/fmubuild -type f
 FMUSIM_SH := $(wildcard ../shared/tools/fmusim/build.sh)
 TOOLS := $(if $(FMUSIM_SH),build/tools/fmusim)
 
-.PHONY: all venv fmus tools demo test bench clean
+.PHONY: all venv fmus tools demo test test-fast lint bench clean
 
 all: fmus
 
-$(STAMP): pyproject.toml
+# the exact versions of requirements.lock, then the project itself (editable, no dependencies of its own)
+$(STAMP): pyproject.toml requirements.lock
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e '.[test]'
+	$(PY) -m pip install --quiet -r requirements.lock
+	$(PY) -m pip install --quiet --no-deps -e .
 	touch $(STAMP)
 
 venv: $(STAMP)
@@ -39,6 +41,17 @@ demo: fmus
 
 test: fmus tools
 	$(PY) -m pytest -q
+
+# the quick tests only (under a minute): no campaigns, long closed loops, builds or installs
+test-fast: fmus
+	$(PY) -m pytest -q -m "not slow"
+
+# the guardrails, first in CI: lint and format (ruff, with a complexity cap), types (mypy, strict on
+# the core); the C compiles with -Wall -Wextra -Werror in every build
+lint: venv
+	$(VENV)/bin/ruff check src tests fmus campaigns build_fmu.py
+	$(VENV)/bin/ruff format --check src tests fmus campaigns build_fmu.py
+	$(VENV)/bin/mypy
 
 bench: fmus
 	$(VENV)/bin/servoaxis bench --out out/bench

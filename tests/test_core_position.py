@@ -16,6 +16,7 @@ def _evidence(*samples):
     ([(3e-4, 5e-5)], DRIFT),                     # deflected at standstill
     ([(-3e-4, 0.02), (3e-4, -0.02)], SCALE),     # the sign follows the motion: a gain or a flow model off
     ([(-0.02, 0.02)], GROSS),                    # rho = -1: stuck y
+    ([(-1e-3, 1e-3)], None),                     # rho = -1 over 1 mm only: a creep of that size is no proof
     ([(3e-4, 0.02)], None),                      # one direction only: undetermined
 ])
 def test_kind(samples, expect):
@@ -34,7 +35,7 @@ def test_a_step_is_kept():
     (STEP, False, False, True, False, True, False),    # but the model must have fitted this axis
     (GROSS, False, True, True, False, True, True),
     (GROSS, False, True, False, False, True, False),   # outside the envelope a gross deflection proves nothing
-    (DRIFT, False, True, True, True, True, True),      # with u the spool residual rules out y_V
+    (DRIFT, False, True, True, True, True, False),     # with u still a leakage deflects like a drift
     (DRIFT, False, True, True, False, True, False),    # without u a y_V offset looks the same
     (SCALE, False, True, True, True, True, False),     # a valve flow off looks the same
     (None, False, True, True, True, True, False),

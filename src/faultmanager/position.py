@@ -16,7 +16,13 @@ residual and the soft sensor share:
   command u, an offset of the spool sensor y_V does the same (the model's
   flow at rest is no longer zero), so a drift is unambiguous only with u;
 * a stuck y gives r = -D_s (|rho| = 1 with rho = r / D_s): no plausible model
-  error is that large, so a gross |rho| is unambiguous;
+  error is that large, so a gross |rho| is unambiguous - over a window in which
+  the model travelled far (``D_GROSS``): over a short travel a leakage's creep
+  or the model's error at rest is as large as the travel itself;
+* an internal leakage deflects the five residuals nearly together too (the
+  chamber-B models A_A / A_B = 1.7 times the chamber-A ones), in the same sign
+  in both directions under a steady load, and at standstill: like a drift. So a
+  drift-like deflection is never unambiguous (leakage 0.6 switched y_C so);
 * a step of y shows its whole size in one sample in all five residuals
   (:func:`faultmanager.symptoms.all_stepped`): unambiguous everywhere.
 
@@ -30,6 +36,8 @@ STEP, DRIFT, SCALE, GROSS = "step", "drift", "scale", "gross"
 #: |rho| beyond which no plausible error of the flow model explains the deflection (a catalogue
 #: valve's flow tolerance is +-10 %, the temperature and the load move it by a few % more)
 RHO_GROSS = 0.5
+#: [m] the model's travel in the window above which rho counts (stuck y: the loop drives the axis on)
+D_GROSS = 2e-3
 
 
 class PositionEvidence:
@@ -55,10 +63,11 @@ class PositionEvidence:
             return
         direction = 1 if D_signed > 0.0 else -1
         self.sign[direction] = s
-        rho = r_mean / D_signed
-        rho = rho if rho >= 0.0 else -rho
-        if rho > self.rho_max:
-            self.rho_max = rho
+        if D_signed >= D_GROSS or D_signed <= -D_GROSS:
+            rho = r_mean / D_signed
+            rho = rho if rho >= 0.0 else -rho
+            if rho > self.rho_max:
+                self.rho_max = rho
 
 
 def kind(sign: dict, rho_max: float, step: bool, rho_gross: float = RHO_GROSS) -> str | None:
@@ -83,18 +92,17 @@ def may_switch(evidence: str | None, invalid_y: bool, fits: bool, valid: bool, u
     ``invalid_y``: the reading of y is gone (non-finite or impossible): the soft sensor is the only
     position left. Otherwise the model must have fitted this axis (``fits``) and the soft sensor's
     own inputs must not be in doubt (``inputs_ok``); a step is unambiguous anywhere, a gross
-    deflection inside the commissioned envelope (``valid``), a drift only there and with u."""
+    deflection inside the commissioned envelope (``valid``). A drift is never unambiguous: without u
+    an offset of y_V, and with u still an internal leakage deflects the residuals the same way
+    (``u_available`` is kept in the signature: the spool residual is what excludes y_V, should a
+    separator of leakage and drift be added)."""
     if invalid_y:
         return True
     if not (fits and inputs_ok):
         return False
     if evidence == STEP:
         return True
-    if not valid:
-        return False
-    if evidence == GROSS:
-        return True
-    return evidence == DRIFT and u_available
+    return valid and evidence == GROSS
 
 
 class FitMonitor:
