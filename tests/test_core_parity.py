@@ -3,7 +3,8 @@ import numpy as np
 import pytest
 
 from faultmanager.params import Params
-from faultmanager.parity import N_RES, ParityBank, ParitySet, nominal_theta, regressors, window_sums
+from faultmanager.parity import N_RES, ParityBank, ParitySet, nominal_theta
+from servoaxis.design.parity_fit import regressors, window_sums
 
 
 def _data(N=3000, seed=0):

@@ -48,3 +48,16 @@ def test_the_sensor_tuple_is_written_once(where):
     found = [f"{f.relative_to(paths.ROOT)}" for f in sorted((paths.ROOT / where).rglob("*.py"))
              if pattern.search(f.read_text()) and f.name != "classes.py" and f.name != "test_guardrails.py"]
     assert not found, f"the seven sensors typed out again (use faultmanager.classes.SENSORS): {found}"
+
+
+def test_the_core_needs_no_numpy_or_scipy_at_run_time():
+    """FaultManager.fmu carries only the standard library: a Manager runs without numpy and scipy."""
+    import subprocess
+    import sys
+
+    code = ("import sys, math\nfrom faultmanager import Manager, Params\n"
+            "m = Manager(Params(u_available=True))\n"
+            "for k in range(300): m.step(80e5, 79.5e5, 40e5, 30e5, 313.15, 1e-4 * math.sin(k / 50), 0.15, 0.1)\n"
+            "print(sorted(n for n in sys.modules if n.split('.')[0] in ('numpy', 'scipy')))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]", out.stdout

@@ -62,7 +62,8 @@ term alpha p_atm / p_abs^2, which dominates below about 20 bar (DOMAIN.md:
 Parameters: for each residual 14 values, (a_0..a_3, theta_G, theta_kappa, theta_air) of
 the y_V > 0 branch and the same of the y_V < 0 branch, already divided by the
 chamber's area; sets at several fluid temperatures from commissioning
-(harness/commission.py), linearly interpolated in T_P (clamped at the ends).
+(servoaxis commission; its array form in servoaxis.design.parity_fit), linearly interpolated in
+T_P (clamped at the ends).
 """
 import json
 from math import sqrt
@@ -97,55 +98,6 @@ def nominal_theta(params):
     return thetas
 
 
-def columns(y_V, p_S, p_P, p_A, p_B, dp_A, dp_B, y, params, x0=0.0, dq_A=0.0, dq_B=0.0):
-    """The seven active regressor columns of each residual and the branch offset (0 pos, 7 neg).
-
-    Returns (off, cols) where cols[i] is the list of 7 columns of residual i so that
-    dyhat_i = sum_j theta_i[off + j] cols[i][j]: four valve columns T_0 g x^j, the leakage
-    column, the compressibility column V dp and the entrained-air column V dq with
-    dq = 1/p_abs(m-1) - 1/p_abs(m) (isothermal air: its compressibility is
-    alpha p_atm / p_abs^2, whose integral over p is that difference), signs as in eq. (4)
-    for chamber A and its analogue for chamber B. Used by the hot path and by commissioning.
-    """
-    p = params
-    T0 = p.T_0
-    leak = -T0 * (p_A - p_B)
-    V_A = p.V_0A + p.A_A * y
-    V_B = p.V_0B + p.A_B * (p.stroke - y)
-    cA = -V_A * dp_A
-    cB = V_B * dp_B
-    qA = -V_A * dq_A
-    qB = V_B * dq_B
-    if y_V > 0.0:
-        off = 0
-        gP = _ssqrt(p_P - p_A) * T0
-        gS = _ssqrt(p_S - p_A) * T0
-        gT = _ssqrt(p_B - p.p_T) * T0
-        edges = ((gP, cA, qA), (gS, cA, qA), (gT, cB, qB), (gT, cB, qB), (gT, cB, qB))
-    elif y_V < 0.0:
-        off = N_BRANCH
-        gT = _ssqrt(p_A - p.p_T) * T0
-        gP = _ssqrt(p_P - p_B) * T0
-        gS = _ssqrt(p_S - p_B) * T0
-        edges = ((gT, cA, qA), (gT, cA, qA), (gP, cB, qB), (gS, cB, qB), (gT, cA, qA))
-    else:
-        off = 0
-        edges = ((0.0, cA, qA), (0.0, cA, qA), (0.0, cB, qB), (0.0, cB, qB), (0.0, cB, qB))
-    # the opening beyond the overlap x0 (commissioned); the ports are fully open at
-    # |y_V| = y_V_max: a spool overshoot beyond it adds no flow
-    ym = p.y_V_max - x0
-    if y_V > 0.0:
-        x = y_V - x0
-        x = 0.0 if x < 0.0 else (ym if x > ym else x)
-    else:
-        x = y_V + x0
-        x = 0.0 if x > 0.0 else (-ym if x < -ym else x)
-    x2 = x * x
-    x3 = x2 * x
-    cols = [[g, g * x, g * x2, g * x3, leak, c, q] for g, c, q in edges]
-    return off, cols
-
-
 def inv_abs(p_gauge):
     """1 / absolute pressure (bounded below at 0.1 bar absolute)."""
     pa = p_gauge + P_ATM
@@ -177,7 +129,7 @@ class ParitySet:
 
 
 def load_commissioning(path):
-    """Read a commissioning file; returns the dict (see harness/commission.py)."""
+    """Read a commissioning file; returns the dict (written by servoaxis commission)."""
     with open(path) as f:
         data = json.load(f)
     return data
@@ -226,7 +178,7 @@ class ParityBank:
     def step(self, p_S, p_P, p_A, p_B, T_P, y_V, y):
         """One sample; returns r (the list :attr:`r`, updated in place).
 
-        A written-out hot path (the columns of :func:`columns` and the window sums inlined):
+        A written-out hot path (the regressor columns and the window sums inlined):
         pinned against the vectorised window by
         tests/test_core_parity.py::test_hot_path_equals_vectorised_window and
         ::test_long_window_equals_vectorised_window_and_travel."""
@@ -251,7 +203,8 @@ class ParityBank:
             if self.WL:
                 self.yringL = [y] * self.WL
         self.prev = (p_A, p_B, qa, qb)
-        # the columns of columns(), written out: the same operations on the distinct edges
+        # the regressor columns (servoaxis.design.parity_fit.regressors has them as arrays), written out:
+        # the same operations on the distinct edges
         p = self.p
         T0 = p.T_0
         x0 = self.x0
@@ -400,53 +353,3 @@ class ParityBank:
             self.DL = c - self.cumDring[jL]
             self.cumDring[jL] = c
         return r
-
-
-def regressors(y_V, p_S, p_P, p_A, p_B, y, params, x0=0.0):
-    """Vectorised per-sample regressors of the increments (numpy arrays in, R[N, 5, 12] out).
-
-    ``dyhat_i(m) = R[m, i, :] . theta_i``, exactly the increment of :class:`ParityBank`
-    (first sample: zero). For commissioning (harness/commission.py) and tests.
-    """
-    import numpy as np
-
-    y_V, p_S, p_P, p_A, p_B, y = (np.asarray(a, dtype=float) for a in (y_V, p_S, p_P, p_A, p_B, y))
-    N = len(y)
-    dp_A = np.diff(p_A, prepend=p_A[0])
-    dp_B = np.diff(p_B, prepend=p_B[0])
-    qa = np.array([inv_abs(v) for v in p_A.tolist()])
-    qb = np.array([inv_abs(v) for v in p_B.tolist()])
-    dq_A = -np.diff(qa, prepend=qa[0])
-    dq_B = -np.diff(qb, prepend=qb[0])
-    E = np.zeros((N, N_RES, N_THETA))     # flow columns at their branch offset
-    C = np.zeros((N, N_RES, N_THETA))     # compressibility columns
-    for m in range(N):
-        off, cols = columns(y_V[m], p_S[m], p_P[m], p_A[m], p_B[m], dp_A[m], dp_B[m], y[m], params, x0,
-                            dq_A[m], dq_B[m])
-        for i in range(N_RES):
-            c = cols[i]
-            E[m, i, off:off + 5] = c[:5]
-            C[m, i, off + 5] = c[5]
-            C[m, i, off + 6] = c[6]
-    R = C.copy()
-    R[1:] += 0.5 * (E[1:] + E[:-1])
-    R[0] = 0.0
-    return R
-
-
-def travel(R, theta, W):
-    """The D(k) of ParityBank: window sum of |dyhat_2| (theta: 5 x 12 at one temperature)."""
-    import numpy as np
-
-    inc = np.abs(R[:, 1, :] @ np.asarray(theta[1]))
-    return window_sums(inc, W)
-
-
-def window_sums(R, W):
-    """Sum of R over the window of W samples ending at each sample (partial at the start)."""
-    import numpy as np
-
-    cs = np.cumsum(R, axis=0)
-    out = cs.copy()
-    out[W:] -= cs[:-W]
-    return out

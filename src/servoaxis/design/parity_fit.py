@@ -7,7 +7,7 @@ output-error residuals
 
 with the per-sample regressor row ``R_i(m)`` of 14 columns (the valve cubic
 in the opening beyond the overlap x0 on each branch, leakage, compressibility
-of the liquid and of entrained air; :func:`faultmanager.parity.columns`).
+of the liquid and of entrained air, as :meth:`faultmanager.parity.ParityBank.step` computes them).
 Being linear in ``theta_i``, a whole recording's window sums are a matrix
 product here: :func:`regressors` gives every ``R_i(m)`` at once (numpy, the
 same operations as the core's columns; tests/test_core_parity.py pins them
