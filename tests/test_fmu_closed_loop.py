@@ -194,3 +194,34 @@ def test_master_stops_at_an_fmi_error_and_names_the_fmu():
                         fault_manager={"T_0": 2e-3}, use_fault_manager="fmu")
     with pytest.raises(RuntimeError, match=r"fault_manager: an FMI call at t = 0\.0 failed \(status 3"):
         simulate(scenario, fmu_dir=FMUS)
+
+
+def test_reused_instances_give_the_runs_of_new_ones():
+    """simulate(..., reuse=True) (campaign workers) resets the FMU instances with fmi2Reset between
+    runs instead of loading and instantiating them again: every recorded value equals that of a
+    run on new instances, whatever ran on the instance before (another trajectory, a sensor
+    fault, other parameters), and an instance whose initialisation failed is not kept."""
+    from servoaxis.sim.master import INSTANCES, Scenario, simulate
+
+    need("FaultManager.fmu")
+    runs = [dict(stop_time=1.5, trajectory={"kind": "multisine", "amplitude": 0.06},
+                 plant={"noise_seed": 3}),
+            dict(stop_time=1.5, trajectory={"kind": "sine"},
+                 plant=dict(PAPER_FAULT, noise_seed=4, T_P_start=298.15, fault_time=0.5)),
+            dict(stop_time=1.0, trajectory={"kind": "steps"}, plant={"noise_seed": 5},
+                 fault_manager={"lambda": 0.99}),
+            dict(stop_time=1.0, trajectory={"kind": "steps"}, use_fault_manager="none")]
+    fresh = [simulate(Scenario(**r), fmu_dir=FMUS) for r in runs]
+    INSTANCES.clear()
+    for _ in range(2):
+        for r, f in zip(runs, fresh):
+            got = simulate(Scenario(**r), fmu_dir=FMUS, reuse=True)
+            assert got.dtype == f.dtype
+            assert [n for n in f.dtype.names if not np.array_equal(got[n], f[n], equal_nan=True)] == []
+    assert sorted(k[2] for k in INSTANCES._idle) == ["controller", "fault_manager", "plant"]
+    with pytest.raises(Exception):   # W differs from the packaged commissioning: refused at init
+        simulate(Scenario(**dict(runs[0], fault_manager={"W": 40})), fmu_dir=FMUS, reuse=True)
+    assert all(len(v) == 0 for v in INSTANCES._idle.values())   # a failed run keeps nothing
+    got = simulate(Scenario(**runs[0]), fmu_dir=FMUS, reuse=True)
+    assert all(np.array_equal(got[n], fresh[0][n], equal_nan=True) for n in got.dtype.names)
+    INSTANCES.clear()

@@ -13,7 +13,9 @@ table"). Three sources:
 * :func:`paper_table_undirected`: the paper's Table 1, the same row for both
   directions (reference and tests).
 """
+import functools
 import json
+import os
 
 from .classes import PAPER_TABLE, TABLE_CLASSES
 
@@ -51,7 +53,24 @@ def paper_table_undirected():
 
 
 def load_table(path):
-    """(short-window table, long-window table or None) of a symptom-table file."""
+    """(short-window table, long-window table or None) of a symptom-table file.
+
+    Parsed once per process and file version (path, size, mtime): the file also carries the
+    evidence behind the table (every injection run), 0.3 MB whose parse was most of a
+    ``Manager()`` (about 15 ms of every campaign run). Each call returns new dicts of the
+    cached, immutable rows, so a caller may change its copy.
+    """
+    st = os.stat(path)
+    short, long = _parsed_table(os.path.abspath(path), st.st_size, st.st_mtime_ns)
+    return _copy(short), (_copy(long) if long is not None else None)
+
+
+def _copy(table):
+    return {name: dict(row) for name, row in table.items()}
+
+
+@functools.lru_cache(maxsize=16)
+def _parsed_table(path, _size, _mtime_ns):
     with open(path) as f:
         data = json.load(f)
     table = data.get("table", data)

@@ -51,13 +51,13 @@ def run_scenario(scenario, fmu_dir=None):
     scenario = dict(scenario)
     compare = scenario.pop("compare_without", False)
     sc = Scenario.from_dict(scenario)
-    result = simulate(sc, fmu_dir=fmu_dir)
+    result = simulate(sc, fmu_dir=fmu_dir, reuse=True)   # a worker's FMU instances, reset between runs
     names = class_names() if sc.use_fault_manager != "none" else None
     m = run_metrics(result, sc.plant, names)
     m.update(symptom_metrics(result, sc.plant))
     if compare:
         sc.use_fault_manager = "none"
-        base = run_metrics(simulate(sc, fmu_dir=fmu_dir), sc.plant, None)
+        base = run_metrics(simulate(sc, fmu_dir=fmu_dir, reuse=True), sc.plant, None)
         for k in ("tracking_rms_after", "tracking_rms_all"):
             m[k + "_without"] = base.get(k)
     return m

@@ -103,13 +103,28 @@ class Slave:
                              modelIdentifier=md.coSimulation.modelIdentifier,
                              instanceName=self.name)
         self.fmu.instantiate(loggingOn=logging_on)
+        self._do_step = self.fmu._functions["fmi2DoStep"]
+        self._component = self.fmu.component
+        try:
+            self._initialise(parameters)
+        except BaseException:   # a refused parameter: no instance left behind
+            self.fmu.freeInstance()
+            raise
+
+    def _initialise(self, parameters):
         self.fmu.setupExperiment(startTime=0.0)
         self.fmu.enterInitializationMode()
         for name, value in (parameters or {}).items():
             self.set_value(name, value)
         self.fmu.exitInitializationMode()
-        self._do_step = self.fmu._functions["fmi2DoStep"]
-        self._component = self.fmu.component
+
+    def reset(self, parameters=None):
+        """fmi2Reset, then initialise again with ``parameters``: the instance as new (FMI 2.0: a
+        reset instance has its start values), without loading the library and instantiating."""
+        status = self.fmu._functions["fmi2Reset"](self._component)
+        if status > 1:
+            raise RuntimeError(f"{self.name}: fmi2Reset failed with status {status}")
+        self._initialise(parameters)
 
     def set_value(self, name, value):
         try:
@@ -159,6 +174,53 @@ class Slave:
             self.fmu.terminate()
         finally:
             self.fmu.freeInstance()
+
+
+class _Instances:
+    """Instantiated FMUs kept for the next simulation of the same process (``simulate(...,
+    reuse=True)``; campaign workers run thousands). A reused instance is reset (fmi2Reset) and
+    initialised with the new run's parameters: loading an FMU's library and instantiating it cost
+    more than the physics of a 1-s run. An instance whose run failed is freed, not kept."""
+
+    def __init__(self):
+        self._idle = {}
+        atexit.register(self.clear)     # free them while the interpreter (and ctypes) still runs
+
+    def acquire(self, path, name, parameters):
+        path = Path(path).resolve()
+        key = (str(path), path.stat().st_mtime_ns, name)
+        idle = self._idle.get(key)
+        if idle:
+            slave = idle.pop()
+            try:
+                slave.reset(parameters)
+            except Exception:
+                slave.free()
+                raise
+        else:
+            slave = Slave(path, name, parameters)
+        slave._pool_key = key
+        return slave
+
+    def release(self, slave, ok):
+        key = getattr(slave, "_pool_key", None)
+        if not ok or key is None:
+            slave.free()
+            return
+        status = slave.fmu._functions["fmi2Terminate"](slave._component)
+        if status > 1:
+            slave.fmu.freeInstance()
+        else:
+            self._idle.setdefault(key, []).append(slave)
+
+    def clear(self):
+        idle, self._idle = self._idle, {}
+        for slaves in idle.values():
+            for slave in slaves:
+                slave.fmu.freeInstance()
+
+
+INSTANCES = _Instances()
 
 
 def _raw_call(slave, function, names):
@@ -305,7 +367,7 @@ class _FaultManagerPart:
 
     names: list = []
 
-    def free(self):
+    def free(self, close):
         pass
 
 
@@ -323,11 +385,11 @@ class _NoFaultManager(_FaultManagerPart):
 class _FmuFaultManager(_FaultManagerPart):
     """FaultManager.fmu: its FMI calls bound as C partials on the rows of the data array."""
 
-    def __init__(self, fmu_dir, scenario, T_0):
+    def __init__(self, fmu_dir, scenario, T_0, open_fmu):
         fm_params = dict(scenario.fault_manager or {})
         fm_params.setdefault("T_0", T_0)
         fm_params.setdefault("u_available", True)    # the loop hands it u(k-1), see the module docstring
-        self.slave = Slave(fmu_dir / "FaultManager.fmu", "fault_manager", fm_params)
+        self.slave = open_fmu(fmu_dir / "FaultManager.fmu", "fault_manager", fm_params)
         self.inputs = self.slave.ports(list(SENSORS))
         self.reader = _Reader(self.slave, self.slave.outputs())
         self.names = self.reader.names
@@ -378,8 +440,8 @@ class _FmuFaultManager(_FaultManagerPart):
     def yc_address(self, k, row):
         return row + self.yc_off
 
-    def free(self):
-        self.slave.free()
+    def free(self, close):
+        close(self.slave)
 
 
 class _CoreFaultManager(_FaultManagerPart):
@@ -410,9 +472,9 @@ class _CoreFaultManager(_FaultManagerPart):
         return self.yc_addr
 
 
-def _fault_manager(mode, fmu_dir, scenario, T_0, y_off):
+def _fault_manager(mode, fmu_dir, scenario, T_0, y_off, open_fmu):
     if mode == "fmu":
-        return _FmuFaultManager(fmu_dir, scenario, T_0)
+        return _FmuFaultManager(fmu_dir, scenario, T_0, open_fmu)
     if mode == "core":
         return _CoreFaultManager(scenario, T_0)
     if mode == "none":
@@ -484,26 +546,38 @@ def _structured(data, names, record):
     return result
 
 
-def simulate(scenario, fmu_dir=None, record=None, plant_fmu=None):
+def simulate(scenario, fmu_dir=None, record=None, plant_fmu=None, reuse=False):
     """Run ``scenario`` in closed loop; returns the recorded structured array.
 
     ``record``: names to keep (default: everything). ``fmu_dir``: where the
     three FMUs are (default build/fmus, or $SERVOAXIS_FMU_DIR). ``plant_fmu``:
     another plant FMU with the contract's variable names (default the project's).
+    ``reuse``: take the FMU instances from, and give them back to, this process's
+    :data:`INSTANCES` (reset with fmi2Reset between runs; the results are the same,
+    tests/test_master.py).
     """
     fmu_dir = Path(fmu_dir or FMU_DIR)
     T_0 = float(scenario.T_0)
     n = int(round(scenario.stop_time / T_0)) + 1
     t = np.arange(n) * T_0
     y_ref = trajectories.make(scenario.trajectory, t)
-    plant = Slave(plant_fmu or fmu_dir / "HydraulicServoAxis.fmu", "plant", scenario.plant)
-    controller = Slave(fmu_dir / "PositionController.fmu", "controller", scenario.controller)
-    fm = None
+    ok = False
+    open_fmu = INSTANCES.acquire if reuse else Slave
+
+    def close(slave):
+        if reuse:
+            INSTANCES.release(slave, ok)
+        else:
+            slave.free()
+
+    plant = open_fmu(plant_fmu or fmu_dir / "HydraulicServoAxis.fmu", "plant", scenario.plant)
+    controller = fm = None
     try:
+        controller = open_fmu(fmu_dir / "PositionController.fmu", "controller", scenario.controller)
         plant_out = _Reader(plant, plant.outputs())
         plant_col = 3
         fm = _fault_manager(scenario.use_fault_manager, fmu_dir, scenario, T_0,
-                            (plant_col + plant_out.names.index("y")) * 8)
+                            (plant_col + plant_out.names.index("y")) * 8, open_fmu)
         force = loads.make(scenario.load, t)
         names = ["time", "y_ref", "u"] + plant_out.names + fm.names + ([] if force is None else ["F_load"])
         data = np.empty((n, len(names)))
@@ -522,11 +596,13 @@ def simulate(scenario, fmu_dir=None, record=None, plant_fmu=None):
         # the Integer/Boolean outputs were read into int32 rows: into their float64 columns once
         for _get, values, cols in plant_int_reads + getattr(fm, "int_reads", []):
             data[:, cols] = values
+        ok = True
     finally:
-        plant.free()
-        controller.free()
+        close(plant)
+        if controller is not None:
+            close(controller)
         if fm is not None:
-            fm.free()
+            fm.free(close)
     return _structured(data, names, record)
 
 

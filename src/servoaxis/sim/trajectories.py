@@ -5,6 +5,8 @@ A trajectory is described by a plain dict (from a scenario's TOML) and built
 with :func:`make`; ``kind`` picks the function, the other keys are its
 arguments.
 """
+import functools
+
 import numpy as np
 
 
@@ -34,13 +36,22 @@ def multisine(t, offset=0.15, amplitude=0.05, frequencies=(0.13, 0.31, 0.57, 1.1
     """
     frequencies = np.asarray(frequencies, dtype=float)
     phases = np.random.default_rng(seed).uniform(0.0, 2.0 * np.pi, len(frequencies))
-    # Scale over one long period so the same arguments give the same peak on any t.
-    grid = np.linspace(0.0, 100.0, 100001)
-    def shape(tt):
-        return np.sin(2.0 * np.pi * np.multiply.outer(tt, frequencies) + phases).sum(axis=-1)
+    peak = _multisine_peak(tuple(frequencies.tolist()), seed)
+    return offset + amplitude * _multisine_shape(np.asarray(t, dtype=float), frequencies, phases) / peak
 
-    peak = np.abs(shape(grid)).max()
-    return offset + amplitude * shape(np.asarray(t, dtype=float)) / peak
+
+def _multisine_shape(t, frequencies, phases):
+    return np.sin(2.0 * np.pi * np.multiply.outer(t, frequencies) + phases).sum(axis=-1)
+
+
+@functools.lru_cache(maxsize=64)
+def _multisine_peak(frequencies, seed):
+    """The peak of the unit multisine over one long grid, so the same arguments give the same
+    peak on any t. Cached: 100 001 points x the frequencies cost about 25 ms, which was a tenth
+    of a 1-s campaign run (the same few trajectories recur in every run of a campaign)."""
+    f = np.asarray(frequencies, dtype=float)
+    phases = np.random.default_rng(seed).uniform(0.0, 2.0 * np.pi, len(f))
+    return float(np.abs(_multisine_shape(np.linspace(0.0, 100.0, 100001), f, phases)).max())
 
 
 def constant(t, offset=0.15):
