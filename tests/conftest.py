@@ -61,3 +61,21 @@ def controller(fmu_paths):
     u = Unzipped(fmu_paths["PositionController"])
     yield u
     shutil.rmtree(u.dir, ignore_errors=True)
+
+
+#: modules whose tests build FMUs, run closed loops over tens of seconds, campaigns, installs or other
+#: Python processes (each test module's durations: `pytest --durations=0`, docs/performance.md): marked
+#: ``slow`` here in one place, so `make test-fast` (-m "not slow") stays under a minute
+SLOW_MODULES = {
+    "test_bench", "test_campaign", "test_commissioning", "test_core_plant", "test_fmu_build", "test_fmu_c_host",
+    "test_fmu_closed_loop", "test_fmu_commissioning", "test_fmu_importers", "test_fmu_jupyter", "test_fmu_pythons",
+    "test_fmu_runtime", "test_fmu_selfcontained", "test_fmu_ssp",
+}
+#: single slow tests in otherwise quick modules
+SLOW_TESTS = {"test_xml_holds_the_designed_gains_and_margins"}
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        if item.module.__name__.rsplit(".", 1)[-1] in SLOW_MODULES or item.originalname in SLOW_TESTS:
+            item.add_marker(pytest.mark.slow)

@@ -4,7 +4,7 @@ import pytest
 
 from faultmanager.params import Params
 from faultmanager.parity import N_RES, ParityBank, ParitySet, nominal_theta
-from servoaxis.design.parity_fit import regressors, window_sums
+from servoaxis.design.parity_fit import edge_factor, regressors, window_sums
 
 
 def _data(N=3000, seed=0):
@@ -20,15 +20,18 @@ def _data(N=3000, seed=0):
     return y_V, p_S, p_P, p_A, p_B, T, y
 
 
-def test_hot_path_equals_vectorised_window():
+@pytest.mark.parametrize("dp_lam", [0.0, 1e5, 4e5])
+def test_hot_path_equals_vectorised_window(dp_lam):
+    """The hot path pinned against the array form, for the pure square root and the laminar edge law."""
     p = Params(W=50)
     th = np.array(nominal_theta(p))
     th *= np.random.default_rng(1).uniform(0.8, 1.2, size=th.shape)
-    bank = ParityBank(p, ParitySet([313.15], [th.tolist()]))
+    bank = ParityBank(p, ParitySet([313.15], [th.tolist()]), dp_lam=dp_lam)
     y_V, p_S, p_P, p_A, p_B, T, y = _data()
+    p_B = p_B + 52e5 * (y_V < 0)           # the inlet edge P->B near and through zero drop retracting
     r_hot = np.array([list(bank.step(p_S[k], p_P[k], p_A[k], p_B[k], T[k], y_V[k], y[k]))
                       for k in range(len(y))])
-    R = regressors(y_V, p_S, p_P, p_A, p_B, y, p)
+    R = regressors(y_V, p_S, p_P, p_A, p_B, y, p, dp_lam=dp_lam)
     Rw = window_sums(R, p.W)
     dy = y - np.concatenate([np.full(p.W, y[0]), y[:-p.W]])
     r_vec = dy[:, None] - np.einsum("nij,ij->ni", Rw, th)
@@ -134,3 +137,16 @@ def test_temperature_low_pass_selects_the_parameters(tau_T):
         bank.step(p_S[k], p_P[k], p_A[k], p_B[k], 323.15, y_V[k], y[k])
     assert bank.T_f - 313.15 == pytest.approx(10.0 * (1 - np.exp(-1.0)), abs=0.05)
     assert abs(pset.last_T - bank.T_f) <= bank.T_step
+
+
+def test_edge_law_is_the_square_root_far_from_the_transition_and_laminar_near_zero():
+    """dp / (dp^2 + dp_lam^2)^(1/4): sign(dp) sqrt|dp| for dp >> dp_lam, dp / sqrt(dp_lam) at dp -> 0,
+    the pure square root for dp_lam = 0 (the paper's law)."""
+    dp = np.array([-80e5, -3e5, -1e3, 0.0, 1e3, 3e5, 80e5])
+    assert np.array_equal(edge_factor(dp, 0.0), np.sign(dp) * np.sqrt(np.abs(dp)))
+    lam = 1e5
+    g = edge_factor(dp, lam)
+    assert np.allclose(g[[0, -1]], np.sign(dp[[0, -1]]) * np.sqrt(80e5), rtol=2e-4)
+    assert np.allclose(g[[2, 4]], dp[[2, 4]] / np.sqrt(lam), rtol=1e-4)       # (1 + 1e-4)^(-1/4) at dp = lam / 100
+    assert g[3] == 0.0 and np.all(np.diff(g) > 0)                       # monotone through zero
+    assert abs(g[5] / np.sqrt(3e5) - (1 + (lam / 3e5) ** 2) ** -0.25) < 1e-12   # 2.6 % below sqrt at 3 dp_lam

@@ -33,8 +33,9 @@ def test_a_step_is_kept():
     (STEP, False, True, True, False, True, True),
     (STEP, False, True, False, False, True, True),     # a step needs no model: outside the envelope too
     (STEP, False, False, True, False, True, False),    # but the model must have fitted this axis
-    (GROSS, False, True, True, False, True, True),
-    (GROSS, False, True, False, False, True, False),   # outside the envelope a gross deflection proves nothing
+    (GROSS, False, True, True, True, True, True),      # the spool residual vouches for y_V
+    (GROSS, False, True, True, False, True, False),    # without u a y_V offset makes the model travel too
+    (GROSS, False, True, False, True, True, False),    # outside the envelope a gross deflection proves nothing
     (DRIFT, False, True, True, True, True, False),     # with u still a leakage deflects like a drift
     (DRIFT, False, True, True, False, True, False),    # without u a y_V offset looks the same
     (SCALE, False, True, True, True, True, False),     # a valve flow off looks the same
@@ -44,6 +45,15 @@ def test_a_step_is_kept():
 ])
 def test_may_switch(evidence, invalid_y, fits, valid, u, inputs_ok, ok):
     assert may_switch(evidence, invalid_y, fits, valid, u, inputs_ok) == ok
+
+
+@pytest.mark.parametrize("evidence, valid, frozen, ok", [
+    (GROSS, True, True, True),      # a reading repeated exactly while the model travelled: stuck
+    (GROSS, False, True, False),    # still only inside the envelope
+    (DRIFT, True, True, False),     # a frozen reading proves no drift
+])
+def test_without_u_a_gross_deflection_switches_only_on_a_frozen_reading(evidence, valid, frozen, ok):
+    assert may_switch(evidence, False, True, valid, False, True, frozen) == ok
 
 
 def test_fit_needs_a_quiet_stretch_with_motion():

@@ -43,6 +43,8 @@ def test_adaptive_thresholds_are_floor_plus_slope_times_travel():
     ([3e-4, 3e-4, 3e-4, 3e-4, 0.5e-4], False),           # one below its threshold
     ([-3e-4] * 5, True),
     ([float("nan")] * 5, False),
+    ([3e-4, 3.5e-4, 2.5e-4, 3.9e-4, 2.1e-4], True),      # the same step within each threshold
+    ([65e-4, 65e-4, 3e-4, 3e-4, 2.4e-4], False),         # together, one sign, unrelated sizes: no step of y
 ])
 def test_all_stepped(r, stepped):
     assert all_stepped(r, [0.0] * 5, THR) == stepped

@@ -70,6 +70,7 @@ class Commissioned:
     envelope: dict | None = None      #: the region the model was fitted on (faultmanager.envelope)
     spool: dict | None = None         #: the fitted spool drive and its residual's thresholds
     regime_edges: tuple = ()          #: opening classes of the thresholds' regimes (faultmanager.regimes)
+    dp_lam: float = 0.0               #: [Pa] the edges' laminar-turbulent transition (0: pure square root)
 
 
 def spool_params(p, spool):
@@ -107,7 +108,8 @@ def _from_file(data, p, path):
                 "W": int(p.W_long)}
     return Commissioned(ParitySet(data["temperatures"], data["theta"]), float(data.get("y_V_overlap", 0.0)),
                         data["thresholds"], data.get("threshold_slopes"), spread, long, True,
-                        data.get("envelope"), data.get("spool"), tuple(data.get("regime_edges", ())))
+                        data.get("envelope"), data.get("spool"), tuple(data.get("regime_edges", ())),
+                        float(data.get("dp_lam", 0.0)))
 
 
 def _nominal(p):

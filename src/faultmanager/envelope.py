@@ -25,7 +25,8 @@ by ``servoaxis commission``) holds, for the region covered:
   no flow balance holds (the commissioning leaves such windows out of the fit).
 
 A sample is *inside* when each of its features lies within its range widened
-by the margins of :func:`widen`. With the spool near null (|y_V| <= y_V_min) no
+by the margins of :func:`widen` (all but the lowest chamber pressure, which is
+the fit's own exclusion limit). With the spool near null (|y_V| <= y_V_min) no
 edge carries modelled flow and only the temperature and load pressure count.
 The residuals integrate over their windows, so the model vouches for a residual
 only when every sample of its window was inside: :class:`Validity` holds
@@ -72,7 +73,11 @@ class Envelope:
     def __init__(self, data: dict, A_A: float, A_B: float, y_V_max: float, y_V_min: float) -> None:
         self.T = widen(*data["T_P"], T_MARGIN)
         self.p_L = widen(*data["p_L"], P_MARGIN)
-        self.p_min = float(data["p_chamber_min"]) - P_MARGIN
+        # not widened: the lowest chamber pressure of the fitted data is the commissioning's own
+        # exclusion limit (windows below a few bar were left out of the fit); below it the entrained
+        # air dominates and the models' chamber terms are no longer the physics (a pulling load at
+        # p_A = 1.0-1.7 bar raised r_1 to its threshold in the envelope campaign with a 2-bar margin)
+        self.p_min = float(data["p_chamber_min"])
         self.D_max = float(data["travel_max"]) * (1.0 + REL_MARGIN)
         self.cells = {}
         for key in ("pos", "neg"):
@@ -83,6 +88,11 @@ class Envelope:
         self.ratio = A_B / A_A
         self.y_V_max = y_V_max
         self.y_V_min = y_V_min
+
+    def chambers_physical(self, p_A: float, p_B: float) -> bool:
+        """Both chamber pressures at or above the lowest the model was fitted at: the one-sample
+        step test of y needs only this (no window), see :func:`faultmanager.symptoms.all_stepped`."""
+        return p_A >= self.p_min and p_B >= self.p_min
 
     def inside(self, p_S: float, p_A: float, p_B: float, T_f: float, y_V: float, D: float) -> bool:
         """Whether this sample lies inside the commissioned region (see the module docstring);
@@ -146,4 +156,5 @@ def record(samples, A_A: float, A_B: float, y_V_max: float, y_V_min: float) -> d
                     "the model's travel in the window D at most travel_max, "
                     "and with the spool open the inlet "
                     "and outlet edge drops within the cell of its direction and opening bin and D at most its largest there; every range "
-                    f"widened by {REL_MARGIN:g} of its span, at least {P_MARGIN / 1e5:g} bar ({T_MARGIN:g} K)"}
+                    f"widened by {REL_MARGIN:g} of its span, at least {P_MARGIN / 1e5:g} bar ({T_MARGIN:g} K), "
+                    "but p_chamber_min (the fit's own exclusion limit)"}

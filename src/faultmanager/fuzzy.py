@@ -177,7 +177,8 @@ class Diagnoser:
         self._direct_zeros = [0.0] * len(DIRECT_CLASSES)
 
     # ------------------------------------------------------------------ one sample
-    def step(self, r, y_V, direct_class=None, D=0.0, rL=None, DL=0.0, regime=0, regime_long=0, valid=True):
+    def step(self, r, y_V, direct_class=None, D=0.0, rL=None, DL=0.0, regime=0, regime_long=0, valid=True,
+             step_ok=True):
         """One sample: residuals r, spool travel y_V, a class diagnosed without the rules (an
         invalid sensor, the spool sensor's own residual; None: none),
         and D, the distance travelled in the residual window (adaptive thresholds); rL, DL: the
@@ -185,9 +186,11 @@ class Diagnoser:
         two windows (their thresholds, faultmanager.regimes); ``valid``: the commissioned model
         vouches for the residuals (faultmanager.envelope). While it does not, only what needs no
         model is evidence: a class diagnosed without the rules, and five residuals that stepped
-        together (a step of y); the symptom memory takes nothing and the decision waits."""
+        together (a step of y); the symptom memory takes nothing and the decision waits. ``step_ok``:
+        the chambers were physical in this sample and the last (a cavitating chamber's pressure
+        terms make the five residuals jump together), so a step of the five is one of y."""
         thr = adaptive_thresholds(self.thr, self.thr0[regime], self.thr1[regime], D)
-        self.jump = all_stepped(r, self._r_prev, thr)
+        self.jump = step_ok and all_stepped(r, self._r_prev, thr)
         self._r_prev[:] = r
         self.run = run = spool_run(self.run, y_V, self.y_V_min)
         zL, one_dir = self._long_deflections(rL, DL, run, regime_long)

@@ -66,7 +66,7 @@ class Manager:
         self.long = c.long
         self.thresholds = c.thresholds
         self.threshold_slopes = c.slopes
-        self.parity = ParityBank(p, c.parity_set, overlap=c.overlap)
+        self.parity = ParityBank(p, c.parity_set, overlap=c.overlap, dp_lam=c.dp_lam)
         self.diagnoser = self._diagnoser(p, c)
         self.estimator = ValveEstimator(p)
         self.soft = SoftSensor(p.T_0, p.d, p.stroke)
@@ -82,6 +82,9 @@ class Manager:
         self.plausibility = Plausibility(p)
         self.invalid = self.plausibility.invalid
         self._p_A_prev = None
+        self._physical_prev = True      # the chambers were physical in the last sample (step test)
+        self._y_prev = None
+        self._y_frozen = 0              # samples the reading of y has repeated exactly (a stuck sensor)
         self._k = 0
         self._n_startup = int(round(p.t_startup / p.T_0))
         # the long window is evaluated once it no longer reaches into the start transient
@@ -162,6 +165,9 @@ class Manager:
         valve command ``u`` of the previous sample (spool residual). Updates the output attributes."""
         # 1. plausibility
         (p_S, p_P, p_A, p_B, T_P, y_V, y), invalid_class = self.plausibility.check(p_S, p_P, p_A, p_B, T_P, y_V, y)
+        # a reading of y that repeats exactly (a stuck sensor; a live one shows its noise)
+        self._y_frozen = self._y_frozen + 1 if y == self._y_prev else 0
+        self._y_prev = y
         # 2. detection and diagnosis
         k = self._k
         pb = self.parity
@@ -171,11 +177,15 @@ class Manager:
         # residuals are evaluated once their window no longer reaches into that transient
         rL = pb.rL if 0 <= self._n_startup_long <= k else None
         reg, reg_long = self.regimes.update(y_V)
-        env_valid = self.validity.update(self.envelope.inside(p_S, p_A, p_B, pb.T_f, y_V, pb.D)
-                                         if self.envelope is not None else True)
+        env = self.envelope
+        env_valid = self.validity.update(env.inside(p_S, p_A, p_B, pb.T_f, y_V, pb.D) if env is not None else True)
         valid = env_valid and self.fit.fits
+        physical = env.chambers_physical(p_A, p_B) if env is not None else True
+        step_ok = physical and self._physical_prev
+        self._physical_prev = physical
         dg = self.diagnoser
-        dg.step(r if k >= self._n_startup else self._zeros, y_V, direct, pb.D, rL, pb.DL, reg, reg_long, valid)
+        dg.step(r if k >= self._n_startup else self._zeros, y_V, direct, pb.D, rL, pb.DL, reg, reg_long, valid,
+                step_ok)
         if k == self._n_startup - 1:
             # the step test of the first evaluated sample compares with the last start-up sample's
             # residuals, not with the zeros fed meanwhile (else every start would look like a step of y)
@@ -241,7 +251,8 @@ class Manager:
         inv = self.invalid
         inputs_ok = not any(inv[i] for i in _SOFT_INPUTS) and not (self.spool is not None and self.symptom_V)
         return position.may_switch(position.kind(ev.sign, ev.rho_max, ev.step), fault_class == _Y_INVALID,
-                                   self.fit.fits, valid, self.spool is not None, inputs_ok)
+                                   self.fit.fits, valid, self.spool is not None, inputs_ok,
+                                   self._y_frozen >= self.parity.W)
 
     def _soft_step(self, p_S, p_A, p_B, y_V, y, detected, fault_class, k, valid):
         """The soft sensor's sample; returns the class to report (a refused switch reports the

@@ -55,6 +55,13 @@ paper's polynomial in y_V itself), clamped where the ports are fully open
 (|y_V| = y_V_max): a cubic in y_V cannot follow the kink at the overlap, and
 near null its error dominated the fault-free residuals.
 
+Edge flow: the turbulent orifice law sqrt(dp) of the paper, or, with a commissioned
+transition pressure dp_lam > 0, ``dp / (dp^2 + dp_lam^2)^(1/4)``: the same for
+dp >> dp_lam, laminar (proportional to dp) near zero. Below a few dp_lam the
+pure square root over-predicts the flow (2.6 % at 3 dp_lam): a pulling load
+that leaves an inlet edge 3-4 bar of drop raised the long window's residuals
+above their thresholds in the envelope campaign; fitted, it does not.
+
 Compressibility: besides the liquid's kappa (eq. 4) an isothermal entrained-air
 term alpha p_atm / p_abs^2, which dominates below about 20 bar (DOMAIN.md:
 0.5 % air halves the bulk modulus at 5 bar); both integrate exactly.
@@ -138,9 +145,11 @@ def load_commissioning(path):
 class ParityBank:
     """The five windowed residuals, updated once per sample."""
 
-    def __init__(self, params, parity_set, T_step=0.05, overlap=0.0):
+    def __init__(self, params, parity_set, T_step=0.05, overlap=0.0, dp_lam=0.0):
         self.p = params
         self.x0 = float(overlap)
+        self.dp_lam = float(dp_lam)
+        self.lam2 = self.dp_lam * self.dp_lam         # 0: the pure square root (the paper's law)
         self.W = int(params.W)
         if self.W < 1:
             raise ValueError("W must be >= 1")
@@ -225,14 +234,16 @@ class ParityBank:
         x2 = x * x
         x3 = x2 * x
         # g: the valve edge's flow factor of each residual; c, q: its chamber's compressibility columns
+        lam2 = self.lam2
         if y_V > 0.0:
             off = 0
             d = p_P - p_A
-            g0 = (sqrt(d) if d >= 0.0 else -sqrt(-d)) * T0
+            g0 = ((sqrt(d) if d >= 0.0 else -sqrt(-d)) if lam2 == 0.0 else d / sqrt(sqrt(d * d + lam2))) * T0
             d = p_S - p_A
-            g1 = (sqrt(d) if d >= 0.0 else -sqrt(-d)) * T0
+            g1 = ((sqrt(d) if d >= 0.0 else -sqrt(-d)) if lam2 == 0.0 else d / sqrt(sqrt(d * d + lam2))) * T0
             d = p_B - p.p_T
-            g2 = g3 = g4 = (sqrt(d) if d >= 0.0 else -sqrt(-d)) * T0
+            g2 = g3 = g4 = ((sqrt(d) if d >= 0.0 else -sqrt(-d)) if lam2 == 0.0
+                            else d / sqrt(sqrt(d * d + lam2))) * T0
             c0 = c1 = cA
             q0 = q1 = qA
             c2 = c3 = c4 = cB
@@ -240,11 +251,12 @@ class ParityBank:
         elif y_V < 0.0:
             off = N_BRANCH
             d = p_A - p.p_T
-            g0 = g1 = g4 = (sqrt(d) if d >= 0.0 else -sqrt(-d)) * T0
+            g0 = g1 = g4 = ((sqrt(d) if d >= 0.0 else -sqrt(-d)) if lam2 == 0.0
+                            else d / sqrt(sqrt(d * d + lam2))) * T0
             d = p_P - p_B
-            g2 = (sqrt(d) if d >= 0.0 else -sqrt(-d)) * T0
+            g2 = ((sqrt(d) if d >= 0.0 else -sqrt(-d)) if lam2 == 0.0 else d / sqrt(sqrt(d * d + lam2))) * T0
             d = p_S - p_B
-            g3 = (sqrt(d) if d >= 0.0 else -sqrt(-d)) * T0
+            g3 = ((sqrt(d) if d >= 0.0 else -sqrt(-d)) if lam2 == 0.0 else d / sqrt(sqrt(d * d + lam2))) * T0
             c0 = c1 = c4 = cA
             q0 = q1 = q4 = qA
             c2 = c3 = cB

@@ -18,7 +18,12 @@ residual and the soft sensor share:
 * a stuck y gives r = -D_s (|rho| = 1 with rho = r / D_s): no plausible model
   error is that large, so a gross |rho| is unambiguous - over a window in which
   the model travelled far (``D_GROSS``): over a short travel a leakage's creep
-  or the model's error at rest is as large as the travel itself;
+  or the model's error at rest is as large as the travel itself - and only while
+  y_V is vouched for: without u, an offset of the spool sensor of 5-10 % of its
+  range makes the model travel while the piston rests (|rho| near 1; it switched
+  y_C and drove a healthy axis 93-109 mm RMS off in the never-harm campaign).
+  Without u, a gross deflection switches only when the reading of y repeated
+  exactly over the window (a stuck sensor; a live one shows its noise);
 * an internal leakage deflects the five residuals nearly together too (the
   chamber-B models A_A / A_B = 1.7 times the chamber-A ones), in the same sign
   in both directions under a steady load, and at standstill: like a drift. So a
@@ -86,23 +91,23 @@ def kind(sign: dict, rho_max: float, step: bool, rho_gross: float = RHO_GROSS) -
 
 
 def may_switch(evidence: str | None, invalid_y: bool, fits: bool, valid: bool, u_available: bool,
-               inputs_ok: bool) -> bool:
+               inputs_ok: bool, y_frozen: bool = False) -> bool:
     """Whether y_C may come from the soft sensor now (see the module docstring).
 
     ``invalid_y``: the reading of y is gone (non-finite or impossible): the soft sensor is the only
     position left. Otherwise the model must have fitted this axis (``fits``) and the soft sensor's
-    own inputs must not be in doubt (``inputs_ok``); a step is unambiguous anywhere, a gross
-    deflection inside the commissioned envelope (``valid``). A drift is never unambiguous: without u
-    an offset of y_V, and with u still an internal leakage deflects the residuals the same way
-    (``u_available`` is kept in the signature: the spool residual is what excludes y_V, should a
-    separator of leakage and drift be added)."""
+    own inputs must not be in doubt (``inputs_ok``); a step is unambiguous anywhere; a gross
+    deflection inside the commissioned envelope (``valid``) when the spool residual vouches for
+    y_V (``u_available``) or the reading of y repeated exactly over the window (``y_frozen``: a
+    stuck sensor). A drift is never unambiguous: without u an offset of y_V, and with u still an
+    internal leakage deflects the residuals the same way."""
     if invalid_y:
         return True
     if not (fits and inputs_ok):
         return False
     if evidence == STEP:
         return True
-    return valid and evidence == GROSS
+    return valid and evidence == GROSS and (u_available or y_frozen)
 
 
 class FitMonitor:

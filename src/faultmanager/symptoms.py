@@ -65,15 +65,20 @@ def adaptive_thresholds(out: list[float], c0: list[float], c1: list[float], D: f
 
 def all_stepped(r: list[float], r_prev: list[float], thr: list[float]) -> bool:
     """The signature of a step of y (docs/core.md, "Position sensor"): every residual jumped
-    within one sample by more than its threshold, all with the same sign. An offset of y
-    shows its whole size in one sample; a process fault or a pressure offset builds up over
-    the window at the rate of its flow error."""
+    within one sample by more than its threshold, all with the same sign and by the same
+    amount within that threshold. An offset of y shows its whole size in one sample, and
+    the same size in all five (each residual is a model's position minus y); a process
+    fault or a pressure offset builds up over the window at the rate of its flow error.
+    The same amount matters where the model cannot vouch for the residuals: cavitating
+    chambers (p near vacuum after a pulling load lets go) make them jump together by
+    unrelated amounts (6.5 mm in r_1, 0.24 mm in r_5 in one sample of the envelope
+    campaign's load steps), which is no step of y."""
     j0 = r[0] - r_prev[0]
     if not abs(j0) > thr[0]:
         return False
     for i in range(1, N_RES):
         ji = r[i] - r_prev[i]
-        if (ji > 0.0) != (j0 > 0.0) or abs(ji) <= thr[i]:
+        if (ji > 0.0) != (j0 > 0.0) or abs(ji) <= thr[i] or abs(ji - j0) > thr[i]:
             return False
     return True
 

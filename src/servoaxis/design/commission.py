@@ -9,7 +9,9 @@ record`` makes them from a plant FMU, a test bed's logger from a real axis):
 1. the recordings are checked (:func:`.recording.check`, :func:`.recording.check_excitation`);
 2. each is cut into chunks of ``CHUNK`` seconds; two of every three fit, the
    third is held out for validation (so both parts see every kind of motion);
-3. the spool overlap x0 is the one that fits the recordings nearest 40 degC best;
+3. the spool overlap x0, then the edges' laminar-turbulent transition pressure dp_lam
+   (:mod:`faultmanager.parity`, "Edge flow"), are those that fit the recordings nearest
+   40 degC best;
 4. per group of recordings at one start temperature, the 14 parameters of each
    of the five parity equations (:mod:`faultmanager.parity`) are the least-squares
    fit of the window sums y(k) - y(k - W) = sum R_i(m) . theta_i on the fitting part;
@@ -138,9 +140,9 @@ def temperature_groups(recs, tol=GROUP_TOLERANCE):
 # --------------------------------------------------------------------------- the core's residuals
 
 
-def residuals_core(rec, temperatures, thetas, params, x0):
+def residuals_core(rec, temperatures, thetas, params, x0, dp_lam=0.0):
     """The core's (ParityBank's) residuals on a recording: r (N, 5), D (N), r_L (N, 5), D_L (N)."""
-    bank = ParityBank(params, ParitySet(temperatures, thetas), overlap=x0)
+    bank = ParityBank(params, ParitySet(temperatures, thetas), overlap=x0, dp_lam=dp_lam)
     cols = [np.asarray(rec[s], float).tolist() for s in SENSORS]
     n = len(cols[0])
     r, D, rL, DL = np.empty((n, N_RES)), np.empty(n), np.zeros((n, N_RES)), np.zeros(n)
@@ -212,30 +214,32 @@ def commission(recordings, geometry=None, out=None, report=None, margin=None, ve
     groups = temperature_groups(recs)
     mid = min(groups, key=lambda g: abs(float(np.mean(g[0]["T_P"])) - 313.15))
     x0 = parity_fit.fit_overlap([(r, fit_masks[id(r)]) for r in mid], params)
-    _say(verbose, f"spool overlap x0 = {x0 * 1e6:.2f} um")
+    dp_lam = parity_fit.fit_transition([(r, fit_masks[id(r)]) for r in mid], params, x0)
+    _say(verbose, f"spool overlap x0 = {x0 * 1e6:.2f} um, edge transition dp_lam = {dp_lam / 1e5:.2f} bar")
     sets_T, sets_theta, fit_rms = [], [], []
     for g in groups:
-        theta, rms = parity_fit.fit_theta([parity_fit.windowed(r, params, x0, fit_masks[id(r)]) for r in g])
+        theta, rms = parity_fit.fit_theta([parity_fit.windowed(r, params, x0, fit_masks[id(r)], dp_lam=dp_lam)
+                                           for r in g])
         T_fit = float(np.mean(np.concatenate([r["T_P"][fit_masks[id(r)]] for r in g])))
         sets_T.append(T_fit)
         sets_theta.append(theta)
         fit_rms.append(rms)
         _say(verbose, f"set at {T_fit - 273.15:.1f} degC ({len(g)} recording(s)): fit rms [um] "
              + " ".join(f"{1e6 * v:.1f}" for v in rms))
-    core = {id(r): residuals_core(r, sets_T, sets_theta, params, x0) for r in recs}
+    core = {id(r): residuals_core(r, sets_T, sets_theta, params, x0, dp_lam) for r in recs}
     val = _validation(recs, masks, core, params, margin)
     data = {
         "format": FORMAT, "version": VERSION,
         "created": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
         "geometry": geometry_of(params),
         "T_0": params.T_0, "W": int(params.W), "W_long": int(params.W_long),
-        "temperatures": sets_T, "y_V_overlap": x0, "theta": sets_theta,
+        "temperatures": sets_T, "y_V_overlap": x0, "dp_lam": dp_lam, "theta": sets_theta,
         "theta_layout": "per temperature, per residual r_1..r_5: [a0, a1, a2, a3, G, kappa, air] of y_V > 0, "
                         "then the same of y_V < 0 (divided by the chamber area; valve and G columns carry T_0)",
         "fit_rms": fit_rms, "margin": margin, **val["thresholds"],
         "envelope": _envelope(recs, fit_masks, core, params),
         **_spool(recs, masks, params, margin),
-        "detectable_fs": _detectable(recs, val, sets_T, sets_theta, params, x0),
+        "detectable_fs": _detectable(recs, val, sets_T, sets_theta, params, (x0, dp_lam)),
         "recordings": [{**recording.summary(r), "use": f"fit and validation (chunks of {CHUNK:g} s)"} for r in recs],
         "validation": val["report"],
         "seconds": None,
@@ -352,12 +356,12 @@ def _spool(recs, masks, params, margin):
                               "y_V (fitting part); thresholds: margin times the least line above the held-out |r_V|"}}
 
 
-def _detectable(recs, val, sets_T, sets_theta, params, x0):
+def _detectable(recs, val, sets_T, sets_theta, params, law):
     """The smallest offset (fraction of full scale) per sensor that the thresholds detect in at
     least 95 % of the held-out chunks (added to the recorded sensor over the chunk)."""
     from .detectability import smallest_offsets
 
-    return smallest_offsets(recs, val, sets_T, sets_theta, params, x0, DETECT_FS)
+    return smallest_offsets(recs, val, sets_T, sets_theta, params, law, DETECT_FS)
 
 
 # --------------------------------------------------------------------------- command line

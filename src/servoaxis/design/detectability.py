@@ -31,8 +31,9 @@ def _theta(sets_T, sets_theta, T):
     return np.array(ParitySet(sets_T, sets_theta).at(float(T)))
 
 
-def _windowed(sig, params, x0, theta, W):
-    R = parity_fit.regressors(sig["y_V"], sig["p_S"], sig["p_P"], sig["p_A"], sig["p_B"], sig["y"], params, x0)
+def _windowed(sig, params, law, theta, W):
+    """Residuals and travel of the window W; ``law``: the valve law (overlap, transition pressure)."""
+    R = parity_fit.regressors(sig["y_V"], sig["p_S"], sig["p_P"], sig["p_A"], sig["p_B"], sig["y"], params, *law)
     dy = sig["y"] - np.concatenate([np.full(W, sig["y"][0]), sig["y"][:-W]])
     r = dy[:, None] - np.einsum("nij,ij->ni", parity_fit.window_sums(R, W), theta)
     return r, parity_fit.window_sums(np.abs(R[:, 1, :] @ theta[1]), W)
@@ -43,27 +44,28 @@ def _threshold(c0, c1, D, reg):
     return np.asarray(c0)[reg] + np.asarray(c1)[reg] * D[:, None]
 
 
-def _detected(chunk, params, x0, theta, thr, sensor, delta):
+def _detected(chunk, params, law, theta, thr, sensor, delta):
     """Whether an offset ``delta`` on ``sensor`` shows beyond some threshold in this chunk."""
     sig = {k: np.asarray(v, float).copy() for k, v in chunk.items()}
     skip = params.W_long + 1
     if sensor == "y":
         W = params.W
-        r, D = _windowed(sig, params, x0, theta, W)
+        r, D = _windowed(sig, params, law, theta, W)
         seg = slice(skip, skip + W)          # a step at sample ``skip`` shows in the short window for W samples
         t = _threshold(thr["c0"], thr["c1"], D, window_regimes(sig["y_V"], W, params.y_V_max))[seg]
         return bool(np.any(np.abs(r[seg] + delta) > t))
     sig[sensor] = sig[sensor] + delta
     for W, c0, c1 in ((params.W, thr["c0"], thr["c1"]), (params.W_long, thr["L0"], thr["L1"])):
-        r, D = _windowed(sig, params, x0, theta, W)
+        r, D = _windowed(sig, params, law, theta, W)
         t = _threshold(c0, c1, D, window_regimes(sig["y_V"], W, params.y_V_max))
         if np.any(np.abs(r[skip:]) > t[skip:]):
             return True
     return False
 
 
-def smallest_offsets(recs, val, sets_T, sets_theta, params, x0, fractions):
-    """{sensor: {"pos": fs or None, "neg": fs or None, "chunks": n}} (see the module docstring)."""
+def smallest_offsets(recs, val, sets_T, sets_theta, params, law, fractions):
+    """{sensor: {"pos": fs or None, "neg": fs or None, "chunks": n}} (see the module docstring);
+    ``law``: (overlap, transition pressure dp_lam) of the valve edges."""
     thr = {"c0": val["thresholds"]["thresholds"], "c1": val["thresholds"]["threshold_slopes"],
            "L0": val["thresholds"]["long_thresholds"], "L1": val["thresholds"]["long_threshold_slopes"]}
     chunks = []
@@ -78,15 +80,15 @@ def smallest_offsets(recs, val, sets_T, sets_theta, params, x0, fractions):
         fs = params.p_sensor_range if sensor in PRESSURES else params.stroke
         out[sensor] = {"chunks": len(chunks)}
         for sign, key in ((1.0, "pos"), (-1.0, "neg")):
-            out[sensor][key] = _smallest(chunks, params, x0, thr, sensor, sign * fs, fractions)
+            out[sensor][key] = _smallest(chunks, params, law, thr, sensor, sign * fs, fractions)
     return out
 
 
-def _smallest(chunks, params, x0, thr, sensor, scale, fractions):
+def _smallest(chunks, params, law, thr, sensor, scale, fractions):
     """Bisection over the sorted fractions for the first detected in >= RATE of the chunks
     (detection grows with the offset, so the first passing one is the smallest)."""
     def passes(f):
-        hits = sum(_detected(c, params, x0, th, thr, sensor, f * scale) for c, th in chunks)
+        hits = sum(_detected(c, params, law, th, thr, sensor, f * scale) for c, th in chunks)
         return hits >= RATE * len(chunks)
 
     lo, hi = 0, len(fractions) - 1

@@ -23,14 +23,24 @@ def _ssqrt(x):
     return np.sign(x) * np.sqrt(np.abs(x))
 
 
+def edge_factor(dp, dp_lam=0.0):
+    """The valve edge's flow law (faultmanager.parity): sign(dp) sqrt|dp|, or with a transition
+    pressure dp_lam > 0, dp / (dp^2 + dp_lam^2)^(1/4) (laminar near zero)."""
+    dp = np.asarray(dp, dtype=float)
+    if dp_lam == 0.0:
+        return _ssqrt(dp)
+    return dp / np.sqrt(np.sqrt(dp * dp + dp_lam * dp_lam))
+
+
 def _inv_abs(p_gauge):
     pa = p_gauge + P_ATM
     return 1.0 / np.where(pa > 1e4, pa, 1e4)
 
 
-def regressors(y_V, p_S, p_P, p_A, p_B, y, params, x0=0.0):
+def regressors(y_V, p_S, p_P, p_A, p_B, y, params, x0=0.0, dp_lam=0.0):
     """Per-sample regressor rows R[N, 5, 14] of the increments, ``dyhat_i(m) = R[m, i, :] . theta_i``
-    (first sample: zero), exactly the increments of :class:`faultmanager.parity.ParityBank`."""
+    (first sample: zero), exactly the increments of :class:`faultmanager.parity.ParityBank`
+    (overlap ``x0``, edge law's transition pressure ``dp_lam``)."""
     p = params
     y_V, p_S, p_P, p_A, p_B, y = (np.asarray(a, dtype=float) for a in (y_V, p_S, p_P, p_A, p_B, y))
     N = len(y)
@@ -48,13 +58,16 @@ def regressors(y_V, p_S, p_P, p_A, p_B, y, params, x0=0.0):
     ym = p.y_V_max - x0
     x = np.where(y_V > 0.0, np.clip(y_V - x0, 0.0, ym), np.clip(y_V + x0, -ym, 0.0))
     # the valve edge's flow factor g of each residual (chamber, edge and supply sensor per branch)
-    gT_pos = _ssqrt(p_B - p.p_T) * T0
-    gT_neg = _ssqrt(p_A - p.p_T) * T0
+    def f(dp):
+        return edge_factor(dp, dp_lam)
+
+    gT_pos = f(p_B - p.p_T) * T0
+    gT_neg = f(p_A - p.p_T) * T0
     g = np.zeros((N, N_RES))
-    g[:, 0] = np.where(pos, _ssqrt(p_P - p_A) * T0, np.where(neg, gT_neg, 0.0))
-    g[:, 1] = np.where(pos, _ssqrt(p_S - p_A) * T0, np.where(neg, gT_neg, 0.0))
-    g[:, 2] = np.where(pos, gT_pos, np.where(neg, _ssqrt(p_P - p_B) * T0, 0.0))
-    g[:, 3] = np.where(pos, gT_pos, np.where(neg, _ssqrt(p_S - p_B) * T0, 0.0))
+    g[:, 0] = np.where(pos, f(p_P - p_A) * T0, np.where(neg, gT_neg, 0.0))
+    g[:, 1] = np.where(pos, f(p_S - p_A) * T0, np.where(neg, gT_neg, 0.0))
+    g[:, 2] = np.where(pos, gT_pos, np.where(neg, f(p_P - p_B) * T0, 0.0))
+    g[:, 3] = np.where(pos, gT_pos, np.where(neg, f(p_S - p_B) * T0, 0.0))
     g[:, 4] = np.where(pos, gT_pos, np.where(neg, gT_neg, 0.0))
     chamber_A = np.zeros((N, N_RES), dtype=bool)       # which chamber's compressibility each residual uses
     chamber_A[:, 0] = chamber_A[:, 1] = True
@@ -91,12 +104,12 @@ def travel(R, theta, W):
     return window_sums(np.abs(R[:, 1, :] @ np.asarray(theta[1])), W)
 
 
-def windowed(rec, params, x0, mask=None, W=None):
+def windowed(rec, params, x0, mask=None, W=None, dp_lam=0.0):
     """(Rw[N, 5, 14], target[N]) of one recording: window-summed regressors and y(k) - y(k - W)
     (default W: the residual window); ``mask``: the samples to keep (e.g. those whose whole window
     lies in the fitting part)."""
     y = np.asarray(rec["y"], float)
-    R = regressors(rec["y_V"], rec["p_S"], rec["p_P"], rec["p_A"], rec["p_B"], y, params, x0)
+    R = regressors(rec["y_V"], rec["p_S"], rec["p_P"], rec["p_A"], rec["p_B"], y, params, x0, dp_lam)
     W = int(W or params.W)
     Rw = window_sums(R, W)
     target = y - np.concatenate([np.full(W, y[0]), y[:-W]])
@@ -127,16 +140,35 @@ def fit_theta(parts):
     return thetas, rms
 
 
-def fit_overlap(recs_masks, params, bounds=(0.0, 60e-6)):
+def fit_overlap(recs_masks, params, bounds=(0.0, 60e-6), dp_lam=0.0):
     """The spool overlap x0 that minimises the parity fit over the recordings (scipy
     minimize_scalar, bounded): the cubic in the opening cannot follow the kink at the overlap."""
     from scipy.optimize import minimize_scalar
 
     def cost(x0):
-        return float(np.sum(fit_theta([windowed(r, params, x0, m) for r, m in recs_masks])[1]))
+        return float(np.sum(fit_theta([windowed(r, params, x0, m, dp_lam=dp_lam) for r, m in recs_masks])[1]))
 
     res = minimize_scalar(cost, bounds=bounds, method="bounded", options={"xatol": 0.5e-6})
     return float(res.x)
+
+
+#: [Pa] the range searched for the edges' laminar-turbulent transition pressure (0: pure square root)
+DP_LAM_BOUNDS = (0.0, 10e5)
+
+
+def fit_transition(recs_masks, params, x0, bounds=DP_LAM_BOUNDS):
+    """The edges' transition pressure dp_lam that minimises the parity fit (bounded scalar search;
+    0 at the lower bound: the recordings show no laminar range, the paper's pure square root). The
+    fit cost is the sum of the five residuals' fit RMS, as for the overlap."""
+    from scipy.optimize import minimize_scalar
+
+    def cost(dp_lam):
+        return float(np.sum(fit_theta([windowed(r, params, x0, m, dp_lam=dp_lam) for r, m in recs_masks])[1]))
+
+    res = minimize_scalar(cost, bounds=bounds, method="bounded", options={"xatol": 2e3})
+    best = float(res.x)
+    # the bounded search never evaluates the bound itself: keep the pure square root if it fits as well
+    return 0.0 if cost(0.0) <= cost(best) else best
 
 
 #: [m] of model travel in a window below which an error is taken as floor, not as a relative error
