@@ -92,15 +92,20 @@ class Params:
             return None
         return Path(self.symptom_table_file) if self.symptom_table_file else DATA_DIR / "symptom_table.json"
 
-    def thresholds_for_plot(self, result=None):
-        """Thresholds of r_1..r_5 for plots: the floors c0 [m], or, given a recorded ``result``
-        with fields r_1 ... (and y_V, p_*), nothing more: the floors (the adaptive part needs D)."""
+    def thresholds_for_plot(self, result: object = None) -> list[float]:
+        """Thresholds of r_1..r_5 for plots: five floors c0 [m], or, given a recorded ``result``
+        with fields r_1 ... (and y_V, p_*), nothing more: the floors (the adaptive part needs D).
+        A commissioning file holds one row of floors per regime of the spool opening
+        (faultmanager.regimes); the plot gets the lowest floor of each residual over the regimes."""
         if self.thresholds is not None:
-            return list(self.thresholds)
+            return [float(x) for x in self.thresholds]
         import json
 
         try:
             with open(self.commissioning_path()) as f:
-                return list(json.load(f)["thresholds"])
+                rows = json.load(f)["thresholds"]
         except FileNotFoundError:
             return [1e-3 * self.W / 50.0] * 5
+        if rows and not isinstance(rows[0], (list, tuple)):
+            rows = [rows]
+        return [min(float(row[i]) for row in rows) for i in range(5)]
