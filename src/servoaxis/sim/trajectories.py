@@ -87,6 +87,8 @@ def sequence(t, segments=(), blend=0.0):
     on its own time axis (starting at 0 where the segment starts); the last one holds on.
     ``blend`` [s]: each segment fades in from where the previous one ended (a linear blend over
     that time), so the set point has no jump between segments."""
+    if not segments:
+        raise ValueError("a sequence trajectory needs at least one segment")
     t = np.asarray(t, dtype=float)
     out = np.empty_like(t)
     t0 = 0.0
@@ -102,7 +104,9 @@ def sequence(t, segments=(), blend=0.0):
             y = (1.0 - w) * last + w * y
         out[sel] = y
         if blend > 0.0:       # where this segment ends: the start of the next one's blend
-            end = float(make(dict(seg), np.array([duration]))[0])
+            # its value just before `duration` (the left limit): at `duration` itself a steps segment
+            # of whole periods is already on its next cycle's first level
+            end = float(make(dict(seg), np.array([duration * (1.0 - 1e-12)]))[0])
             w_end = min(duration / blend, 1.0)
             last = end if last is None else (1.0 - w_end) * last + w_end * end
         t0 += duration
