@@ -134,7 +134,7 @@ def format_metrics(m):
         elif isinstance(value, bool):
             text = "yes" if value else "no"
         elif isinstance(value, float):
-            if key.startswith("y_C_") or key == "tracking_rms":
+            if key.startswith(("y_C_", "tracking_rms")):
                 text = f"{value * 1e3:.4g} mm"
             elif key.endswith(("delay", "time", "duration", "onset")):
                 text = f"{value * 1e3:.4g} ms" if key.endswith("delay") else f"{value:.6g} s"
