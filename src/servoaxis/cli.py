@@ -62,7 +62,7 @@ def _build(args):
 
 def _run_args(p):
     p.add_argument("scenario", help="scenario TOML (see scenarios/)")
-    p.add_argument("--out", help="result CSV (default out/<name>.csv)")
+    p.add_argument("--out", help="result file: CSV, or Parquet if it ends in .parquet (default out/<name>.csv)")
     p.add_argument("--fault-manager", choices=["fmu", "core", "none"],
                    help="run the FaultManager as FMU (default), as the core called directly, or not at all")
     p.add_argument("--stop-time", type=float, help="override the scenario's stop time [s]")
@@ -88,7 +88,8 @@ def _run(args):
 
 
 def _demo_args(p):
-    p.add_argument("--out", default="out/demo", help="output folder (default out/demo)")
+    p.add_argument("--out", default="out/demo",
+                   help="output folder (default out/demo): paper.parquet (1 kHz), paper_100Hz.csv, figures, report")
     p.add_argument("--fmu-dir", help="folder of the FMUs (default build/fmus)")
 
 
@@ -168,7 +169,8 @@ def _command(name):
 def _top_parser():
     parser = argparse.ArgumentParser(prog="servoaxis", description=__doc__.splitlines()[0],
                                      formatter_class=argparse.RawDescriptionHelpFormatter,
-                                     epilog="commands:\n" + "\n".join(f"  {n:<18} {h}" for n, (_, h) in COMMANDS.items())
+                                     epilog="commands:\n"
+                                     + "\n".join(f"  {n:<18} {h}" for n, (_, h) in COMMANDS.items())
                                      + "\n\n`servoaxis COMMAND --help` tells each command's options.")
     parser.add_argument("command", choices=list(COMMANDS), metavar="COMMAND")
     return parser

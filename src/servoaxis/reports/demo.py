@@ -1,8 +1,12 @@
 """``make demo``: the paper's experiment end to end through the three FMUs.
 
 Runs scenarios/paper.toml (closed loop, +2 cm offset on y at t = 10 s),
-prints a short summary and writes under ``out``: the result CSV, the paper's
-three figures as PNG and a one-page HTML report with the key numbers.
+prints a short summary and writes under ``out``: the result at the full rate
+(1 kHz) as ``paper.parquet`` (every output of every FMU, compressed; read it
+with ``servoaxis.sim.master.read_result`` or pandas.read_parquet), the same
+at a tenth of the rate (100 Hz) as ``paper_100Hz.csv`` to look at, the
+run's figures of merit as ``metrics.json``, the paper's three figures as PNG
+and a one-page HTML report with the key numbers.
 """
 import json
 from pathlib import Path
@@ -14,6 +18,18 @@ from . import html as report
 from . import plots
 
 PAPER = SCENARIOS / "paper.toml"
+#: the CSV keeps every CSV_EVERY-th sample (1 kHz -> 100 Hz): the full-rate CSV was 86 MB
+CSV_EVERY = 10
+
+
+def write_results(out, result, T_0, name="paper", every=CSV_EVERY):
+    """The full-rate result as ``<name>.parquet`` and every ``every``-th sample (from the first)
+    as ``<name>_<rate>Hz.csv``; returns both paths."""
+    out = Path(out)
+    full = write_result(out / f"{name}.parquet", result)
+    rate = 1.0 / (T_0 * every)
+    csv = write_result(out / f"{name}_{round(rate, 6):g}Hz.csv", result[::every])
+    return full, csv
 
 
 def run_demo(out, fmu_dir=None, scenario_path=PAPER):
@@ -25,7 +41,7 @@ def run_demo(out, fmu_dir=None, scenario_path=PAPER):
     if not with_fm:
         scenario.use_fault_manager = "none"
     result = simulate(scenario, fmu_dir=fmu_dir)
-    csv = write_result(out / "paper.csv", result)
+    full, csv = write_results(out, result, scenario.T_0)
     names = metrics.class_names() if with_fm else None
     m = metrics.run_metrics(result, scenario.plant, names)
     (out / "metrics.json").write_text(json.dumps(m, indent=2))
@@ -48,5 +64,5 @@ def run_demo(out, fmu_dir=None, scenario_path=PAPER):
     print(f"{scenario.name}: {scenario.trajectory['kind']} trajectory, "
           f"{scenario.stop_time:g} s, FaultManager {'FMU' if with_fm else 'absent (plant + controller only)'}")
     print(metrics.format_metrics(m))
-    print(f"written: {csv}, {html}")
+    print(f"written: {full} ({1e-3 / scenario.T_0:g} kHz), {csv} (every {CSV_EVERY}th sample), {html}")
     return m

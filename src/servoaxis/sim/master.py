@@ -16,7 +16,7 @@ digital controller with zero-order hold. Without a FaultManager, y_C = y.
 Variables are wired by name: the plant's outputs p_S ... y are the
 FaultManager's inputs of the same names. Every output of every FMU is
 recorded; :func:`simulate` returns a numpy structured array (field ``time``
-first) that ``fmpy.util.write_csv`` writes as CSV.
+first) that :func:`write_result` writes as Parquet or CSV.
 
 The per-step calls go straight to the FMU's C functions with preallocated
 ctypes buffers: fmpy's convenience methods build new arrays on every call,
@@ -606,11 +606,42 @@ def simulate(scenario, fmu_dir=None, record=None, plant_fmu=None, reuse=False):
     return _structured(data, names, record)
 
 
-def write_result(path, result):
-    """Write a result as CSV (fmpy.util.read_csv reads it back)."""
-    from fmpy.util import write_csv
+PARQUET_SUFFIXES = (".parquet", ".pq")
 
+
+def write_result(path, result):
+    """Write a result by the path's suffix: ``.parquet`` / ``.pq`` as Parquet (zstd-compressed
+    columns, each with its dtype: :func:`read_result` gives back the same array bit for bit),
+    anything else as CSV (fmpy.util.read_csv reads it back)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
+    if path.suffix.lower() in PARQUET_SUFFIXES:
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+
+        table = pa.table({name: np.ascontiguousarray(result[name]) for name in result.dtype.names})
+        # byte-stream split (each float's bytes grouped by position) before zstd: the paper's 70 s take
+        # 17.6 MB against 26.8 MB with the default dictionary encoding (noisy floats have no repeats)
+        pq.write_table(table, path, compression="zstd", use_dictionary=False, use_byte_stream_split=True)
+        return path
+    from fmpy.util import write_csv
+
     write_csv(str(path), result)
     return path
+
+
+def read_result(path):
+    """A result written by :func:`write_result` (Parquet or CSV) as a structured array."""
+    path = Path(path)
+    if path.suffix.lower() in PARQUET_SUFFIXES:
+        import pyarrow.parquet as pq
+
+        table = pq.read_table(path)
+        columns = {name: table.column(name).to_numpy() for name in table.column_names}
+        result = np.empty(table.num_rows, dtype=[(name, col.dtype) for name, col in columns.items()])
+        for name, col in columns.items():
+            result[name] = col
+        return result
+    from fmpy.util import read_csv
+
+    return read_csv(str(path))
