@@ -32,8 +32,10 @@ class Params:
 
     # fault detection: parity equations
     W: int = 50                  #: window of the bounded output-error residuals [samples]
-    thresholds: tuple = None     #: r_1..r_5 threshold floors c0 [m]; None: from the commissioning file
-    threshold_slopes: tuple = None  #: r_1..r_5 threshold slopes c1 [m/m of travel in the window]; None: file
+    thresholds: tuple[float, ...] | None = None  #: r_1..r_5 threshold floors c0 [m]; None: from the
+                                 #: commissioning file
+    threshold_slopes: tuple[float, ...] | None = None  #: r_1..r_5 threshold slopes c1 [m/m of travel in
+                                 #: the window]; None: file
     spread_threshold: float = 0.0  #: bound s0 of the residual spread max-min for the position-sensor
                                  #: rules [m]; 0: from the commissioning file (absent: 2 max thr_i)
     spread_slope: float = 0.0    #: its slope s1 [m/m of travel]; used when spread_threshold > 0
@@ -84,15 +86,15 @@ class Params:
     y_margin: float = 0.02       #: y may leave [0, stroke] by this much [m]
     y_V_factor: float = 1.5      #: |y_V| <= y_V_factor * y_V_max
 
-    def commissioning_path(self):
+    def commissioning_path(self) -> Path:
         return Path(self.commissioning_file) if self.commissioning_file else DATA_DIR / "commissioning.json"
 
-    def symptom_table_path(self):
+    def symptom_table_path(self) -> Path | None:
         if self.symptom_table_file == "paper":
             return None
         return Path(self.symptom_table_file) if self.symptom_table_file else DATA_DIR / "symptom_table.json"
 
-    def thresholds_for_plot(self, result=None):
+    def thresholds_for_plot(self, result: object = None) -> list[float] | list[list[float]]:
         """Thresholds of r_1..r_5 for plots: the floors c0 [m], or, given a recorded ``result``
         with fields r_1 ... (and y_V, p_*), nothing more: the floors (the adaptive part needs D)."""
         if self.thresholds is not None:
