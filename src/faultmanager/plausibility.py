@@ -12,13 +12,17 @@ from math import isfinite
 
 from .classes import INVALID_CLASS, SENSORS
 
+TYPE_CHECKING = False      # typing.TYPE_CHECKING without importing typing at run time
+if TYPE_CHECKING:
+    from .params import Params
+
 _ALL_VALID = (False,) * 7
 
 
 class Plausibility:
     """Limits, last valid values and the per-sensor invalid flags (see the module docstring)."""
 
-    def __init__(self, p) -> None:
+    def __init__(self, p: "Params") -> None:
         pmax = p.p_max_factor * p.p_sensor_range
         yvm = p.y_V_factor * p.y_V_max
         self.limits = ((p.p_min, pmax), (p.p_min, pmax), (p.p_min, pmax), (p.p_min, pmax),
@@ -29,7 +33,8 @@ class Plausibility:
         self.finite = all(isfinite(b) for lim in self.limits for b in lim)
         self.invalid = [False] * 7
 
-    def check(self, p_S, p_P, p_A, p_B, T_P, y_V, y):
+    def check(self, p_S: float, p_P: float, p_A: float, p_B: float, T_P: float, y_V: float,
+              y: float) -> tuple[tuple[float, ...], str | None]:
         """(the seven values as floats, last valid ones where invalid; the class of the first
         invalid sensor or None)."""
         # Fast path: all seven convert to float and lie within their (finite) limits, which is the
@@ -56,7 +61,7 @@ class Plausibility:
                 return values, None
         return self._check_each([p_S, p_P, p_A, p_B, T_P, y_V, y])
 
-    def _check_each(self, vals):
+    def _check_each(self, vals: list[float]) -> tuple[tuple[float, ...], str | None]:
         last = self.last
         lim = self.limits
         inv = self.invalid

@@ -41,7 +41,7 @@ integrator at the end stops).
 class SoftSensor:
     _held = False                          # class default: states pickled before the hold existed
 
-    def __init__(self, T_0, d, stroke=None):
+    def __init__(self, T_0: float, d: int, stroke: float | None = None) -> None:
         self.T_0 = float(T_0)
         self.d = int(d)
         if self.d < 0:
@@ -53,11 +53,12 @@ class SoftSensor:
         self.k = 0
         self.active = False
         self.y_hat = 0.0
-        self.y_next = None                 # integrator state: yhat(k+1)
+        # integrator state yhat(k+1): None until switch() sets it, read only once active
+        self.y_next: float = None  # type: ignore[assignment]
         self._y0 = 0.0
         self._v_last = 0.0
 
-    def _clip(self, y):
+    def _clip(self, y: float) -> float:
         s = self.stroke
         if s is not None:
             if y < 0.0:
@@ -66,11 +67,11 @@ class SoftSensor:
                 return s
         return y
 
-    def initial_condition(self):
+    def initial_condition(self) -> float:
         """Eq. (13) for the current sample k (after :meth:`step` of k): y(k - d) + T_0 sum v_hat(k-d ... k-1)."""
         return self._y0
 
-    def step(self, y, v_hat, hold=False):
+    def step(self, y: float, v_hat: float, hold: bool = False) -> float:
         """One sample: y(k) measured, v_hat(k) from eq. (4). Returns y_hat(k).
 
         ``hold``: a fault is detected; from the next sample on y_0 no longer takes y (see above)."""
@@ -108,7 +109,7 @@ class SoftSensor:
         self._v_last = v_hat
         return self.y_hat
 
-    def switch(self):
+    def switch(self) -> None:
         """Enable the integrator (permanent). Call after :meth:`step` of the current sample:
         y_hat(k) (already y_0(k)) stays the output and yhat(k+1) = yhat(k) + T_0 v_hat(k)."""
         if self.active:

@@ -21,8 +21,12 @@ compared with y_V(k).
 """
 from math import pi
 
+TYPE_CHECKING = False      # typing.TYPE_CHECKING without importing typing at run time
+if TYPE_CHECKING:
+    from .params import Params
 
-def _expm2(a, t):
+
+def _expm2(a: list[list[float]], t: float) -> list[list[float]]:
     """exp(A t) of a 2 x 2 matrix ``a`` (nested lists): scaling and squaring of a Taylor series."""
     n = 0
     norm = max(abs(a[0][0]) + abs(a[0][1]), abs(a[1][0]) + abs(a[1][1])) * t
@@ -43,7 +47,7 @@ def _expm2(a, t):
     return e
 
 
-def discretise(f_V, zeta_V, T_0):
+def discretise(f_V: float, zeta_V: float, T_0: float) -> tuple[list[list[float]], tuple[float, float]]:
     """(Ad, Bd) of the spool drive for a unit step of the target y_V_max sat(u), held over T_0.
 
     With A = [[0, 1], [-w^2, -2 zeta w]] and the input column (0, w^2): Ad = exp(A T_0) and,
@@ -56,7 +60,7 @@ def discretise(f_V, zeta_V, T_0):
 class SpoolResidual:
     """r_V: windowed mean of y_V - y_V_model (see the module docstring). :meth:`update` per sample."""
 
-    def __init__(self, params):
+    def __init__(self, params: "Params") -> None:
         p = params
         self.W = int(p.W)
         self.y_V_max = float(p.y_V_max)
@@ -64,7 +68,7 @@ class SpoolResidual:
         self._ad = (a00, a01, a10, a11)
         self.c0 = float(p.y_V_threshold)
         self.c1 = float(p.y_V_threshold_slope)
-        self.x = None               # model state (y_V, y_V')
+        self.x: list[float] | None = None  # model state (y_V, y_V')
         self.ring = [0.0] * self.W  # y_V - model, last W samples
         self.dring = [0.0] * self.W  # |model spool travel| per sample
         self.sum = 0.0
@@ -74,7 +78,7 @@ class SpoolResidual:
         self.thr = self.c0
         self.symptom = 0
 
-    def update(self, y_V, u):
+    def update(self, y_V: float, u: float) -> int:
         """One sample: y_V(k) measured, u = u(k-1). Returns the symptom (-1, 0, +1) once the window
         has filled (0 before)."""
         x = self.x
