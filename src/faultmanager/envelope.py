@@ -31,6 +31,24 @@ The residuals integrate over their windows, so the model vouches for a residual
 only when every sample of its window was inside: :class:`Validity` holds
 ``model_valid`` false for W_long samples after the last sample outside.
 """
+from collections.abc import Iterable, Sequence
+
+TYPE_CHECKING = False      # typing.TYPE_CHECKING without importing typing at run time
+if TYPE_CHECKING:
+    from typing import TypedDict
+
+    class EnvelopeData(TypedDict):
+        """The ``envelope`` entry of a commissioning file (:func:`record`)."""
+
+        T_P: list[float]                                #: [lo, hi]
+        p_L: list[float]                                #: [lo, hi]
+        p_chamber_min: float
+        travel_max: float
+        #: per direction and opening bin: [inlet lo, inlet hi, outlet lo, outlet hi, largest D] or None
+        cells: dict[str, list[list[float] | None]]
+        opening_edges: list[float]
+        rule: str
+
 OPENING_EDGES = (0.02, 0.05, 0.1, 0.2, 0.35, 0.5, 0.7, 0.9, 0.98)
 N_BINS = len(OPENING_EDGES) + 1
 #: widening of every recorded range: a fraction of its span, and at least the absolute margin
@@ -69,12 +87,13 @@ def widen(lo: float, hi: float, margin: float) -> tuple[float, float]:
 class Envelope:
     """The region of a commissioning file's ``envelope`` entry; :meth:`inside` per sample."""
 
-    def __init__(self, data: dict, A_A: float, A_B: float, y_V_max: float, y_V_min: float) -> None:
-        self.T = widen(*data["T_P"], T_MARGIN)
-        self.p_L = widen(*data["p_L"], P_MARGIN)
+    def __init__(self, data: "EnvelopeData", A_A: float, A_B: float, y_V_max: float, y_V_min: float) -> None:
+        # [lo, hi] lists: mypy takes a starred list of unknown length to fill every parameter
+        self.T = widen(*data["T_P"], T_MARGIN)  # type: ignore[call-arg]
+        self.p_L = widen(*data["p_L"], P_MARGIN)  # type: ignore[call-arg]
         self.p_min = float(data["p_chamber_min"]) - P_MARGIN
         self.D_max = float(data["travel_max"]) * (1.0 + REL_MARGIN)
-        self.cells = {}
+        self.cells: dict[str, list[tuple[float, float, float, float, float] | None]] = {}
         for key in ("pos", "neg"):
             rows = data["cells"][key]
             self.cells[key] = [None if row is None else (*widen(row[0], row[1], P_MARGIN),
@@ -119,13 +138,14 @@ class Validity:
         return self.valid
 
 
-def record(samples, A_A: float, A_B: float, y_V_max: float, y_V_min: float) -> dict:
+def record(samples: Iterable[Sequence[float]], A_A: float, A_B: float, y_V_max: float,
+           y_V_min: float) -> "EnvelopeData":
     """The envelope entry of a commissioning file from the samples (p_S, p_A, p_B, T_f, y_V, D) the
     model was fitted on (their exact ranges; :class:`Envelope` widens them)."""
     T_lo = p_lo = p_min = float("inf")
     D_max = 0.0
     T_hi = p_hi = -float("inf")
-    cells: dict = {"pos": [None] * N_BINS, "neg": [None] * N_BINS}
+    cells: dict[str, list[list[float] | None]] = {"pos": [None] * N_BINS, "neg": [None] * N_BINS}
     ratio = A_B / A_A
     for p_S, p_A, p_B, T_f, y_V, D in samples:
         T_lo, T_hi = min(T_lo, T_f), max(T_hi, T_f)

@@ -49,7 +49,7 @@ class PositionEvidence:
         self.step = False
 
     def reset(self) -> None:
-        self.__init__()
+        self.__init__()  # type: ignore[misc]  # re-runs this class's own __init__ (no subclass overrides it)
 
     def update(self, r_mean: float, D_signed: float, still: float, stepped: bool) -> None:
         """One sample whose five residuals deflect together (mean ``r_mean``); ``D_signed``: the
@@ -70,7 +70,7 @@ class PositionEvidence:
                 self.rho_max = rho
 
 
-def kind(sign: dict, rho_max: float, step: bool, rho_gross: float = RHO_GROSS) -> str | None:
+def kind(sign: dict[int, int], rho_max: float, step: bool, rho_gross: float = RHO_GROSS) -> str | None:
     """What the evidence shows: STEP, GROSS (|rho| beyond any model error), DRIFT (the same sign in
     both directions, or at standstill), SCALE (the sign follows the motion: a gain of y or a flow
     model off), or None (one direction seen only)."""

@@ -12,10 +12,17 @@ window's samples: class j of |y_V| / y_V_max between EDGES[j - 1] and EDGES[j]
 was in it; the regime of a window of W samples is the largest class seen
 within its last W samples: O(number of classes) per sample.
 """
+from collections.abc import Iterable, Sequence
+
+TYPE_CHECKING = False      # typing.TYPE_CHECKING without importing typing at run time
+if TYPE_CHECKING:
+    import numpy as np
+    import numpy.typing as npt
+
 EDGES = (0.1, 0.35, 0.9)
 
 
-def opening_class(a: float, edges=EDGES) -> int:
+def opening_class(a: float, edges: Iterable[float] = EDGES) -> int:
     """Class of the opening a = |y_V| / y_V_max: the number of edges at or below it."""
     j = 0
     for e in edges:
@@ -27,7 +34,7 @@ def opening_class(a: float, edges=EDGES) -> int:
 class RegimeTracker:
     """The regime (largest opening class) of the last W and of the last W_long samples."""
 
-    def __init__(self, W: int, W_long: int, y_V_max: float, edges=EDGES) -> None:
+    def __init__(self, W: int, W_long: int, y_V_max: float, edges: Iterable[float] = EDGES) -> None:
         self.W = int(W)
         self.W_long = int(W_long)
         self.inv = 1.0 / float(y_V_max)
@@ -62,7 +69,8 @@ class RegimeTracker:
         return short, long
 
 
-def window_regimes(y_V, W, y_V_max, edges=EDGES):
+def window_regimes(y_V: "npt.ArrayLike", W: int, y_V_max: float,
+                   edges: Sequence[float] = EDGES) -> "npt.NDArray[np.int_]":
     """The regime of the window ending at every sample of a recording (numpy; commissioning)."""
     import numpy as np
 
