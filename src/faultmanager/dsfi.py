@@ -47,10 +47,11 @@ directions they do not, the prior holds.
 
 Pure Python floats in fixed-size lists: this runs every sample.
 """
+from collections.abc import Iterable, Sequence
 from math import sqrt
 
 
-def _rotate_in(S, b, r, ry, sl, n):
+def _rotate_in(S: list[list[float]], b: list[float], r: list[float], ry: float, sl: float, n: int) -> float:
     """Zero the row [r, ry] under [sl S, sl b] with n Givens rotations (in place); returns w."""
     for i in range(n):
         Si = S[i]
@@ -91,9 +92,11 @@ class DSFI:
         ``rank_tol`` times the largest one.
     """
 
-    prior = None                 # class default: states pickled before the prior existed
+    #: class default: states pickled before the prior existed
+    prior: tuple[list[list[float]], list[float]] | None = None
 
-    def __init__(self, n, lambda_=1.0, n_min=None, min_info=0.0, rank_tol=1e-10):
+    def __init__(self, n: int, lambda_: float = 1.0, n_min: int | None = None, min_info: float = 0.0,
+                 rank_tol: float = 1e-10) -> None:
         if n < 1:
             raise ValueError("n must be >= 1")
         if not 0.0 < lambda_ <= 1.0:
@@ -106,7 +109,7 @@ class DSFI:
         self.rank_tol = float(rank_tol)
         self.reset()
 
-    def reset(self):
+    def reset(self) -> None:
         n = self.n
         self.S = [[0.0] * n for _ in range(n)]   # row i holds S[i][j], j >= i (below: zeros)
         self.b = [0.0] * n
@@ -116,15 +119,17 @@ class DSFI:
         self._dirty = False
         self.prior = None        # (rows of R_0, c_0), see set_prior
 
-    def set_prior(self, rows, targets):
+    def set_prior(self, rows: Iterable[Iterable[float]] | None, targets: Iterable[float] | None) -> None:
         """Prior information: theta minimises ``|S theta - b|^2 + sum_i (rows_i . theta - targets_i)^2``.
 
         ``rows`` (each n floats) and ``targets`` are R_0 and c_0 of the module docstring (any
         number of rows; None clears the prior). Takes effect at the next :attr:`theta`."""
-        self.prior = None if rows is None else ([list(map(float, r)) for r in rows], [float(c) for c in targets])
+        # targets: given whenever rows is (mypy cannot tie the two)
+        self.prior = None if rows is None else ([list(map(float, r)) for r in rows],
+                                                [float(c) for c in targets])  # type: ignore[union-attr]
         self._dirty = True
 
-    def update(self, psi, y, forget=True):
+    def update(self, psi: Sequence[float], y: float, forget: bool = True) -> bool:
         """One data pair. Returns False (and changes nothing) if psi carries no information.
 
         ``forget=False``: this pair enters with lambda = 1 (the past is not discounted)."""
@@ -143,7 +148,8 @@ class DSFI:
         self._dirty = True
         return True
 
-    def update6(self, r0, r1, r2, r3, r4, r5, ry, forget=True):
+    def update6(self, r0: float, r1: float, r2: float, r3: float, r4: float, r5: float, ry: float,
+                forget: bool = True) -> bool:
         """:meth:`update` for n = 6 with the regressor as six floats and ``y`` a float.
 
         The same floating-point operations in the same order as :meth:`update` (so the
@@ -311,7 +317,7 @@ class DSFI:
         return True
 
     @property
-    def ready(self):
+    def ready(self) -> bool:
         """True once enough data pairs have entered and S has full rank."""
         if self.count < self.n_min:
             return False
@@ -329,7 +335,7 @@ class DSFI:
         return True
 
     @property
-    def theta(self):
+    def theta(self) -> list[float]:
         """Parameter estimate (back substitution of S theta = b); zeros until ready."""
         if self._dirty:
             self._dirty = False
@@ -355,7 +361,7 @@ class DSFI:
                 self._theta = [0.0] * n
         return list(self._theta)
 
-    def information(self):
+    def information(self) -> list[list[float]]:
         """P^-1 = S^T S (a new n x n list of lists)."""
         n = self.n
         S = self.S
