@@ -69,12 +69,21 @@ estimates; the manager stops the estimator once a fault is detected.
 Internally the columns are scaled to order one (flows by ``Q_ref``, the
 spool travel by ``y_V_max``...); :meth:`refresh` returns SI values.
 """
+from collections.abc import Iterable, Sequence
 from math import ceil, exp, pi, sqrt
 
 from .dsfi import DSFI, _rotate_in
 
+TYPE_CHECKING = False      # typing.TYPE_CHECKING without importing typing at run time
+if TYPE_CHECKING:
+    from .params import Params
 
-def svf_design(f0, T_0):
+#: one raw sample of the shift register: (p_S, p_A, p_B, y_V, y)
+Sample = tuple[float, float, float, float, float]
+
+
+def svf_design(f0: float, T_0: float) -> tuple[tuple[tuple[float, float], tuple[float, float]],
+                                                tuple[float, float]]:
     """ZOH discretisation of F(s) = w0^2/(s+w0)^2 as x(k+1) = Phi x(k) + Gamma u(k).
 
     State x = (filtered u, its derivative): A = [[0, 1], [-w0^2, -2 w0]], B = (0, w0^2).
@@ -90,7 +99,8 @@ def svf_design(f0, T_0):
     return phi, (1.0 - phi[0][0], -phi[1][0])
 
 
-def _triangularise(rows, targets, n):
+def _triangularise(rows: Iterable[Sequence[float]], targets: Iterable[float],
+                   n: int) -> tuple[list[list[float]], list[float]]:
     """(R, Q^T y) of the rows by Givens rotations (the DSFI's own, without forgetting): R upper
     triangular with R^T R = rows^T rows; rows with targets y."""
     S = [[0.0] * n for _ in range(n)]
@@ -107,7 +117,7 @@ N_PRIOR = 20  # openings per branch at which the commissioned valve curve enters
 class ValveEstimator:
     """Two-branch DSFI estimation of eqs. (10)/(11) on d-delayed, SVF-filtered data."""
 
-    def __init__(self, params):
+    def __init__(self, params: "Params") -> None:
         p = params
         self.A_A = p.A_A
         self.V_0A = p.V_0A
@@ -132,7 +142,7 @@ class ValveEstimator:
         self._prior_design(p)
         self.x = [0.0] * (2 * N_CH)      # filter states, channel c at 2c, 2c+1
         self.started = False
-        self.delay = [None] * max(self.d, 1)   # shift register of the last d raw samples
+        self.delay: list[Sample | None] = [None] * max(self.d, 1)   # shift register of the last d raw samples
         self.k = 0
         self.run = 0                      # consecutive delayed samples with the same y_V sign (+ pos, - neg)
         self.active = True
@@ -144,7 +154,7 @@ class ValveEstimator:
         self.G_AB = self.kappa_A = 0.0
 
     # -- shift register -------------------------------------------------
-    def push(self, p_S, p_A, p_B, y_V, y):
+    def push(self, p_S: float, p_A: float, p_B: float, y_V: float, y: float) -> None:
         """Enter the current sample; process the one of d samples ago (if active)."""
         if not self.active:
             return
@@ -161,12 +171,12 @@ class ValveEstimator:
         if old is not None:
             self._process(*old)
 
-    def stop(self):
+    def stop(self) -> None:
         """Stop estimation for good (switch to the soft sensor, or a detected fault)."""
         self.active = False
 
     # -- one delayed sample ---------------------------------------------
-    def _process(self, p_S, p_A, p_B, y_V, y):
+    def _process(self, p_S: float, p_A: float, p_B: float, y_V: float, y: float) -> None:
         # Runs every sample: the 11 filter channels are written out (no input list, no loop);
         # the arithmetic is that of the plain loop, in the same order (same bits).
         # A written-out hot path, pinned against that loop by
@@ -250,7 +260,7 @@ class ValveEstimator:
                     -V_A * xs[19] * self.kappa_ref / Q_ref, A_A * xs[21] / Q_ref, forget)
 
     # -- prior ------------------------------------------------------------
-    def _prior_design(self, p):
+    def _prior_design(self, p: "Params") -> None:
         """Pseudo-measurement rows of the valve prior, compressed by the DSFI's Givens rotations.
 
         Row i (opening x_i = y_V,i / y_V_max, weight w = 1/N_PRIOR, scaled as the data):
@@ -265,16 +275,16 @@ class ValveEstimator:
         g = sw * sqrt(0.5 * p.p_S_nom) * self._k_valve
         self._prior_scale = sw * sqrt(0.5 * p.p_S_nom) / self.Q_ref    # b_V [SI] -> target
         self._prior_y = [(i + 1) / N_PRIOR * p.y_V_max for i in range(N_PRIOR)]
-        self._prior = {}
+        self._prior: dict[float, list[tuple[float, float, float, float]]] = {}
         for sign in (1.0, -1.0):
             rows = []
             for yv in self._prior_y:
                 x = sign * yv / p.y_V_max
                 rows.append((g, g * x, g * x * x, g * x * x * x))
             self._prior[sign] = rows
-        self._prior_src = None
+        self._prior_src: Sequence[float] | None = None
 
-    def set_prior(self, theta, x0=0.0):
+    def set_prior(self, theta: Sequence[float], x0: float = 0.0) -> None:
         """The valve prior from a parity parameter vector of chamber A (r_2: 14 values, divided by
         A_A, polynomial in the opening beyond the overlap x0; parity.py) for both branches."""
         if theta is self._prior_src:     # parity re-selects its parameters only when T_P moves
@@ -294,13 +304,13 @@ class ValveEstimator:
             est.set_prior([r + [0.0, 0.0] for r in R], c)
 
     # -- results -----------------------------------------------------------
-    def _unscale(self, th):
+    def _unscale(self, th: Sequence[float]) -> tuple[list[float], float, float]:
         b = self.b_ref
         ym = self.y_V_max
         a = [th[0] * b, th[1] * b / ym, th[2] * b / (ym * ym), th[3] * b / (ym * ym * ym)]
         return a, th[4] * self.G_ref, th[5] * self.kappa_ref
 
-    def refresh(self):
+    def refresh(self) -> None:
         """Back substitution of both branches; updates a_pos, a_neg, G_*, kappa_*, ready_* and
         G_AB, kappa_A (the mean over the ready branches), all SI."""
         self.ready_pos = self.pos.ready
@@ -314,7 +324,7 @@ class ValveEstimator:
         self.kappa_A = _mean(K)
 
 
-def _mean(values):
+def _mean(values: list[float]) -> float:
     """The mean of a short list (0.0 if empty), left to right as in every Python version."""
     if not values:
         return 0.0
