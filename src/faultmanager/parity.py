@@ -66,7 +66,15 @@ chamber's area; sets at several fluid temperatures from commissioning
 T_P (clamped at the ends).
 """
 import json
+import os
+from collections.abc import Sequence
 from math import sqrt
+
+TYPE_CHECKING = False      # typing.TYPE_CHECKING without importing typing at run time
+if TYPE_CHECKING:
+    from typing import Any
+
+    from .params import Params
 
 N_RES = 5
 N_THETA = 14
@@ -79,11 +87,11 @@ CHAMBER_NEG = ("A", "A", "B", "B", "A")
 SUPPLY = ("P", "S", "P", "S", None)
 
 
-def _ssqrt(x):
+def _ssqrt(x: float) -> float:
     return sqrt(x) if x >= 0.0 else -sqrt(-x)
 
 
-def nominal_theta(params):
+def nominal_theta(params: "Params") -> list[list[float]]:
     """Parity parameters from nominal data (linear valve, rated flow; no commissioning)."""
     p = params
     a1 = 32.0 / 60000.0 / sqrt(10e5) / p.y_V_max     # b_V = a1 y_V
@@ -98,7 +106,7 @@ def nominal_theta(params):
     return thetas
 
 
-def inv_abs(p_gauge):
+def inv_abs(p_gauge: float) -> float:
     """1 / absolute pressure (bounded below at 0.1 bar absolute)."""
     pa = p_gauge + P_ATM
     return 1.0 / (pa if pa > 1e4 else 1e4)
@@ -107,13 +115,13 @@ def inv_abs(p_gauge):
 class ParitySet:
     """Temperature-dependent parameter sets, linearly interpolated in T_P."""
 
-    def __init__(self, temperatures, thetas):
+    def __init__(self, temperatures: Sequence[float], thetas: Sequence[Sequence[Sequence[float]]]) -> None:
         # thetas[t][i] = 12 floats of residual i at temperatures[t]
         order = sorted(range(len(temperatures)), key=lambda t: temperatures[t])
         self.T = [float(temperatures[t]) for t in order]
         self.thetas = [[[float(v) for v in thetas[t][i]] for i in range(N_RES)] for t in order]
 
-    def at(self, T_P):
+    def at(self, T_P: float) -> list[list[float]]:
         T = self.T
         if len(T) == 1 or T_P <= T[0]:
             return [list(th) for th in self.thetas[0]]
@@ -128,17 +136,17 @@ class ParitySet:
         return [[om * a + w * b for a, b in zip(lo[i], hi[i])] for i in range(N_RES)]
 
 
-def load_commissioning(path):
+def load_commissioning(path: str | os.PathLike[str]) -> "dict[str, Any]":
     """Read a commissioning file; returns the dict (written by servoaxis commission)."""
     with open(path) as f:
-        data = json.load(f)
+        data: dict[str, Any] = json.load(f)
     return data
 
 
 class ParityBank:
     """The five windowed residuals, updated once per sample."""
 
-    def __init__(self, params, parity_set, T_step=0.05, overlap=0.0):
+    def __init__(self, params: "Params", parity_set: ParitySet, T_step: float = 0.05, overlap: float = 0.0) -> None:
         self.p = params
         self.x0 = float(overlap)
         self.W = int(params.W)
@@ -146,17 +154,21 @@ class ParityBank:
             raise ValueError("W must be >= 1")
         self.set = parity_set
         self.T_step = T_step
-        self.T_used = None
-        self.theta = None
+        self.T_used: float | None = None
+        # theta, yring, prev (and yringL) are None only until the first step() sets them, before
+        # anything reads them: declared with the type they have from then on (the type: ignores;
+        # mypy cannot follow step's tests of T_used and ``first``)
+        self.theta: list[list[float]] = None  # type: ignore[assignment]  # the parameter set at T_used
         # the temperature that selects the parameter set: T_P low-passed (time constant tau_T)
         tau = float(getattr(params, "tau_T", 0.0) or 0.0)
         self.a_T = params.T_0 / (tau + params.T_0)
-        self.T_f = None
+        self.T_f: float | None = None
         self.inc = [[0.0] * self.W for _ in range(N_RES)]   # ring of increments
         self.sums = [0.0] * N_RES
-        self.yring = None
+        self.yring: list[float] = None  # type: ignore[assignment]  # y of the last W samples
         self.k = 0
-        self.prev = None                                    # (p_A, p_B) of the last sample
+        # (p_A, p_B, 1/p_abs of A, 1/p_abs of B) of the last sample
+        self.prev: tuple[float, float, float, float] = None  # type: ignore[assignment]
         self.f_prev = [0.0] * N_RES                         # flow part of the last increment
         self.r = [0.0] * N_RES
         self.dring = [0.0] * self.W                         # |dyhat_2| per sample
@@ -173,9 +185,9 @@ class ParityBank:
             self.cumring = [[0.0] * self.WL for _ in range(N_RES)]
             self.cumD = 0.0
             self.cumDring = [0.0] * self.WL
-            self.yringL = None
+            self.yringL: list[float] = None  # type: ignore[assignment]  # y of the last W_long samples
 
-    def step(self, p_S, p_P, p_A, p_B, T_P, y_V, y):
+    def step(self, p_S: float, p_P: float, p_A: float, p_B: float, T_P: float, y_V: float, y: float) -> list[float]:
         """One sample; returns r (the list :attr:`r`, updated in place).
 
         A written-out hot path (the regressor columns and the window sums inlined):
