@@ -24,8 +24,15 @@ The degrees (all pure functions):
 * :func:`memory_degree`: the degree from the direction memory, both directions;
 * :func:`fit`: the mean fit of a pattern, for the tie-break.
 """
+from collections.abc import Iterable, Sequence
+
 from .classes import INDEX, POSITION_SENSOR_CLASSES, TABLE_CLASSES
 from .symptoms import DEC, INC, NORM, NOT_DEC, NOT_INC
+
+TYPE_CHECKING = False      # typing.TYPE_CHECKING without importing typing at run time
+if TYPE_CHECKING:
+    from . import memory
+    from .tables import Table
 
 #: the pair of classes the paper's Table 1 cannot separate (identical rows); either one counts
 #: as an unambiguous diagnosis against the other (both degrees are reported)
@@ -37,10 +44,11 @@ _ENTRY_INDEX = {-1: DEC, 0: NORM, 1: INC, 0.5: NOT_DEC, -0.5: NOT_INC}
 _RELAX = {DEC: NOT_INC, INC: NOT_DEC}
 
 Pattern = tuple[tuple[int, int], ...]
+#: per residual its five memberships (symptoms.DEC ... NOT_INC): the diagnoser's current ones or a memory's
 Mus = list[list[float]] | list[tuple[float, float, float, float, float]]
 
 
-def compile_pattern(pattern) -> Pattern:
+def compile_pattern(pattern: Iterable[float | None]) -> Pattern:
     """A pattern (entries -1, 0, 1, +-0.5, None) as a tuple of (residual, membership index)."""
     out = []
     for i, e in enumerate(pattern):
@@ -66,7 +74,7 @@ class Rule:
     __slots__ = ("index", "pos", "neg", "symmetric", "is_position", "partner", "relaxed", "strong",
                  "all_strong")
 
-    def __init__(self, name: str, pos, neg) -> None:
+    def __init__(self, name: str, pos: Sequence[float | None], neg: Sequence[float | None]) -> None:
         self.index = INDEX[name]
         self.pos = compile_pattern(pos)
         self.neg = compile_pattern(neg)
@@ -80,15 +88,15 @@ class Rule:
         #: position-sensor fault
         self.all_strong = len(self.pos) == 5 and all(j in (DEC, INC) for _, j in self.pos)
 
-    def __getstate__(self):
+    def __getstate__(self) -> dict[str, object]:
         return {k: getattr(self, k) for k in self.__slots__}
 
-    def __setstate__(self, state):
+    def __setstate__(self, state: dict[str, object]) -> None:
         for k, v in state.items():
             setattr(self, k, v)
 
 
-def compile_table(table: dict, skip_position: bool = False) -> list[Rule]:
+def compile_table(table: "Table", skip_position: bool = False) -> list[Rule]:
     """The rules of a direction-resolved table ``{class: {"pos": row, "neg": row}}``, in table
     order; a class whose row has no entry at all gives no rule (no evidence for it)."""
     rules = []
@@ -103,7 +111,7 @@ def compile_table(table: dict, skip_position: bool = False) -> list[Rule]:
     return rules
 
 
-def rule_degree(pattern: Pattern, mus) -> float:
+def rule_degree(pattern: Pattern, mus: Mus) -> float:
     """Fuzzy AND (minimum) of the memberships the pattern asks for; 1 for an empty pattern."""
     d = 1.0
     for i, j in pattern:
@@ -113,7 +121,7 @@ def rule_degree(pattern: Pattern, mus) -> float:
     return d
 
 
-def current_degree(rule: Rule, mus, mus_s, fused: bool, mu_eq: float) -> float:
+def current_degree(rule: Rule, mus: Mus, mus_s: Mus, fused: bool, mu_eq: float) -> float:
     """Degree of a rule with one pattern for both directions on the current residuals.
 
     ``mus``: the memberships of the fused deflections, ``mus_s`` those of the short window
@@ -130,7 +138,7 @@ def current_degree(rule: Rule, mus, mus_s, fused: bool, mu_eq: float) -> float:
 
 
 def memory_degree(pos: Pattern, neg: Pattern, rl: tuple[Pattern, Pattern], st: tuple[Pattern, Pattern],
-                  mem_mus, hit) -> float:
+                  mem_mus: "memory.Mus", hit: Sequence[bool]) -> float:
     """Degree of a class from a direction memory: the rule of each seen direction (strong entries
     relaxed to weak where that direction raised no symptom), and some strong entry of a direction
     with a symptom met (positive evidence: weak and '0' entries alone diagnose nothing)."""
@@ -158,7 +166,7 @@ def memory_degree(pos: Pattern, neg: Pattern, rl: tuple[Pattern, Pattern], st: t
     return ev if ev < d else d
 
 
-def fit(pattern: Pattern, mus) -> tuple[float, int]:
+def fit(pattern: Pattern, mus: Mus | None) -> tuple[float, int]:
     """Sum of the fit of a pattern's entries and their number (tie-break): strong and '0'
     entries their membership, a weak entry half its 'not opposite' and half its 'same sign'
     membership, so a residual that stays normal fits a '0' better than a weak entry (a p_B
@@ -177,7 +185,8 @@ def fit(pattern: Pattern, mus) -> tuple[float, int]:
     return s, len(pattern)
 
 
-def memory_fit(rule_pos: Pattern, rule_neg: Pattern, rl: tuple[Pattern, Pattern], mem_mus, hit) -> tuple[float, int]:
+def memory_fit(rule_pos: Pattern, rule_neg: Pattern, rl: tuple[Pattern, Pattern], mem_mus: "memory.Mus",
+               hit: Sequence[bool]) -> tuple[float, int]:
     """The fit of a class over both directions of a memory (relaxed where a direction raised no
     symptom, as in :func:`memory_degree`)."""
     a, na = fit(rule_pos if hit[0] else rl[0], mem_mus[0])
