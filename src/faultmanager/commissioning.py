@@ -13,10 +13,40 @@ file's (and with them the file's spread bound and long window, which belong
 to the file's thresholds); without a file the nominal model and wide
 thresholds are used, with a warning.
 """
+import os
 import warnings
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, replace
 
 from .parity import ParitySet, load_commissioning, nominal_theta
+
+#: thresholds (floors or slopes) of r_1 ... r_5: one flat row (one regime for all windows) or one row per
+#: regime (faultmanager.regimes)
+PerRegime = Sequence[float] | Sequence[Sequence[float]]
+
+TYPE_CHECKING = False      # typing.TYPE_CHECKING without importing typing at run time
+if TYPE_CHECKING:
+    from typing import Any, TypedDict
+
+    from .envelope import EnvelopeData
+    from .params import Params
+
+    class LongWindow(TypedDict):
+        """The long window's thresholds (a file commissioned with the Params' W_long)."""
+
+        thresholds: PerRegime
+        slopes: PerRegime
+        spread: list[tuple[float, float]]   #: (s0, s1) per regime
+        W: int
+
+    class SpoolFit(TypedDict):
+        """The ``spool`` entry of a commissioning file: the fitted drive and its residual's thresholds."""
+
+        f_V: float
+        zeta_V: float
+        y_V_max: float
+        y_V_threshold: float
+        y_V_threshold_slope: float
 
 #: what a commissioning file says it is; a file of another format or version is refused
 FORMAT = "servoaxis-commissioning"
@@ -30,12 +60,12 @@ class CommissioningError(ValueError):
     """A commissioning file that this core cannot use; the message names the field."""
 
 
-def geometry_of(p) -> dict:
+def geometry_of(p: "Params") -> dict[str, float]:
     """The geometry fields of Params ``p`` as a commissioning file records them."""
     return {k: float(getattr(p, k)) for k in GEOMETRY}
 
 
-def check_file(data, p, path) -> None:
+def check_file(data: "dict[str, Any]", p: "Params", path: str | os.PathLike[str]) -> None:
     """Refuse a file of another format or version, or one whose geometry contradicts ``p``."""
     fmt, version = data.get("format"), data.get("version")
     if fmt != FORMAT or version != VERSION:
@@ -62,17 +92,17 @@ class Commissioned:
 
     parity_set: ParitySet
     overlap: float
-    thresholds: list
-    slopes: list
-    spread: tuple | None
-    long: dict | None
+    thresholds: PerRegime             #: per regime once resolve() has applied the Params
+    slopes: PerRegime | None          #: likewise (None: none given, resolve() makes them zeros)
+    spread: list[tuple[float, float]] | None    #: (s0, s1) per regime; None: 2 max thr_i
+    long: "LongWindow | None"
     from_file: bool
-    envelope: dict | None = None      #: the region the model was fitted on (faultmanager.envelope)
-    spool: dict | None = None         #: the fitted spool drive and its residual's thresholds
-    regime_edges: tuple = ()          #: opening classes of the thresholds' regimes (faultmanager.regimes)
+    envelope: "EnvelopeData | None" = None  #: the region the model was fitted on (faultmanager.envelope)
+    spool: "SpoolFit | None" = None   #: the fitted spool drive and its residual's thresholds
+    regime_edges: tuple[float, ...] = ()  #: opening classes of the thresholds' regimes (faultmanager.regimes)
 
 
-def spool_params(p, spool):
+def spool_params(p: "Params", spool: "SpoolFit | None") -> "Params":
     """Params for the spool residual: the commissioned drive and thresholds where the file has them
     (recorded with u), else the parameters' data-sheet values. The commissioned floor and slope are
     never below the data-sheet ones (y_V_threshold, y_V_threshold_slope): the drive may drift with
@@ -85,22 +115,22 @@ def spool_params(p, spool):
                    y_V_threshold_slope=max(float(spool["y_V_threshold_slope"]), p.y_V_threshold_slope))
 
 
-def params_from_file(path, **overrides):
+def params_from_file(path: str | os.PathLike[str], **overrides: object) -> "Params":
     """Params whose geometry (and T_0) are those of the commissioning file ``path``."""
     from .params import Params
 
     data = load_commissioning(path)
     p = Params(commissioning_file=str(path), T_0=float(data.get("T_0", 1e-3)))
-    values = {k: float(v) for k, v in data.get("geometry", {}).items() if k in GEOMETRY}
+    values: dict[str, Any] = {k: float(v) for k, v in data.get("geometry", {}).items() if k in GEOMETRY}
     values.update(overrides)
     return replace(p, **values)
 
 
-def _from_file(data, p, path):
+def _from_file(data: "dict[str, Any]", p: "Params", path: str | os.PathLike[str]) -> Commissioned:
     check_file(data, p, path)
     spread = (list(zip(_flat(data["spread_threshold"]), _flat(data.get("spread_slope", 0.0))))
               if "spread_threshold" in data else None)
-    long = None             # the long window's thresholds (only from a file commissioned with W_long)
+    long: LongWindow | None = None  # the long window's thresholds (only from a file commissioned with W_long)
     if p.W_long and int(data.get("W_long", 0)) == int(p.W_long) and "long_thresholds" in data:
         long = {"thresholds": data["long_thresholds"], "slopes": data["long_threshold_slopes"],
                 "spread": list(zip(_flat(data["long_spread_threshold"]), _flat(data["long_spread_slope"]))),
@@ -110,17 +140,17 @@ def _from_file(data, p, path):
                         data.get("envelope"), data.get("spool"), tuple(data.get("regime_edges", ())))
 
 
-def _nominal(p):
+def _nominal(p: "Params") -> Commissioned:
     warnings.warn("no commissioning data: nominal parity parameters and thresholds", stacklevel=3)
     return Commissioned(ParitySet([313.15], [nominal_theta(p)]), 0.0, [1e-3 * p.W / 50.0] * 5, [0.2] * 5,
                         None, None, False)
 
 
-def resolve(p) -> Commissioned:
+def resolve(p: "Params") -> Commissioned:
     """The commissioned model for ``Params`` p: its file (or the packaged one), then p's overrides."""
     path = p.commissioning_path()
     try:
-        data = load_commissioning(path)
+        data: dict[str, Any] | None = load_commissioning(path)
     except FileNotFoundError:
         if p.commissioning_file:
             raise
@@ -143,12 +173,12 @@ def resolve(p) -> Commissioned:
     return c
 
 
-def _flat(v):
+def _flat(v: float | list[float] | tuple[float, ...]) -> list[float]:
     """A per-regime list of floats (a single float is one regime)."""
     return [float(x) for x in v] if isinstance(v, (list, tuple)) else [float(v)]
 
 
-def _rows(values):
+def _rows(values: "Iterable[Any]") -> list[list[float]]:
     """Per-regime rows of 5 floats (a flat list of 5 is one row)."""
     values = list(values)
     if values and not isinstance(values[0], (list, tuple)):
