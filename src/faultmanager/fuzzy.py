@@ -80,13 +80,29 @@ from .symptoms import (
 )
 from .tables import paper_table_undirected, physics_table
 
+TYPE_CHECKING = False      # typing.TYPE_CHECKING without importing typing at run time
+if TYPE_CHECKING:
+    from collections.abc import Iterable
+    from typing import Any, TypedDict
+
+    from .commissioning import LongWindow, PerRegime
+    from .tables import Table
+
+    class LongConfig(TypedDict):
+        """The long window as the diagnoser reads it (:func:`_long_config`)."""
+
+        thr0: list[list[float]]
+        thr1: list[list[float]]
+        spread: list[tuple[float, float]] | None   #: not None: a long window has its spread bound
+        W: int
+
 __all__ = ["AMBIGUOUS", "Diagnoser", "memberships", "memberships5", "paper_table_undirected", "physics_table"]
 
 _CODES = [c for c, _ in CLASSES]
 _UNKNOWN = INDEX["unknown"]
 
 
-def per_regime(values, n=N_RES):
+def per_regime(values: "Iterable[Any]", n: int = N_RES) -> list[list[float]]:
     """Thresholds per regime (faultmanager.regimes): a list of lists of ``n`` floats; one flat list
     of ``n`` floats is one regime for all windows."""
     values = list(values)
@@ -95,14 +111,14 @@ def per_regime(values, n=N_RES):
     return [[float(v) for v in row] for row in values]
 
 
-def _spreads(spread):
+def _spreads(spread: "PerRegime | None") -> list[tuple[float, float]] | None:
     """The spread bound (s0, s1) per regime, or None (the old bound 2 max_i thr_i)."""
     if spread is None:
         return None
     return [(float(a), float(b)) for a, b in per_regime(spread, 2)]
 
 
-def _long_config(long):
+def _long_config(long: "LongWindow | None") -> "LongConfig | None":
     """The long window (parity.py): None, or a dict with thresholds/slopes (thr_L = c0 + c1 D_L)
     and spread (s0, s1), each per regime of the long window, and W_long (the direction must have
     lasted that long before a long deflection enters the direction memory)."""
@@ -115,9 +131,11 @@ def _long_config(long):
 class Diagnoser:
     """Symptoms, fuzzy degrees of every class, and the diagnosis."""
 
-    def __init__(self, thresholds, table, level=0.5, width=0.15, settle=50, latch=True, y_V_min=2e-5,
-                 slopes=None, margin=0.3, dwell=25, spread=None, long=None, long_table=None, tie_dwell=None,
-                 level_alone=None):
+    def __init__(self, thresholds: "PerRegime", table: "Table", level: float = 0.5, width: float = 0.15,
+                 settle: int = 50, latch: bool = True, y_V_min: float = 2e-5, slopes: "PerRegime | None" = None,
+                 margin: float = 0.3, dwell: int = 25, spread: "PerRegime | None" = None,
+                 long: "LongWindow | None" = None, long_table: "Table | None" = None, tie_dwell: int | None = None,
+                 level_alone: float | None = None) -> None:
         # thresholds thr_i = c0_i + c1_i D of the short window per regime of the window
         # (faultmanager.regimes), and the bound of the residual spread max(r) - min(r) for the
         # position-sensor rules: (s0, s1) of s_thr = s0 + s1 D per regime from fault-free data
@@ -145,8 +163,10 @@ class Diagnoser:
         # the long window's own table (servoaxis symptom-table on r_L): the long direction memory is
         # read against it while the short window's memory holds no symptom; None: unused
         self.long_patterns = long_table is not None and self.long is not None
-        self.rulesL = {rule.index: rule for rule in compile_table(long_table, skip_position=True)} \
-            if self.long_patterns else {}
+        # (long_patterns implies long_table is not None, which mypy cannot see through the flag)
+        self.rulesL = ({rule.index: rule for rule in
+                        compile_table(long_table, skip_position=True)}  # type: ignore[arg-type]
+                       if self.long_patterns else {})
         self._position = [False] * len(CLASSES)
         for rule in self.rules:
             self._position[rule.index] = rule.is_position
@@ -177,7 +197,9 @@ class Diagnoser:
         self._direct_zeros = [0.0] * len(DIRECT_CLASSES)
 
     # ------------------------------------------------------------------ one sample
-    def step(self, r, y_V, direct_class=None, D=0.0, rL=None, DL=0.0, regime=0, regime_long=0, valid=True):
+    def step(self, r: list[float], y_V: float, direct_class: str | None = None, D: float = 0.0,
+             rL: list[float] | None = None, DL: float = 0.0, regime: int = 0, regime_long: int = 0,
+             valid: bool = True) -> None:
         """One sample: residuals r, spool travel y_V, a class diagnosed without the rules (an
         invalid sensor, the spool sensor's own residual; None: none),
         and D, the distance travelled in the residual window (adaptive thresholds); rL, DL: the
@@ -215,7 +237,8 @@ class Diagnoser:
         deg[_UNKNOWN] = (1.0 - best) if detected and direct_class is None else 0.0
         self._decide(direct_class, detected, best_i, best, second)
 
-    def _long_deflections(self, rL, DL, run, regime):
+    def _long_deflections(self, rL: list[float] | None, DL: float, run: int,
+                          regime: int) -> tuple[list[float] | None, bool]:
         """(z_L or None, the long window lies wholly in one direction) of this sample."""
         lg = self.long
         if lg is None or rL is None:
@@ -226,7 +249,7 @@ class Diagnoser:
         W_long = lg["W"]
         return zL, run >= W_long or -run >= W_long
 
-    def _detection(self, detected_now):
+    def _detection(self, detected_now: bool) -> bool:
         """Latched (single-fault assumption) or the current symptoms; without latch a detection
         that clears forgets the direction memory."""
         if self.latch:
@@ -238,20 +261,21 @@ class Diagnoser:
         self.detected = detected
         return detected
 
-    def _spread_bound(self, D, regime):
+    def _spread_bound(self, D: float, regime: int) -> float:
         sp = self.spread
         if sp is None:
             return 2.0 * max(max(self.thr), 0.0)
         s0, s1 = sp[regime]
         return s0 + s1 * D
 
-    def _long_spread_bound(self, DL, regime):
+    def _long_spread_bound(self, DL: float, regime: int) -> float:
         if self.long is None:
             return 1.0
-        s0, s1 = self.long["spread"][regime]
+        # the long window's spread is never None (LongWindow.spread is a list, _spreads keeps it one)
+        s0, s1 = self.long["spread"][regime]  # type: ignore[index]
         return s0 + s1 * DL
 
-    def _class_degrees(self, detected, ff, fused, mu_eq):
+    def _class_degrees(self, detected: bool, ff: float, fused: bool, mu_eq: float) -> tuple[int, float, float]:
         """Every rule's degree into self.degrees; returns (best class index, its degree, the
         runner-up's degree; its ambiguity partner apart). A position-sensor class at level takes
         precedence over every other (equal residuals): it is ranked one above them."""
@@ -262,7 +286,7 @@ class Diagnoser:
         mus_s = [memberships5(v, self.w) for v in self._zm] if fused else mus
         if detected:
             rules = self.rules
-            mem_deg = self._memory_degrees()
+            mem_deg: list[float] | None = self._memory_degrees()
         else:
             rules = self._rules_undetected
             mem_deg = None
@@ -293,7 +317,7 @@ class Diagnoser:
             second = 0.0
         return best_i, best, second
 
-    def _memory_degrees(self):
+    def _memory_degrees(self) -> list[float]:
         """Per class index the degree from the direction memories (-1: none): the short memory
         against the table, the long memory against the long table while only it holds a symptom,
         and the minimum of both once both hold one (docs/core.md, "Long window").
@@ -306,7 +330,7 @@ class Diagnoser:
         use_long, both_mem = self.use_long, self.both_mem
         key = (mem.version, use_long, both_mem)
         if key == self._mem_key:
-            return self._mem_cache
+            return self._mem_cache  # type: ignore[return-value]  # set together with _mem_key (below)
         out = [-1.0] * len(self.degrees)
         for rule in self.rules:
             if rule.is_position:
@@ -314,7 +338,9 @@ class Diagnoser:
             ci = rule.index
             d_mem = -1.0
             if mem.any_seen and not use_long:
-                d_mem = memory_degree(rule.pos, rule.neg, rule.relaxed, rule.strong, mem.mus, mem.hit)
+                # mem.mus: computed by the memory's first update, so not None once a direction is seen
+                d_mem = memory_degree(rule.pos, rule.neg, rule.relaxed, rule.strong,
+                                      mem.mus, mem.hit)  # type: ignore[arg-type]
             if use_long or both_mem:
                 rL = self.rulesL.get(ci)
                 if rL is not None:
@@ -326,16 +352,16 @@ class Diagnoser:
         return out
 
     # the cache of _memory_degrees is derived data: not pickled, rebuilt on first use
-    _mem_key = None
-    _mem_cache = None
+    _mem_key: tuple[int, bool, bool] | None = None
+    _mem_cache: list[float] | None = None
 
-    def __getstate__(self):
+    def __getstate__(self) -> dict[str, object]:
         state = self.__dict__.copy()
         state.pop("_mem_key", None)
         state.pop("_mem_cache", None)
         return state
 
-    def _decide(self, direct_class, detected, best_i, best, second):
+    def _decide(self, direct_class: str | None, detected: bool, best_i: int, best: float, second: float) -> None:
         mem = self.memory
         both = (mem.seenL[0] and mem.seenL[1]) if self.use_long else (mem.seen[0] and mem.seen[1])
         code, latched, self.candidate, self.cand_n = decide(
@@ -347,7 +373,7 @@ class Diagnoser:
             self.fault_class = code
             self.latched = latched
 
-    def _tie_break(self):
+    def _tie_break(self) -> tuple[int, bool]:
         """Among the classes with degree >= level, the best mean fit over both directions, if it
         leads the runner-up's fit by margin / 3. Returns (class index, decided). With the long
         window's memory in use (both memories), the fits of the two memories (each against its
@@ -362,7 +388,8 @@ class Diagnoser:
                 continue
             # the short memory's fit counts always (below threshold it still tells '0' from a weak
             # entry: a p_A offset leaves r_3/r_4 normal where internal leakage raises them)
-            f, n = memory_fit(rule.pos, rule.neg, rule.relaxed, mem.mus, mem.hit)
+            # mem.mus is not None: the tie-break runs only with both directions seen (decide, rule 6)
+            f, n = memory_fit(rule.pos, rule.neg, rule.relaxed, mem.mus, mem.hit)  # type: ignore[arg-type]
             rL = self.rulesL.get(ci) if both else None
             if rL is not None:     # f + a + b in this order (the sums of the fits are compared)
                 hit = mem.hitL
