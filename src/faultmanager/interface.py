@@ -2,8 +2,16 @@
 interface (INTERFACE.md), for every host of the core: the FMU facade and the
 harness's direct mode both map through here, so the two cannot disagree.
 """
+from collections.abc import Callable, Iterable, Mapping
+
 from .classes import CLASSES
 from .params import Params
+
+TYPE_CHECKING = False      # typing.TYPE_CHECKING without importing typing at run time
+if TYPE_CHECKING:
+    from typing import Any
+
+    from .manager import Manager
 
 #: output name -> expression on the Manager ``m`` that gives its value, in
 #: the order the harness records them
@@ -22,12 +30,14 @@ _RENAMED = {"lambda": "lambda_"}
 _THRESHOLDS = tuple(f"threshold_{i}" for i in range(1, 6))
 
 
-def output_getter(names):
+def output_getter(names: Iterable[str]) -> Callable[["Manager"], tuple[float, ...]]:
     """A function ``m -> tuple`` of the outputs ``names`` (compiled once, one call per sample)."""
-    return eval("lambda m: (" + ", ".join(OUTPUTS[n] for n in names) + ",)")  # noqa: S307 - our own table
+    # eval gives Any: the lambda compiled from OUTPUTS returns the named Real/Integer/Boolean outputs
+    return eval(  # type: ignore[no-any-return]  # noqa: S307 - our own table
+        "lambda m: (" + ", ".join(OUTPUTS[n] for n in names) + ",)")
 
 
-def params_from_interface(values):
+def params_from_interface(values: "Mapping[str, Any]") -> Params:
     """``Params`` from parameter values under the interface's names ``{name: value}``
     (``lambda`` -> ``lambda_``; ``threshold_1`` ... ``threshold_5`` -> ``thresholds``,
     all zero meaning "from the commissioning data")."""
