@@ -16,7 +16,8 @@ from collections.abc import Iterable, Sequence
 
 TYPE_CHECKING = False      # typing.TYPE_CHECKING without importing typing at run time
 if TYPE_CHECKING:
-    import numpy as np
+    # not "as np": a module-level np would change how CPython compiles window_regimes' np.f() calls
+    import numpy
     import numpy.typing as npt
 
 EDGES = (0.1, 0.35, 0.9)
@@ -70,7 +71,7 @@ class RegimeTracker:
 
 
 def window_regimes(y_V: "npt.ArrayLike", W: int, y_V_max: float,
-                   edges: Sequence[float] = EDGES) -> "npt.NDArray[np.int_]":
+                   edges: Sequence[float] = EDGES) -> "npt.NDArray[numpy.int_]":
     """The regime of the window ending at every sample of a recording (numpy; commissioning)."""
     import numpy as np
 
