@@ -161,9 +161,11 @@ def record(samples: Iterable[Sequence[float]], A_A: float, A_B: float, y_V_max: 
         c = cells[key][j]
         cells[key][j] = [d_in, d_in, d_out, d_out, D] if c is None else [
             min(c[0], d_in), max(c[1], d_in), min(c[2], d_out), max(c[3], d_out), max(c[4], D)]
-    return {"T_P": [T_lo, T_hi], "p_L": [p_lo, p_hi], "p_chamber_min": p_min, "travel_max": D_max, "cells": cells, "opening_edges": list(OPENING_EDGES),
+    return {"T_P": [T_lo, T_hi], "p_L": [p_lo, p_hi], "p_chamber_min": p_min, "travel_max": D_max, "cells": cells,
+            "opening_edges": list(OPENING_EDGES),
             "rule": "inside: T_P (low-passed) within T_P, p_L within p_L, p_A and p_B above p_chamber_min, "
                     "the model's travel in the window D at most travel_max, "
                     "and with the spool open the inlet "
-                    "and outlet edge drops within the cell of its direction and opening bin and D at most its largest there; every range "
+                    "and outlet edge drops within the cell of its direction and opening bin and D at most its largest "
+                    "there; every range "
                     f"widened by {REL_MARGIN:g} of its span, at least {P_MARGIN / 1e5:g} bar ({T_MARGIN:g} K)"}
