@@ -15,20 +15,17 @@ thresholds are used, with a warning.
 """
 import os
 import warnings
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable
 from dataclasses import dataclass, replace
 
 from .parity import ParitySet, load_commissioning, nominal_theta
-
-#: thresholds (floors or slopes) of r_1 ... r_5: one flat row (one regime for all windows) or one row per
-#: regime (faultmanager.regimes)
-PerRegime = Sequence[float] | Sequence[Sequence[float]]
 
 TYPE_CHECKING = False      # typing.TYPE_CHECKING without importing typing at run time
 if TYPE_CHECKING:
     from typing import Any, TypedDict
 
     from .envelope import EnvelopeData
+    from .fuzzy import PerRegime
     from .params import Params
 
     class LongWindow(TypedDict):
@@ -92,8 +89,8 @@ class Commissioned:
 
     parity_set: ParitySet
     overlap: float
-    thresholds: PerRegime             #: per regime once resolve() has applied the Params
-    slopes: PerRegime | None          #: likewise (None: none given, resolve() makes them zeros)
+    thresholds: "PerRegime"           #: per regime once resolve() has applied the Params
+    slopes: "PerRegime | None"        #: likewise (None: none given, resolve() makes them zeros)
     spread: list[tuple[float, float]] | None    #: (s0, s1) per regime; None: 2 max thr_i
     long: "LongWindow | None"
     from_file: bool

@@ -63,6 +63,8 @@ Long window (Params.W_long): its direction memory is read against its own derive
 window and a lead of ``margin`` are required, no tie-break), and as the minimum of the two degrees per
 class once both memories hold a symptom (see docs/core.md).
 """
+from collections.abc import Iterable, Sequence
+
 from .classes import CLASSES, DIRECT_CLASSES, INDEX
 from .decision import decide
 from .memory import DirectionMemory
@@ -78,15 +80,13 @@ from .symptoms import (
     memberships5,
     spool_run,
 )
-from .tables import paper_table_undirected, physics_table
+from .tables import Table, paper_table_undirected, physics_table
 
 TYPE_CHECKING = False      # typing.TYPE_CHECKING without importing typing at run time
 if TYPE_CHECKING:
-    from collections.abc import Iterable
     from typing import Any, TypedDict
 
-    from .commissioning import LongWindow, PerRegime
-    from .tables import Table
+    from .commissioning import LongWindow
 
     class LongConfig(TypedDict):
         """The long window as the diagnoser reads it (:func:`_long_config`)."""
@@ -97,6 +97,10 @@ if TYPE_CHECKING:
         W: int
 
 __all__ = ["AMBIGUOUS", "Diagnoser", "memberships", "memberships5", "paper_table_undirected", "physics_table"]
+
+#: thresholds (floors or slopes) of r_1 ... r_5, or spread bounds (s0, s1): one flat row (one regime for
+#: all windows) or one row per regime (faultmanager.regimes); :func:`per_regime` makes it per regime
+PerRegime = Sequence[float] | Sequence[Sequence[float]]
 
 _CODES = [c for c, _ in CLASSES]
 _UNKNOWN = INDEX["unknown"]
@@ -111,7 +115,7 @@ def per_regime(values: "Iterable[Any]", n: int = N_RES) -> list[list[float]]:
     return [[float(v) for v in row] for row in values]
 
 
-def _spreads(spread: "PerRegime | None") -> list[tuple[float, float]] | None:
+def _spreads(spread: PerRegime | None) -> list[tuple[float, float]] | None:
     """The spread bound (s0, s1) per regime, or None (the old bound 2 max_i thr_i)."""
     if spread is None:
         return None
@@ -131,15 +135,13 @@ def _long_config(long: "LongWindow | None") -> "LongConfig | None":
 class Diagnoser:
     """Symptoms, fuzzy degrees of every class, and the diagnosis."""
 
-    def __init__(self, thresholds: "PerRegime", table: "Table", level: float = 0.5, width: float = 0.15,
-                 settle: int = 50, latch: bool = True, y_V_min: float = 2e-5, slopes: "PerRegime | None" = None,
-                 margin: float = 0.3, dwell: int = 25, spread: "PerRegime | None" = None,
-                 long: "LongWindow | None" = None, long_table: "Table | None" = None, tie_dwell: int | None = None,
-                 level_alone: float | None = None) -> None:
-        # thresholds thr_i = c0_i + c1_i D of the short window per regime of the window
-        # (faultmanager.regimes), and the bound of the residual spread max(r) - min(r) for the
-        # position-sensor rules: (s0, s1) of s_thr = s0 + s1 D per regime from fault-free data
-        # (commissioning); None: 2 max_i thr_i
+    def __init__(self, thresholds: PerRegime, table: Table, level: float = 0.5, width: float = 0.15, settle: int = 50,
+                 latch: bool = True, y_V_min: float = 2e-5, slopes: PerRegime | None = None, margin: float = 0.3,
+                 dwell: int = 25, spread: PerRegime | None = None, long: "LongWindow | None" = None,
+                 long_table: Table | None = None, tie_dwell: int | None = None, level_alone: float | None = None):
+        # thresholds thr_i = c0_i + c1_i D of the short window per regime of the window (faultmanager.regimes),
+        # and the bound of the residual spread max(r) - min(r) for the position-sensor rules: (s0, s1) of
+        # s_thr = s0 + s1 D per regime from fault-free data (commissioning); None: 2 max_i thr_i
         self.thr0 = per_regime(thresholds)
         self.thr1 = per_regime(slopes) if slopes is not None else [[0.0] * N_RES for _ in self.thr0]
         self.thr = list(self.thr0[0])
@@ -160,12 +162,10 @@ class Diagnoser:
         # above 0 (the others need the direction memory): the rest is skipped then (see step)
         self._rules_undetected = [rule for rule in self.rules if rule.symmetric]
         self._zero_undetected = [rule.index for rule in self.rules if not rule.symmetric]
-        # the long window's own table (servoaxis symptom-table on r_L): the long direction memory is
-        # read against it while the short window's memory holds no symptom; None: unused
+        # the long window's own table (servoaxis symptom-table on r_L): the long direction memory is read against it
+        # while the short window's memory holds no symptom; None: unused (long_patterns implies one; mypy cannot see it)
         self.long_patterns = long_table is not None and self.long is not None
-        # (long_patterns implies long_table is not None, which mypy cannot see through the flag)
-        self.rulesL = ({rule.index: rule for rule in
-                        compile_table(long_table, skip_position=True)}  # type: ignore[arg-type]
+        self.rulesL = ({rule.index: rule for rule in compile_table(long_table, skip_position=True)}  # type: ignore[arg-type]
                        if self.long_patterns else {})
         self._position = [False] * len(CLASSES)
         for rule in self.rules:
