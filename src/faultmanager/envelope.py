@@ -32,6 +32,24 @@ The residuals integrate over their windows, so the model vouches for a residual
 only when every sample of its window was inside: :class:`Validity` holds
 ``model_valid`` false for W_long samples after the last sample outside.
 """
+from collections.abc import Iterable, Sequence
+
+TYPE_CHECKING = False      # typing.TYPE_CHECKING without importing typing at run time
+if TYPE_CHECKING:
+    from typing import TypedDict
+
+    class EnvelopeData(TypedDict):
+        """The ``envelope`` entry of a commissioning file (:func:`record`)."""
+
+        T_P: list[float]                                #: [lo, hi]
+        p_L: list[float]                                #: [lo, hi]
+        p_chamber_min: float
+        travel_max: float
+        #: per direction and opening bin: [inlet lo, inlet hi, outlet lo, outlet hi, largest D] or None
+        cells: dict[str, list[list[float] | None]]
+        opening_edges: list[float]
+        rule: str
+
 OPENING_EDGES = (0.02, 0.05, 0.1, 0.2, 0.35, 0.5, 0.7, 0.9, 0.98)
 N_BINS = len(OPENING_EDGES) + 1
 #: widening of every recorded range: a fraction of its span, and at least the absolute margin
@@ -70,16 +88,17 @@ def widen(lo: float, hi: float, margin: float) -> tuple[float, float]:
 class Envelope:
     """The region of a commissioning file's ``envelope`` entry; :meth:`inside` per sample."""
 
-    def __init__(self, data: dict, A_A: float, A_B: float, y_V_max: float, y_V_min: float) -> None:
-        self.T = widen(*data["T_P"], T_MARGIN)
-        self.p_L = widen(*data["p_L"], P_MARGIN)
+    def __init__(self, data: "EnvelopeData", A_A: float, A_B: float, y_V_max: float, y_V_min: float) -> None:
+        # [lo, hi] lists: mypy takes a starred list of unknown length to fill every parameter
+        self.T = widen(*data["T_P"], T_MARGIN)  # type: ignore[call-arg]
+        self.p_L = widen(*data["p_L"], P_MARGIN)  # type: ignore[call-arg]
         # not widened: the lowest chamber pressure of the fitted data is the commissioning's own
         # exclusion limit (windows below a few bar were left out of the fit); below it the entrained
         # air dominates and the models' chamber terms are no longer the physics (a pulling load at
         # p_A = 1.0-1.7 bar raised r_1 to its threshold in the envelope campaign with a 2-bar margin)
         self.p_min = float(data["p_chamber_min"])
         self.D_max = float(data["travel_max"]) * (1.0 + REL_MARGIN)
-        self.cells = {}
+        self.cells: dict[str, list[tuple[float, float, float, float, float] | None]] = {}
         for key in ("pos", "neg"):
             rows = data["cells"][key]
             self.cells[key] = [None if row is None else (*widen(row[0], row[1], P_MARGIN),
@@ -129,13 +148,14 @@ class Validity:
         return self.valid
 
 
-def record(samples, A_A: float, A_B: float, y_V_max: float, y_V_min: float) -> dict:
+def record(samples: Iterable[Sequence[float]], A_A: float, A_B: float, y_V_max: float,
+           y_V_min: float) -> "EnvelopeData":
     """The envelope entry of a commissioning file from the samples (p_S, p_A, p_B, T_f, y_V, D) the
     model was fitted on (their exact ranges; :class:`Envelope` widens them)."""
     T_lo = p_lo = p_min = float("inf")
     D_max = 0.0
     T_hi = p_hi = -float("inf")
-    cells: dict = {"pos": [None] * N_BINS, "neg": [None] * N_BINS}
+    cells: dict[str, list[list[float] | None]] = {"pos": [None] * N_BINS, "neg": [None] * N_BINS}
     ratio = A_B / A_A
     for p_S, p_A, p_B, T_f, y_V, D in samples:
         T_lo, T_hi = min(T_lo, T_f), max(T_hi, T_f)
@@ -151,10 +171,12 @@ def record(samples, A_A: float, A_B: float, y_V_max: float, y_V_min: float) -> d
         c = cells[key][j]
         cells[key][j] = [d_in, d_in, d_out, d_out, D] if c is None else [
             min(c[0], d_in), max(c[1], d_in), min(c[2], d_out), max(c[3], d_out), max(c[4], D)]
-    return {"T_P": [T_lo, T_hi], "p_L": [p_lo, p_hi], "p_chamber_min": p_min, "travel_max": D_max, "cells": cells, "opening_edges": list(OPENING_EDGES),
+    return {"T_P": [T_lo, T_hi], "p_L": [p_lo, p_hi], "p_chamber_min": p_min, "travel_max": D_max, "cells": cells,
+            "opening_edges": list(OPENING_EDGES),
             "rule": "inside: T_P (low-passed) within T_P, p_L within p_L, p_A and p_B above p_chamber_min, "
                     "the model's travel in the window D at most travel_max, "
                     "and with the spool open the inlet "
-                    "and outlet edge drops within the cell of its direction and opening bin and D at most its largest there; every range "
+                    "and outlet edge drops within the cell of its direction and opening bin and D at most its largest "
+                    "there; every range "
                     f"widened by {REL_MARGIN:g} of its span, at least {P_MARGIN / 1e5:g} bar ({T_MARGIN:g} K), "
                     "but p_chamber_min (the fit's own exclusion limit)"}
