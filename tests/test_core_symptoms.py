@@ -21,12 +21,16 @@ from faultmanager.rules import (
 )
 from faultmanager.symptoms import (
     adaptive_thresholds,
+    ALL_RESIDUALS,
+    CHAMBER_A_RESIDUALS,
+    CHAMBER_B_RESIDUALS,
     all_stepped,
     direction_of,
     equality_degree,
     fuzzify,
     memberships5,
     spool_run,
+    step_residuals,
 )
 
 THR = [1e-4] * 5
@@ -48,6 +52,25 @@ def test_adaptive_thresholds_are_floor_plus_slope_times_travel():
 ])
 def test_all_stepped(r, stepped):
     assert all_stepped(r, [0.0] * 5, THR) == stepped
+
+
+def test_a_step_judged_on_the_physical_chamber_only():
+    """Chamber A cavitating: r_1, r_2 step by unrelated amounts, chamber B's r_3, r_4 by the offset."""
+    r = [278e-4, 277e-4, 200.2e-4, 200.2e-4, 200.2e-4]
+    assert not all_stepped(r, [0.0] * 5, THR)
+    assert all_stepped(r, [0.0] * 5, THR, CHAMBER_B_RESIDUALS)
+    assert not all_stepped(r, [0.0] * 5, THR, ())          # no chamber physical: no step test
+
+
+@pytest.mark.parametrize("window, A, B, use, need_dy", [
+    (True, True, True, ALL_RESIDUALS, False),           # physical over the window: all five
+    (False, True, True, ALL_RESIDUALS[:4], True),        # physical now, not over the window: y must show it
+    (False, False, True, CHAMBER_B_RESIDUALS, True),
+    (False, True, False, CHAMBER_A_RESIDUALS, True),
+    (False, False, False, (), True),
+])
+def test_step_residuals(window, A, B, use, need_dy):
+    assert step_residuals(window, A, B) == (use, need_dy)
 
 
 def test_spool_run_counts_each_direction_and_stops_near_null():

@@ -56,6 +56,10 @@ N_BINS = len(OPENING_EDGES) + 1
 REL_MARGIN = 0.1
 P_MARGIN = 2e5          # [Pa]
 T_MARGIN = 2.0          # [K]
+#: the farthest the piston can move unmodelled in one sample, as a multiple of the fastest the model
+#: travelled in a commissioning window (D_max / W): a chamber below the fit's pressures lets a load
+#: move it without flow (0.6 m/s seen in the envelope campaign where 0.56 m/s was recorded)
+STEP_SPEED_FACTOR = 2.0
 
 
 def opening_bin(a: float) -> int:
@@ -107,11 +111,6 @@ class Envelope:
         self.ratio = A_B / A_A
         self.y_V_max = y_V_max
         self.y_V_min = y_V_min
-
-    def chambers_physical(self, p_A: float, p_B: float) -> bool:
-        """Both chamber pressures at or above the lowest the model was fitted at: the one-sample
-        step test of y needs only this (no window), see :func:`faultmanager.symptoms.all_stepped`."""
-        return p_A >= self.p_min and p_B >= self.p_min
 
     def inside(self, p_S: float, p_A: float, p_B: float, T_f: float, y_V: float, D: float) -> bool:
         """Whether this sample lies inside the commissioned region (see the module docstring);

@@ -72,6 +72,7 @@ from .rules import AMBIGUOUS, compile_table, current_degree, fit, memory_degree,
 from .symptoms import (
     N_RES,
     adaptive_thresholds,
+    ALL_RESIDUALS,
     all_stepped,
     direction_of,
     equality_degree,
@@ -199,7 +200,8 @@ class Diagnoser:
     # ------------------------------------------------------------------ one sample
     def step(self, r: list[float], y_V: float, direct_class: str | None = None, D: float = 0.0,
              rL: list[float] | None = None, DL: float = 0.0, regime: int = 0, regime_long: int = 0,
-             valid: bool = True, step_ok: bool = True) -> None:
+             valid: bool = True, step_use: tuple[int, ...] = ALL_RESIDUALS, dy: float = 0.0,
+             dy_min: float = 0.0) -> None:
         """One sample: residuals r, spool travel y_V, a class diagnosed without the rules (an
         invalid sensor, the spool sensor's own residual; None: none),
         and D, the distance travelled in the residual window (adaptive thresholds); rL, DL: the
@@ -207,11 +209,14 @@ class Diagnoser:
         two windows (their thresholds, faultmanager.regimes); ``valid``: the commissioned model
         vouches for the residuals (faultmanager.envelope). While it does not, only what needs no
         model is evidence: a class diagnosed without the rules, and five residuals that stepped
-        together (a step of y); the symptom memory takes nothing and the decision waits. ``step_ok``:
-        the chambers were physical in this sample and the last (a cavitating chamber's pressure
-        terms make the five residuals jump together), so a step of the five is one of y."""
+        together (a step of y); the symptom memory takes nothing and the decision waits. The step
+        test of y uses the residuals ``step_use``, and with ``dy_min`` > 0 the reading's own change
+        ``dy`` must exceed it and the largest threshold (:func:`.symptoms.step_residuals`)."""
         thr = adaptive_thresholds(self.thr, self.thr0[regime], self.thr1[regime], D)
-        self.jump = step_ok and all_stepped(r, self._r_prev, thr)
+        jump = all_stepped(r, self._r_prev, thr, step_use)
+        if jump and dy_min > 0.0:
+            jump = (dy if dy >= 0.0 else -dy) > dy_min + max(thr)
+        self.jump = jump
         self._r_prev[:] = r
         self.run = run = spool_run(self.run, y_V, self.y_V_min)
         zL, one_dir = self._long_deflections(rL, DL, run, regime_long)

@@ -63,9 +63,17 @@ def adaptive_thresholds(out: list[float], c0: list[float], c1: list[float], D: f
     return out
 
 
-def all_stepped(r: list[float], r_prev: list[float], thr: list[float]) -> bool:
-    """The signature of a step of y (docs/core.md, "Position sensor"): every residual jumped
-    within one sample by more than its threshold, all with the same sign and by the same
+#: the residuals a step test of y may use: r_1, r_2 model chamber A in both directions, r_3, r_4
+#: chamber B; r_5 changes chamber with the spool's direction
+ALL_RESIDUALS = (0, 1, 2, 3, 4)
+CHAMBER_A_RESIDUALS = (0, 1)
+CHAMBER_B_RESIDUALS = (2, 3)
+
+
+def all_stepped(r: list[float], r_prev: list[float], thr: list[float],
+                use: tuple[int, ...] = ALL_RESIDUALS) -> bool:
+    """The signature of a step of y (docs/core.md, "Position sensor"): every residual of ``use``
+    jumped within one sample by more than its threshold, all with the same sign and by the same
     amount within that threshold. An offset of y shows its whole size in one sample, and
     the same size in all five (each residual is a model's position minus y); a process
     fault or a pressure offset builds up over the window at the rate of its flow error.
@@ -73,14 +81,33 @@ def all_stepped(r: list[float], r_prev: list[float], thr: list[float]) -> bool:
     chambers (p near vacuum after a pulling load lets go) make them jump together by
     unrelated amounts (6.5 mm in r_1, 0.24 mm in r_5 in one sample of the envelope
     campaign's load steps), which is no step of y."""
-    j0 = r[0] - r_prev[0]
-    if not abs(j0) > thr[0]:
+    if len(use) < 2:
         return False
-    for i in range(1, N_RES):
+    i0 = use[0]
+    j0 = r[i0] - r_prev[i0]
+    if not abs(j0) > thr[i0]:
+        return False
+    for i in use[1:]:
         ji = r[i] - r_prev[i]
         if (ji > 0.0) != (j0 > 0.0) or abs(ji) <= thr[i] or abs(ji - j0) > thr[i]:
             return False
     return True
+
+
+def step_residuals(window_physical: bool, physical_A: bool, physical_B: bool) -> tuple[tuple[int, ...], bool]:
+    """(the residuals the step test of y uses, whether y itself must show the step) this sample.
+
+    All five, when both chambers were at or above the fit's lowest pressure over the whole window
+    (a chamber below it breaks its models' pressure terms, and a piston that moves unmodelled there
+    steps every residual - also when that sample leaves the window, W samples later). Otherwise only
+    the residuals of the chambers physical now, and the reading of y must itself have moved farther
+    than the axis can (``dy_min``): a 2-cm offset of y while a pulling load cavitates chamber A steps
+    r_3 and r_4 by 20.02 mm and r_1, r_2 by 20-28 mm; the unmodelled motion there was at most 0.6 mm
+    in one sample."""
+    if window_physical:
+        return ALL_RESIDUALS, False
+    use = (CHAMBER_A_RESIDUALS if physical_A else ()) + (CHAMBER_B_RESIDUALS if physical_B else ())
+    return use, True
 
 
 def spool_run(run: int, y_V: float, y_V_min: float) -> int:
