@@ -6,6 +6,7 @@ reference result). The native FMUs (the plant, the controller) are compiled with
 fmpy's source-FMU build; FaultManager.fmu packages the core (src/faultmanager) with
 its facade. Same as ``servoaxis build``.
 """
+
 import argparse
 import sys
 from pathlib import Path

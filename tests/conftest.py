@@ -1,4 +1,5 @@
 """Fixtures shared by the test modules."""
+
 import shutil
 from pathlib import Path
 
@@ -32,8 +33,12 @@ class Unzipped:
     def slave(self, name="inst", **start_values):
         from fmpy.fmi2 import FMU2Slave
 
-        s = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir,
-                      modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=name)
+        s = FMU2Slave(
+            guid=self.md.guid,
+            unzipDirectory=self.dir,
+            modelIdentifier=self.md.coSimulation.modelIdentifier,
+            instanceName=name,
+        )
         s.instantiate()
         s.setupExperiment(startTime=0.0)
         self.set(s, start_values)
@@ -67,9 +72,20 @@ def controller(fmu_paths):
 #: Python processes (each test module's durations: `pytest --durations=0`, docs/performance.md): marked
 #: ``slow`` here in one place, so `make test-fast` (-m "not slow") stays under a minute
 SLOW_MODULES = {
-    "test_bench", "test_campaign", "test_commissioning", "test_core_plant", "test_fmu_build", "test_fmu_c_host",
-    "test_fmu_closed_loop", "test_fmu_commissioning", "test_fmu_importers", "test_fmu_jupyter", "test_fmu_pythons",
-    "test_fmu_runtime", "test_fmu_selfcontained", "test_fmu_ssp",
+    "test_bench",
+    "test_campaign",
+    "test_commissioning",
+    "test_core_plant",
+    "test_fmu_build",
+    "test_fmu_c_host",
+    "test_fmu_closed_loop",
+    "test_fmu_commissioning",
+    "test_fmu_importers",
+    "test_fmu_jupyter",
+    "test_fmu_pythons",
+    "test_fmu_runtime",
+    "test_fmu_selfcontained",
+    "test_fmu_ssp",
 }
 #: single slow tests in otherwise quick modules
 SLOW_TESTS = {"test_xml_holds_the_designed_gains_and_margins"}

@@ -5,6 +5,7 @@ Used by the FaultManager tests in this process and, as a script, in venvs of oth
 header "time,<outputs in XML order>", the row after initialisation, then one per step,
 Reals as repr (exact), Integers and Booleans as ints.
 """
+
 import csv
 import sys
 
@@ -31,8 +32,12 @@ def replay(fmu_path, in_path, out_path, h=1e-3):
     md = read_model_description(str(fmu_path))
     var = {v.name: v for v in md.modelVariables}
     outs = [v for v in md.modelVariables if v.causality == "output"]
-    f = FMU2Slave(guid=md.guid, unzipDirectory=extract(str(fmu_path)),
-                  modelIdentifier=md.coSimulation.modelIdentifier, instanceName="replay")
+    f = FMU2Slave(
+        guid=md.guid,
+        unzipDirectory=extract(str(fmu_path)),
+        modelIdentifier=md.coSimulation.modelIdentifier,
+        instanceName="replay",
+    )
     f.instantiate()
     f.setupExperiment(startTime=0.0)
     f.enterInitializationMode()

@@ -1,4 +1,5 @@
 """Smoke test of the benchmark functions with tiny sizes (not a timed test)."""
+
 import math
 
 import pytest
@@ -52,8 +53,9 @@ def test_interface_floor_has_the_faultmanagers_variables_and_copies_its_inputs(i
 
     assert validate_fmu(str(interface_floor)) == []
     key = lambda v: (v.name, v.valueReference, v.type, v.causality)  # noqa: E731
-    assert ([key(v) for v in read_model_description(str(interface_floor)).modelVariables]
-            == [key(v) for v in read_model_description(str(FM)).modelVariables])
+    assert [key(v) for v in read_model_description(str(interface_floor)).modelVariables] == [
+        key(v) for v in read_model_description(str(FM)).modelVariables
+    ]
     inst = bench_fmu.Instance(interface_floor, bench_fmu.INPUTS)
     try:
         set_inputs, do_step, get_outputs = inst.raw()
@@ -70,7 +72,7 @@ def test_fast_path_still_reports_errors(rows):
     try:
         inst.f.setReal(inst.ins, list(rows[0]))
         with pytest.raises(FMICallException):
-            inst.f.doStep(0.0, 2e-3)   # step size != T_0: refused with fmi2Error
+            inst.f.doStep(0.0, 2e-3)  # step size != T_0: refused with fmi2Error
     finally:
         inst.f.freeInstance()
 
@@ -113,6 +115,7 @@ def test_a_second_extraction_runs_the_same_after_the_first_was_deleted(rows):
     """Instances of one build share the core's module in a Python host; the first extraction's
     directory is deleted when it is freed (Instance.free). A later instance from a new extraction
     must still read its own packaged data (it fell back to nominal parameters once)."""
+
     def run():
         inst = bench_fmu.Instance(FM, bench_fmu.INPUTS)
         try:
@@ -125,5 +128,6 @@ def test_a_second_extraction_runs_the_same_after_the_first_was_deleted(rows):
             return out
         finally:
             inst.free()
+
     first = run()
     assert first == run()

@@ -5,6 +5,7 @@ workers can import them); the tests marked by the FMUs run real closed-loop
 simulations of the plant and controller (``use_fault_manager = "none"``) and
 skip while build/fmus is not built yet.
 """
+
 import csv
 import json
 import math
@@ -34,16 +35,25 @@ def fake_run(scenario, fmu_dir):
     """Deterministic metrics from the scenario alone: offsets >= 0.5 % FS are detected."""
     plant = scenario["plant"]
     exp = expected_class(plant)
-    m = {"duration": scenario["stop_time"], "onset": None, "expected": exp,
-         "fault_free_time": scenario["stop_time"], "false_alarms": 0, "false_alarm_time": 0.0,
-         "noise_seed_seen": plant["noise_seed"]}
+    m = {
+        "duration": scenario["stop_time"],
+        "onset": None,
+        "expected": exp,
+        "fault_free_time": scenario["stop_time"],
+        "false_alarms": 0,
+        "false_alarm_time": 0.0,
+        "noise_seed_seen": plant["noise_seed"],
+    }
     if exp != "fault_free":
         t0 = plant.get("fault_time", plant.get("process_fault_time"))
         m.update(onset=t0, fault_free_time=t0)
         span = c.full_scale(c.SENSOR_NAMES.get(plant.get("fault_sensor", 0), "p_A"), plant)
         big = abs(plant.get("fault_magnitude", 1.0)) >= 0.005 * span or plant.get("fault_kind", 1) != 1
-        m.update(detected=big, detection_delay=0.01 * plant["noise_seed"] if big else None,
-                 diagnosed=exp if big else "fault_free")
+        m.update(
+            detected=big,
+            detection_delay=0.01 * plant["noise_seed"] if big else None,
+            diagnosed=exp if big else "fault_free",
+        )
     return m
 
 
@@ -86,15 +96,29 @@ SPEC = {
     "stop_time": 12.0,
     "group": [
         {"name": "ff", "fault_free": True, "noise_seeds": [1, 2], "temperatures_C": [20.0, 60.0]},
-        {"name": "off", "sensors": ["p_A", "y"], "magnitudes_fs": [0.0025, 0.01], "signs": [1, -1],
-         "fault_times": [5.0]},
+        {
+            "name": "off",
+            "sensors": ["p_A", "y"],
+            "magnitudes_fs": [0.0025, 0.01],
+            "signs": [1, -1],
+            "fault_times": [5.0],
+        },
         {"name": "proc", "process_faults": "all", "process_magnitudes": [0.2]},
     ],
 }
 N_SPEC = 4 + 2 * 2 * 2 + 3
 
-COMPARE = ["run_id", "status", "expected", "detected", "detection_delay", "diagnosed", "noise_seed_seen",
-           "fault_magnitude", "T_P_start"]
+COMPARE = [
+    "run_id",
+    "status",
+    "expected",
+    "detected",
+    "detection_delay",
+    "diagnosed",
+    "noise_seed_seen",
+    "fault_magnitude",
+    "T_P_start",
+]
 
 
 def rows(path):
@@ -106,12 +130,32 @@ def rows(path):
 
 
 def test_expand_is_deterministic_complete_and_converts_units():
-    spec = {"name": "x", "seed": 3, "group": [
-        {"name": "all", "fault_free": True, "sensors": "all", "kinds": "all", "process_faults": "all",
-         "magnitudes_fs": [0.01, 0.05], "signs": [1, -1], "temperatures_C": [20.0, 60.0]},
-        {"name": "rnd", "sample": 40, "sensors": "all", "kinds": "all",
-         "magnitudes_fs": {"min": 0.0025, "max": 0.05, "log": True}, "fault_times": {"min": 5, "max": 15},
-         "temperatures_C": {"min": 20, "max": 60}, "noise_seeds": {"min": 1, "max": 1000}}]}
+    spec = {
+        "name": "x",
+        "seed": 3,
+        "group": [
+            {
+                "name": "all",
+                "fault_free": True,
+                "sensors": "all",
+                "kinds": "all",
+                "process_faults": "all",
+                "magnitudes_fs": [0.01, 0.05],
+                "signs": [1, -1],
+                "temperatures_C": [20.0, 60.0],
+            },
+            {
+                "name": "rnd",
+                "sample": 40,
+                "sensors": "all",
+                "kinds": "all",
+                "magnitudes_fs": {"min": 0.0025, "max": 0.05, "log": True},
+                "fault_times": {"min": 5, "max": 15},
+                "temperatures_C": {"min": 20, "max": 60},
+                "noise_seeds": {"min": 1, "max": 1000},
+            },
+        ],
+    }
     runs = c.expand(spec)
     assert [r.run_id for r in runs] == [r.run_id for r in c.expand(spec)]
     assert len({r.run_id for r in runs}) == len(runs)
@@ -125,9 +169,15 @@ def test_expand_is_deterministic_complete_and_converts_units():
     assert {r.params["process_fault"] for r in grid} == {0, 1, 2, 3}
 
     def one(sensor, kind, fs, sign=1):
-        (r,) = [r for r in grid if r.params["fault_sensor_name"] == sensor and r.params["fault_kind"] == kind
-                and r.params["fault_fs"] == fs and r.params["fault_sign"] in (sign, None)
-                and r.params["temperature_C"] == 20.0]
+        (r,) = [
+            r
+            for r in grid
+            if r.params["fault_sensor_name"] == sensor
+            and r.params["fault_kind"] == kind
+            and r.params["fault_fs"] == fs
+            and r.params["fault_sign"] in (sign, None)
+            and r.params["temperature_C"] == 20.0
+        ]
         return r
 
     assert one("p_A", 1, 0.01).scenario["plant"]["fault_magnitude"] == pytest.approx(1.6e5)
@@ -154,11 +204,14 @@ def test_expand_is_deterministic_complete_and_converts_units():
 
 def test_run_ids_do_not_depend_on_the_process():
     """Same ids in a fresh interpreter with another hash seed (no use of hash())."""
-    code = ("import json,sys; from servoaxis import campaigns as c; "
-            "print(json.dumps([r.run_id for r in c.expand(json.loads(sys.argv[1]))]))")
+    code = (
+        "import json,sys; from servoaxis import campaigns as c; "
+        "print(json.dumps([r.run_id for r in c.expand(json.loads(sys.argv[1]))]))"
+    )
     env = dict(os.environ, PYTHONHASHSEED="12345", PYTHONPATH=os.pathsep.join(sys.path))
-    out = subprocess.run([sys.executable, "-c", code, json.dumps(SPEC)], env=env, capture_output=True,
-                         text=True, check=True).stdout
+    out = subprocess.run(
+        [sys.executable, "-c", code, json.dumps(SPEC)], env=env, capture_output=True, text=True, check=True
+    ).stdout
     assert json.loads(out) == [r.run_id for r in c.expand(SPEC)]
 
 
@@ -166,15 +219,19 @@ def test_shipped_campaign_specs():
     smoke = c.expand(ROOT / "campaigns" / "smoke.toml")
     assert 20 <= len(smoke) <= 60
     assert sum(r.params["fault_sensor"] == 0 and r.params["process_fault"] == 0 for r in smoke) >= 2
-    offsets = {(r.params["fault_sensor_name"], r.params["fault_sign"]) for r in smoke
-               if r.params["fault_kind"] == 1 and r.params["fault_fs"] == 0.01}
+    offsets = {
+        (r.params["fault_sensor_name"], r.params["fault_sign"])
+        for r in smoke
+        if r.params["fault_kind"] == 1 and r.params["fault_fs"] == 0.01
+    }
     assert offsets == {(s, sign) for s in (*c.TABLE1_SENSORS, "y_V") for sign in (1, -1)}
 
     full = c.expand(ROOT / "campaigns" / "full.toml")
     assert len(full) >= 500
     p = [r.params for r in full]
-    assert {(x["fault_sensor"], x["fault_kind"]) for x in p if x["fault_sensor"]} == \
-        {(s, k) for s in range(1, 8) for k in range(1, 7)}
+    assert {(x["fault_sensor"], x["fault_kind"]) for x in p if x["fault_sensor"]} == {
+        (s, k) for s in range(1, 8) for k in range(1, 7)
+    }
     assert {x["process_fault"] for x in p} == {0, 1, 2, 3}
     fs = {x["fault_fs"] for x in p if x["fault_kind"] == 1}
     assert min(fs) == 0.0025 and max(fs) >= 0.05
@@ -207,7 +264,7 @@ def test_local_run_resume_loses_nothing(tmp_path):
     c.run_campaign(SPEC, out=out, run_function=fake_run, workers=2, progress=False)
     final = rows(out)
     assert len(final) == N_SPEC
-    assert final[:5] == first                       # nothing finished is lost or rewritten
+    assert final[:5] == first  # nothing finished is lost or rewritten
     assert sorted(r["run_id"] for r in final) == sorted(r.run_id for r in c.expand(SPEC))
     assert all(r["status"] == "ok" and r["attempts"] == "1" for r in final)
     # the extra metric the fake returns widened the header
@@ -221,8 +278,10 @@ def test_local_run_resume_loses_nothing(tmp_path):
 
 def _start_campaign(out):
     """The slow test campaign in a process group of its own, writing to ``out``."""
-    code = ("import sys, test_campaign as t; from servoaxis.campaigns import run_campaign; "
-            "run_campaign(t.SPEC, out=sys.argv[1], run_function=t.slow_run, workers=2, progress=False)")
+    code = (
+        "import sys, test_campaign as t; from servoaxis.campaigns import run_campaign; "
+        "run_campaign(t.SPEC, out=sys.argv[1], run_function=t.slow_run, workers=2, progress=False)"
+    )
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
     return subprocess.Popen([sys.executable, "-c", code, str(out)], env=env, start_new_session=True)
 
@@ -244,17 +303,27 @@ def test_killed_campaign_resumes(tmp_path):
     assert 3 <= len(done) < N_SPEC
     c.run_campaign(SPEC, out=out, run_function=fake_run, workers=2, progress=False, summary=False)
     final = rows(out)
-    assert final[:len(done)] == done
+    assert final[: len(done)] == done
     assert sorted(r["run_id"] for r in final) == sorted(r.run_id for r in c.expand(SPEC))
 
 
 def test_worker_death_costs_only_its_run(tmp_path):
-    spec = {"name": "crash", "group": [{"name": "g", "sensors": ["p_A"], "magnitudes_fs": [0.01],
-                                        "noise_seeds": [1, 2, 3, 4]}]}
+    spec = {
+        "name": "crash",
+        "group": [{"name": "g", "sensors": ["p_A"], "magnitudes_fs": [0.01], "noise_seeds": [1, 2, 3, 4]}],
+    }
     out = tmp_path / "r.csv"
     t0 = time.monotonic()
-    c.run_campaign(spec, out=out, run_function=crash_once_run, fmu_dir=tmp_path, workers=2, retries=2,
-                   progress=False, summary=False)
+    c.run_campaign(
+        spec,
+        out=out,
+        run_function=crash_once_run,
+        fmu_dir=tmp_path,
+        workers=2,
+        retries=2,
+        progress=False,
+        summary=False,
+    )
     assert time.monotonic() - t0 < 30
     by_seed = {}
     for r in rows(out):
@@ -262,19 +331,18 @@ def test_worker_death_costs_only_its_run(tmp_path):
     assert len(rows(out)) == 4
     for r in by_seed[1]:
         assert (r["status"], r["attempts"]) == ("ok", "1")
-    for r in by_seed[2]:                                      # died once, retried, fine
+    for r in by_seed[2]:  # died once, retried, fine
         assert (r["status"], r["attempts"], r["detected"]) == ("ok", "2", "1")
-    for r in by_seed[3]:                                      # dies every time: bounded
+    for r in by_seed[3]:  # dies every time: bounded
         assert (r["status"], r["attempts"]) == ("failed", "3")
         assert "SIGKILL" in r["error"]
-    for r in by_seed[4]:                                      # a Python error is not retried
+    for r in by_seed[4]:  # a Python error is not retried
         assert (r["status"], r["attempts"]) == ("failed", "1")
         assert r["error"].startswith("ValueError: bad parameter")
     # failed runs are not re-run on restart unless asked
     c.run_campaign(spec, out=out, run_function=fake_run, workers=2, progress=False, summary=False)
     assert len(rows(out)) == 4
-    c.run_campaign(spec, out=out, run_function=fake_run, workers=2, progress=False, summary=False,
-                   retry_failed=True)
+    c.run_campaign(spec, out=out, run_function=fake_run, workers=2, progress=False, summary=False, retry_failed=True)
     df = c.read_results(out)
     assert len(df) == 4 and (df["status"] == "ok").all()
 
@@ -283,8 +351,9 @@ def test_timeout_kills_a_hung_run(tmp_path):
     spec = {"name": "hang", "group": [{"name": "g", "fault_free": True, "noise_seeds": [1, 2]}]}
     out = tmp_path / "r.csv"
     t0 = time.monotonic()
-    c.run_campaign(spec, out=out, run_function=hang_run, workers=2, retries=0, timeout=1.5,
-                   progress=False, summary=False)
+    c.run_campaign(
+        spec, out=out, run_function=hang_run, workers=2, retries=0, timeout=1.5, progress=False, summary=False
+    )
     assert time.monotonic() - t0 < 20
     status = {r["noise_seed"]: (r["status"], r["error"]) for r in rows(out)}
     assert status["1"] == ("ok", "")
@@ -294,8 +363,9 @@ def test_timeout_kills_a_hung_run(tmp_path):
 @pytest.fixture(scope="module")
 def dask_cluster():
     distributed = pytest.importorskip("distributed")
-    cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
-                                       dashboard_address=None, silence_logs=40)
+    cluster = distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None, silence_logs=40
+    )
     try:
         yield cluster
     finally:
@@ -305,22 +375,29 @@ def dask_cluster():
 def test_dask_cluster_gives_the_local_results(tmp_path, dask_cluster):
     address = dask_cluster.scheduler_address
     assert address.startswith("tcp://127.0.0.1:")
-    c.run_campaign(SPEC, out=tmp_path / "local.csv", run_function=fake_run, workers=2, progress=False,
-                   summary=False)
-    c.run_campaign(SPEC, out=tmp_path / "dask.csv", run_function=fake_run, scheduler=address, progress=False,
-                   summary=False)
+    c.run_campaign(SPEC, out=tmp_path / "local.csv", run_function=fake_run, workers=2, progress=False, summary=False)
+    c.run_campaign(
+        SPEC, out=tmp_path / "dask.csv", run_function=fake_run, scheduler=address, progress=False, summary=False
+    )
     local = c.read_results(tmp_path / "local.csv").sort_values("run_id")[COMPARE].reset_index(drop=True)
     remote = c.read_results(tmp_path / "dask.csv").sort_values("run_id")[COMPARE].reset_index(drop=True)
     pd.testing.assert_frame_equal(local, remote)
     hosts = {h.split(":")[-1] for h in c.read_results(tmp_path / "dask.csv")["host"]}
-    assert os.getpid() not in {int(h) for h in hosts}        # ran in the cluster's worker processes
+    assert os.getpid() not in {int(h) for h in hosts}  # ran in the cluster's worker processes
 
 
 def test_dask_worker_death_is_retried(tmp_path, dask_cluster):
     spec = {"name": "crash", "group": [{"name": "g", "sensors": ["p_A"], "noise_seeds": [1, 2]}]}
     out = tmp_path / "r.csv"
-    c.run_campaign(spec, out=out, run_function=crash_once_run, fmu_dir=tmp_path,
-                   scheduler=dask_cluster.scheduler_address, progress=False, summary=False)
+    c.run_campaign(
+        spec,
+        out=out,
+        run_function=crash_once_run,
+        fmu_dir=tmp_path,
+        scheduler=dask_cluster.scheduler_address,
+        progress=False,
+        summary=False,
+    )
     df = c.read_results(out)
     assert len(df) == 2 and (df["status"] == "ok").all()
 
@@ -329,23 +406,42 @@ def test_dask_workers_get_the_fmus_shipped(tmp_path, dask_cluster):
     (tmp_path / "fmus").mkdir()
     (tmp_path / "fmus" / "Fake.fmu").write_bytes(b"fmu-content-%d" % os.getpid())
     spec = {"name": "ship", "group": [{"name": "g", "fault_free": True, "noise_seeds": [1, 2, 3]}]}
-    c.run_campaign(spec, out=tmp_path / "r.csv", run_function=shipped_run, fmu_dir=tmp_path / "fmus",
-                   scheduler=dask_cluster.scheduler_address, progress=False, summary=False)
+    c.run_campaign(
+        spec,
+        out=tmp_path / "r.csv",
+        run_function=shipped_run,
+        fmu_dir=tmp_path / "fmus",
+        scheduler=dask_cluster.scheduler_address,
+        progress=False,
+        summary=False,
+    )
     df = c.read_results(tmp_path / "r.csv")
     assert (df["status"] == "ok").all(), df["error"].tolist()
     assert set(df["fmu_bytes"]) == {f"fmu-content-{os.getpid()}"}
-    assert str(tmp_path) not in " ".join(df["fmu_dir_seen"])     # a copy in the worker's temp folder
+    assert str(tmp_path) not in " ".join(df["fmu_dir_seen"])  # a copy in the worker's temp folder
 
 
 @pytest.mark.skipif(not HAVE_PLANT, reason="build/fmus not built yet (make test builds them)")
 def test_real_fmus_local_and_dask_agree(tmp_path, dask_cluster):
     """Plant + controller FMUs in closed loop; the dask workers get the FMU files shipped."""
-    spec = {"name": "real", "use_fault_manager": "none", "stop_time": 1.5, "group": [
-        {"name": "ff", "fault_free": True, "noise_seeds": [1, 2]},
-        {"name": "y", "sensors": ["y"], "magnitudes_fs": [0.01], "signs": [1, -1], "fault_times": [1.2]}]}
+    spec = {
+        "name": "real",
+        "use_fault_manager": "none",
+        "stop_time": 1.5,
+        "group": [
+            {"name": "ff", "fault_free": True, "noise_seeds": [1, 2]},
+            {"name": "y", "sensors": ["y"], "magnitudes_fs": [0.01], "signs": [1, -1], "fault_times": [1.2]},
+        ],
+    }
     c.run_campaign(spec, out=tmp_path / "local.csv", workers=2, fmu_dir=FMU_DIR, progress=False, summary=False)
-    c.run_campaign(spec, out=tmp_path / "dask.csv", fmu_dir=FMU_DIR, scheduler=dask_cluster.scheduler_address,
-                   progress=False, summary=False)
+    c.run_campaign(
+        spec,
+        out=tmp_path / "dask.csv",
+        fmu_dir=FMU_DIR,
+        scheduler=dask_cluster.scheduler_address,
+        progress=False,
+        summary=False,
+    )
     local = c.read_results(tmp_path / "local.csv").sort_values("run_id").reset_index(drop=True)
     remote = c.read_results(tmp_path / "dask.csv").sort_values("run_id").reset_index(drop=True)
     assert (local["status"] == "ok").all(), local["error"].tolist()
@@ -358,11 +454,29 @@ def test_real_fmus_local_and_dask_agree(tmp_path, dask_cluster):
 
 
 def _row(**kw):
-    base = {"run_id": f"r{len(HAND)}", "status": "ok", "label": "", "fault_sensor": 0, "fault_sensor_name": "",
-            "fault_kind": 0, "fault_fs": None, "fault_sign": None, "process_fault": 0,
-            "duration": 20.0, "fault_free_time": 20.0, "false_alarms": 0, "false_alarm_time": 0.0,
-            "expected": "fault_free", "detected": None, "detection_delay": None, "isolation_delay": None,
-            "diagnosed": None, "switch_time": None, "y_C_rms_10s": None, "wall_time": 1.0}
+    base = {
+        "run_id": f"r{len(HAND)}",
+        "status": "ok",
+        "label": "",
+        "fault_sensor": 0,
+        "fault_sensor_name": "",
+        "fault_kind": 0,
+        "fault_fs": None,
+        "fault_sign": None,
+        "process_fault": 0,
+        "duration": 20.0,
+        "fault_free_time": 20.0,
+        "false_alarms": 0,
+        "false_alarm_time": 0.0,
+        "expected": "fault_free",
+        "detected": None,
+        "detection_delay": None,
+        "isolation_delay": None,
+        "diagnosed": None,
+        "switch_time": None,
+        "y_C_rms_10s": None,
+        "wall_time": 1.0,
+    }
     base.update(kw)
     HAND.append(base)
 
@@ -372,18 +486,30 @@ HAND = []
 
 def _offset(sensor, fs, sign, detected, diagnosed=None, delay=0.02):
     code = c.SENSOR_CODES[sensor]
-    _row(fault_sensor=code, fault_sensor_name=sensor, fault_kind=1, fault_fs=fs, fault_sign=sign,
-         fault_free_time=10.0, expected=f"{sensor}_offset_{'pos' if sign > 0 else 'neg'}",
-         detected=int(detected), detection_delay=delay if detected else None,
-         diagnosed=(diagnosed or f"{sensor}_offset_{'pos' if sign > 0 else 'neg'}") if detected else "fault_free")
+    _row(
+        fault_sensor=code,
+        fault_sensor_name=sensor,
+        fault_kind=1,
+        fault_fs=fs,
+        fault_sign=sign,
+        fault_free_time=10.0,
+        expected=f"{sensor}_offset_{'pos' if sign > 0 else 'neg'}",
+        detected=int(detected),
+        detection_delay=delay if detected else None,
+        diagnosed=(diagnosed or f"{sensor}_offset_{'pos' if sign > 0 else 'neg'}") if detected else "fault_free",
+    )
 
 
 def _hand_table():
     HAND.clear()
     # 10 fault-free runs of 360 s = 1 h; one has 2 alarms lasting 3.6 s in total
     for i in range(10):
-        _row(duration=360.0, fault_free_time=360.0, false_alarms=2 if i == 0 else 0,
-             false_alarm_time=3.6 if i == 0 else 0.0)
+        _row(
+            duration=360.0,
+            fault_free_time=360.0,
+            false_alarms=2 if i == 0 else 0,
+            false_alarm_time=3.6 if i == 0 else 0.0,
+        )
     # p_A: 0.25 %: 1/4, 0.5 %: 4/4, 1 %: 4/4 -> smallest 0.5 %
     for fs, hits in ((0.0025, 1), (0.005, 4), (0.01, 4)):
         for i in range(4):
@@ -401,11 +527,16 @@ def _hand_table():
         HAND[-1 - i]["y_C_error_1s"] = rms / 2
     # process faults: supply congestion diagnosed as internal leakage (ambiguity pair)
     for diag in ("supply_line_congestion", "internal_leakage"):
-        _row(process_fault=1, expected="supply_line_congestion", fault_free_time=10.0, detected=1,
-             detection_delay=0.1, diagnosed=diag)
+        _row(
+            process_fault=1,
+            expected="supply_line_congestion",
+            fault_free_time=10.0,
+            detected=1,
+            detection_delay=0.1,
+            diagnosed=diag,
+        )
     # a failed run, and a spurious switch in a p_A run
-    _row(status="failed", error="worker died from signal SIGSEGV (attempt 3)", duration=None,
-         fault_free_time=None)
+    _row(status="failed", error="worker died from signal SIGSEGV (attempt 3)", duration=None, fault_free_time=None)
     HAND[12]["switch_time"] = 11.0
     return pd.DataFrame(HAND)
 
@@ -422,7 +553,7 @@ def test_summary_figures_on_a_hand_made_table(tmp_path):
 
     pa = {p["fs"]: p for p in s["detection_vs_magnitude"]["p_A"]}
     assert pa[0.0025]["rate"] == 0.25 and pa[0.005]["rate"] == 1.0
-    assert pa[0.0025]["rate_pos"] == 0.0 and pa[0.0025]["rate_neg"] == 0.5   # hits at i = 0 (sign -)
+    assert pa[0.0025]["rate_pos"] == 0.0 and pa[0.0025]["rate_neg"] == 0.5  # hits at i = 0 (sign -)
     assert s["smallest_detectable_fs"]["p_A"]["both_signs"] == 0.005
     assert s["smallest_detectable_fs"]["p_B"]["both_signs"] == 0.02
     assert s["smallest_detectable_fs"]["y"]["both_signs"] == 0.01
@@ -431,7 +562,7 @@ def test_summary_figures_on_a_hand_made_table(tmp_path):
     iso = s["isolation"]
     assert iso["confusion"]["y_offset_pos"] == {"p_A_offset_pos": 1, "y_offset_pos": 3}
     assert iso["confusion"]["supply_line_congestion"] == {"internal_leakage": 1, "supply_line_congestion": 1}
-    assert iso["confusion"]["p_A_offset_neg"]["fault_free"] == 1                # the missed 0.25 % ones
+    assert iso["confusion"]["p_A_offset_neg"]["fault_free"] == 1  # the missed 0.25 % ones
     detected = 1 + 4 + 4 + 4 + 3 + 4 + 4 + 2
     assert iso["detected_runs"] == detected
     assert iso["correct_rate_table1"] == pytest.approx((detected - 1) / detected)
@@ -445,7 +576,7 @@ def test_summary_figures_on_a_hand_made_table(tmp_path):
 
     crit = {x["criterion"].split()[0]: x for x in s["criteria"]}
     assert crit["zero"]["pass"] is False and crit["zero"]["value"] == 2
-    assert crit["1"]["pass"] is None                       # p_S, p_P not tested
+    assert crit["1"]["pass"] is None  # p_S, p_P not tested
     assert "p_S" in crit["1"]["note"] and crit["1"]["value"] == 0.75
     assert crit["correct"]["pass"] is True
     assert crit["soft-sensor"]["pass"] is True
@@ -519,8 +650,10 @@ def test_cli_campaign_and_report(tmp_path, capsys):
     from servoaxis.cli import main
 
     spec = tmp_path / "cli.toml"
-    spec.write_text('run_function = "test_campaign:fake_run"\n[[group]]\nname = "g"\nsensors = ["p_A", "y"]\n'
-                    'magnitudes_fs = [0.0025, 0.01]\nsigns = [1, -1]\n[[group]]\nname = "ff"\nfault_free = true\n')
+    spec.write_text(
+        'run_function = "test_campaign:fake_run"\n[[group]]\nname = "g"\nsensors = ["p_A", "y"]\n'
+        'magnitudes_fs = [0.0025, 0.01]\nsigns = [1, -1]\n[[group]]\nname = "ff"\nfault_free = true\n'
+    )
     main(["campaign", str(spec), "--out", str(tmp_path / "cli.csv"), "--workers", "2"])
     assert len(rows(tmp_path / "cli.csv")) == 9
     summary = json.loads((tmp_path / "cli.summary.json").read_text())
@@ -540,9 +673,10 @@ def test_sigterm_stops_the_workers(tmp_path):
             time.sleep(0.05)
         proc.terminate()
         assert proc.wait(timeout=10) != 0
-        for _ in range(40):                                   # no orphaned worker
-            left = subprocess.run(["pgrep", "-s", str(proc.pid), "-f", "spawn_main"], capture_output=True,
-                                  text=True).stdout.split()
+        for _ in range(40):  # no orphaned worker
+            left = subprocess.run(
+                ["pgrep", "-s", str(proc.pid), "-f", "spawn_main"], capture_output=True, text=True
+            ).stdout.split()
             if not left:
                 break
             time.sleep(0.05)

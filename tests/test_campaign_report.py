@@ -1,4 +1,5 @@
 """servoaxis.reports.campaign: the HTML page of a campaign results file."""
+
 import json
 import re
 
@@ -12,12 +13,30 @@ def _results(path):
     rows = []
 
     def add(**kw):
-        base = {"run_id": f"r{len(rows):03d}", "status": "ok", "label": "", "fault_sensor": 0,
-                "fault_sensor_name": "", "fault_kind": 0, "fault_fs": None, "fault_sign": None,
-                "process_fault": 0, "duration": 20.0, "fault_free_time": 20.0, "false_alarms": 0,
-                "false_alarm_time": 0.0, "expected": "fault_free", "detected": None, "diagnosed": None,
-                "detection_delay": None, "isolation_delay": None, "switch_time": None, "y_C_rms_10s": None,
-                "symptoms_isolation": None, "wall_time": 2.0}
+        base = {
+            "run_id": f"r{len(rows):03d}",
+            "status": "ok",
+            "label": "",
+            "fault_sensor": 0,
+            "fault_sensor_name": "",
+            "fault_kind": 0,
+            "fault_fs": None,
+            "fault_sign": None,
+            "process_fault": 0,
+            "duration": 20.0,
+            "fault_free_time": 20.0,
+            "false_alarms": 0,
+            "false_alarm_time": 0.0,
+            "expected": "fault_free",
+            "detected": None,
+            "diagnosed": None,
+            "detection_delay": None,
+            "isolation_delay": None,
+            "switch_time": None,
+            "y_C_rms_10s": None,
+            "symptoms_isolation": None,
+            "wall_time": 2.0,
+        }
         base.update(kw)
         rows.append(base)
 
@@ -29,15 +48,33 @@ def _results(path):
             for sign in (1, -1):
                 hit = fs >= 0.01
                 exp = f"{sensor}_offset_{'pos' if sign > 0 else 'neg'}"
-                add(fault_sensor=code, fault_sensor_name=sensor, fault_kind=1, fault_fs=fs, fault_sign=sign,
-                    fault_free_time=10.0, expected=exp, detected=int(hit), detection_delay=0.03 if hit else None,
-                    isolation_delay=0.05 if hit else None, diagnosed=exp if hit else "fault_free",
+                add(
+                    fault_sensor=code,
+                    fault_sensor_name=sensor,
+                    fault_kind=1,
+                    fault_fs=fs,
+                    fault_sign=sign,
+                    fault_free_time=10.0,
+                    expected=exp,
+                    detected=int(hit),
+                    detection_delay=0.03 if hit else None,
+                    isolation_delay=0.05 if hit else None,
+                    diagnosed=exp if hit else "fault_free",
                     symptoms_isolation=patterns[sensor][sign < 0] if hit else None,
                     direction_isolation=("pos" if fs == 0.01 else "neg") if hit else None,
                     switch_time=10.05 if hit and sensor == "y" else None,
-                    y_C_rms_10s=4e-4 if hit and sensor == "y" else None)
-    add(process_fault=3, expected="internal_leakage", fault_free_time=10.0, detected=1, detection_delay=0.2,
-        diagnosed="supply_line_congestion", symptoms_isolation="--++0", direction_isolation="pos")
+                    y_C_rms_10s=4e-4 if hit and sensor == "y" else None,
+                )
+    add(
+        process_fault=3,
+        expected="internal_leakage",
+        fault_free_time=10.0,
+        detected=1,
+        detection_delay=0.2,
+        diagnosed="supply_line_congestion",
+        symptoms_isolation="--++0",
+        direction_isolation="pos",
+    )
     add(status="failed", error="worker died from signal SIGSEGV (attempt 3)")
     pd.DataFrame(rows).to_csv(path, index=False)
     return path
@@ -49,28 +86,39 @@ def test_report_writes_html_with_images(tmp_path):
     derived.mkdir()
     # the core's format: per class a row per valve direction, None = no evidence
     table = {name: {"pos": list(row), "neg": list(row)} for name, row in cr.PAPER_TABLE1.items()}
-    table["p_P_offset_pos"] = {"pos": [-1, 0, 0, 0, 0], "neg": [0, 0, 1, 0, 0]}   # differs from the paper
+    table["p_P_offset_pos"] = {"pos": [-1, 0, 0, 0, 0], "neg": [0, 0, 1, 0, 0]}  # differs from the paper
     table["internal_leakage"] = {"pos": [None] * 5, "neg": [None] * 5}
     (derived / "symptom_table.json").write_text(json.dumps({"source": "derived", "table": table}))
     html = cr.write_campaign_report(results, out=tmp_path / "page" / "index.html", derived_dir=derived)
     text = html.read_text()
     images = re.findall(r"<img src='([^']+)'", text)
-    assert len(images) == 3                                        # p_A, y curves + confusion matrix
+    assert len(images) == 3  # p_A, y curves + confusion matrix
     for rel in images:
         data = (html.parent / rel).read_bytes()
         assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 5000
     assert "detection_p_A.png" in text and "detection_y.png" in text and "confusion.png" in text
-    for heading in ("Acceptance criteria", "Summary", "Isolation confusion matrix",
-                    "Fault-symptom table against the paper", "Failed runs"):
+    for heading in (
+        "Acceptance criteria",
+        "Summary",
+        "Isolation confusion matrix",
+        "Fault-symptom table against the paper",
+        "Failed runs",
+    ):
         assert heading in text
     # the derived table is shown and its deviation from the paper marked
     assert "symptom_table.json" in text
-    assert re.search(r"p_P_offset_pos</td><td>- 0 \+ 0 0</td><td class='diff'[^>]*>- 0 0 0 0</td>"
-                     r"<td class='diff'[^>]*>0 0 \+ 0 0</td>", text)
+    assert re.search(
+        r"p_P_offset_pos</td><td>- 0 \+ 0 0</td><td class='diff'[^>]*>- 0 0 0 0</td>"
+        r"<td class='diff'[^>]*>0 0 \+ 0 0</td>",
+        text,
+    )
     assert re.search(r"internal_leakage</td><td>- - \+ \+ 0</td><td>no rule</td><td>no rule</td>", text)
     # observed patterns from the campaign, by valve direction at isolation
-    assert re.search(r"y_offset_pos</td>.*?<td>\+ \+ \+ \+ \+ \(100 % of 1\)</td>"
-                     r"<td>\+ \+ \+ \+ \+ \(100 % of 1\)</td><td>-</td>", text)
+    assert re.search(
+        r"y_offset_pos</td>.*?<td>\+ \+ \+ \+ \+ \(100 % of 1\)</td>"
+        r"<td>\+ \+ \+ \+ \+ \(100 % of 1\)</td><td>-</td>",
+        text,
+    )
     assert re.search(r"internal_leakage</td>.*?<td>- - \+ \+ 0 \(100 % of 1\)</td>", text)
     assert "SIGSEGV" in text
     # the confusion matrix marks the ambiguity pair
@@ -87,8 +135,10 @@ def test_report_default_path_and_no_derived_table(tmp_path):
 
 def test_derived_table_formats():
     assert cr._row("+-0+-") == (1, -1, 0, 1, -1)
-    assert cr._entry({"pos": [1, 0, None, 0, 0], "neg": "0 0 + 0 0"}) == \
-        {"pos": (1, 0, None, 0, 0), "neg": (0, 0, 1, 0, 0)}
+    assert cr._entry({"pos": [1, 0, None, 0, 0], "neg": "0 0 + 0 0"}) == {
+        "pos": (1, 0, None, 0, 0),
+        "neg": (0, 0, 1, 0, 0),
+    }
     assert cr._row(["+", "-", "0", "0", "+"]) == (1, -1, 0, 0, 1)
     assert cr._row({"r_1": 1, "r_2": 0, "r_3": -1, "r_4": 0, "r_5": 0}) == (1, 0, -1, 0, 0)
     assert cr._row({"symptoms": "increased normal decreased normal normal"}) == (1, 0, -1, 0, 0)

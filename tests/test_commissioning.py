@@ -1,4 +1,5 @@
 """Commissioning from recordings (servoaxis record -> servoaxis commission -> the core with the file)."""
+
 import json
 
 import pytest
@@ -17,8 +18,10 @@ pytestmark = pytest.mark.slow
 @pytest.fixture(scope="module")
 def axis(tmp_path_factory, fmu_paths):
     d = tmp_path_factory.mktemp("axis")
-    recs = [record(fmu_paths["HydraulicServoAxis"], d / f"rec{T}.csv", T_start=273.15 + T, seed=T, stop_time=45.0)
-            for T in (30, 50)]
+    recs = [
+        record(fmu_paths["HydraulicServoAxis"], d / f"rec{T}.csv", T_start=273.15 + T, seed=T, stop_time=45.0)
+        for T in (30, 50)
+    ]
     data = commission(recs, {}, d / "axis.json", d / "axis.html", verbose=False)
     return d, recs, data
 
@@ -54,7 +57,7 @@ def test_the_commissioned_core_is_quiet_on_its_axis_and_detects_an_offset(axis):
     d, recs, _ = axis
     rec = recording.read(recs[1])
     m, alarms = _replay(d / "axis.json", rec)
-    assert alarms == 0 and m.valid_share > 0.6     # its own recording: mostly inside its envelope
+    assert alarms == 0 and m.valid_share > 0.6  # its own recording: mostly inside its envelope
     m, alarms = _replay(d / "axis.json", rec, ("y", 0.006, 30.0))
     assert m.fault_detected and m.soft_sensor_active and m.fault_name == "y_offset_pos"
 
@@ -72,7 +75,7 @@ def test_a_file_of_another_geometry_or_version_is_refused(axis):
 def test_a_bad_recording_is_refused_and_nothing_is_written(axis, tmp_path, capsys):
     d, recs, _ = axis
     rec = recording.read(recs[0])
-    rec.signals["p_A"] = rec["p_A"] / 1e5          # logged in bar
+    rec.signals["p_A"] = rec["p_A"] / 1e5  # logged in bar
     bad = recording.write(tmp_path / "bar.csv", rec)
     out = tmp_path / "never.json"
     with pytest.raises(SystemExit, match="p_A looks like bar"):

@@ -1,4 +1,5 @@
 """Tests of PositionController.fmu and of its design (servoaxis/design/controller_design.py)."""
+
 from __future__ import annotations
 
 import math
@@ -11,7 +12,6 @@ from servoaxis import paths
 ROOT = paths.ROOT
 FMU_DIR = ROOT / "build" / "fmus"
 T0 = 1e-3
-
 
 
 @pytest.fixture(scope="module")
@@ -76,15 +76,18 @@ def test_xml_holds_the_designed_gains_and_margins(fmu_paths):
     assert _same_last_digit(xml["u_overlap"], d.u_overlap, 3)
     assert xml["e_overlap"] == d.e_overlap
     desc = xml["description"]
-    for text in (f"gain margin {d.gm_dB:.1f} dB", f"phase margin {d.pm_deg:.1f} deg",
-                 f"bandwidth {d.bandwidth_Hz:.1f} Hz"):
+    for text in (
+        f"gain margin {d.gm_dB:.1f} dB",
+        f"phase margin {d.pm_deg:.1f} deg",
+        f"bandwidth {d.bandwidth_Hz:.1f} Hz",
+    ):
         assert text in desc, text
     # the design itself: the margins a servo engineer asks for
     assert d.gm_dB >= cd.GM_TARGET_DB - 0.5
     assert d.pm_deg >= 45.0
     assert d.bandwidth_Hz > 3.0
     for op in d.points:
-        assert 60 < op.w_h / (2 * math.pi) < 150      # hydraulic natural frequency, about 90-100 Hz
+        assert 60 < op.w_h / (2 * math.pi) < 150  # hydraulic natural frequency, about 90-100 Hz
         assert 0 < op.zeta_h < 0.5
 
 
@@ -101,13 +104,14 @@ def test_control_law_sampling_saturation_nan(ctrl):
     kp = float(ctrl.var["K_p"].start)
     u_ov = float(ctrl.var["u_overlap"].start)
     e_ov = float(ctrl.var["e_overlap"].start)
+
     def u_of():
         return c.getReal([vr["u"]])[0]
 
     e = 1e-4
     c.setReal([vr["y_ref"], vr["y_C"]], [0.15, 0.15 - e])
-    assert u_of() == 0.0                         # held until the next sample
-    c.doStep(0.0, T0)                            # first sample: v_ref = 0
+    assert u_of() == 0.0  # held until the next sample
+    c.doStep(0.0, T0)  # first sample: v_ref = 0
     assert u_of() == pytest.approx(kp * e + u_ov * math.tanh(e / e_ov), rel=1e-9)
     assert c.getReal([vr["v_ref"]])[0] == 0.0
     # feed-forward: reference moving at 0.1 m/s, no error
@@ -133,17 +137,20 @@ def test_control_law_sampling_saturation_nan(ctrl):
 
 def test_closed_loop_follows_sine(plant, ctrl):
     """0.5 Hz sine over a quarter of the stroke (75 mm peak to peak) around mid-stroke."""
+
     def y_ref(t):
         return 0.15 + 0.0375 * math.sin(2 * math.pi * 0.5 * t)
 
     r = closed_loop(plant, ctrl, y_ref, 6.0, plant_start={"y_start": 0.15})
     sel = r[:, 0] > 1.0
     e = r[sel, 1] - r[sel, 2]
-    rms = float(np.sqrt(np.mean(e ** 2)))
-    print(f"closed loop 0.5 Hz sine: RMS error {rms * 1e3:.3f} mm, max {np.max(np.abs(e)) * 1e3:.3f} mm, "
-          f"max |u| {np.max(np.abs(r[sel, 3])):.2f}")
+    rms = float(np.sqrt(np.mean(e**2)))
+    print(
+        f"closed loop 0.5 Hz sine: RMS error {rms * 1e3:.3f} mm, max {np.max(np.abs(e)) * 1e3:.3f} mm, "
+        f"max |u| {np.max(np.abs(r[sel, 3])):.2f}"
+    )
     assert rms < 0.5e-3
-    assert np.max(np.abs(r[sel, 3])) < 1.0      # never saturates
+    assert np.max(np.abs(r[sel, 3])) < 1.0  # never saturates
 
 
 def test_closed_loop_step_settles(plant, ctrl):

@@ -1,10 +1,23 @@
 """The class list keeps the codes and names of INTERFACE.md."""
+
 from faultmanager.classes import CLASSES, DIRECT_CLASSES, INDEX, PAPER_TABLE, TABLE_CLASSES
 
-INTERFACE = ["fault_free", "supply_line_congestion", "return_line_congestion", "internal_leakage",
-             "p_A_offset_pos", "p_A_offset_neg", "p_B_offset_pos", "p_B_offset_neg",
-             "p_P_offset_pos", "p_P_offset_neg", "p_S_offset_pos", "p_S_offset_neg",
-             "y_offset_pos", "y_offset_neg"]
+INTERFACE = [
+    "fault_free",
+    "supply_line_congestion",
+    "return_line_congestion",
+    "internal_leakage",
+    "p_A_offset_pos",
+    "p_A_offset_neg",
+    "p_B_offset_pos",
+    "p_B_offset_neg",
+    "p_P_offset_pos",
+    "p_P_offset_neg",
+    "p_S_offset_pos",
+    "p_S_offset_neg",
+    "y_offset_pos",
+    "y_offset_neg",
+]
 
 
 def test_codes_and_names():
@@ -29,4 +42,6 @@ def test_directly_diagnosed_classes_are_consecutive():
     """Diagnoser zeroes their degrees in one slice store every sample."""
     idx = [INDEX[n] for n in DIRECT_CLASSES]
     assert idx == list(range(idx[0], idx[0] + len(idx)))
-    assert {n for n in DIRECT_CLASSES} == {n for _, n in CLASSES if n.endswith("_invalid") or n.startswith("y_V_offset_")}
+    assert {n for n in DIRECT_CLASSES} == {
+        n for _, n in CLASSES if n.endswith("_invalid") or n.startswith("y_V_offset_")
+    }

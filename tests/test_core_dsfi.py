@@ -1,4 +1,5 @@
 """DSFI equals exponentially weighted batch least squares."""
+
 import random
 
 import numpy as np
@@ -70,7 +71,7 @@ def test_no_information_freezes():
     b = f.b[:]
     assert f.update([0.0, 0.0], 5.0) is False
     assert f.update([float("nan"), 1.0], 5.0) is False
-    assert f.S == S and f.b == b       # no decay by forgetting while no information arrives
+    assert f.S == S and f.b == b  # no decay by forgetting while no information arrives
 
 
 def test_tracks_a_parameter_change_with_forgetting():
@@ -90,11 +91,11 @@ def test_update6_is_bit_identical_to_update():
     for k in range(3000):
         psi = [rng.gauss(0, 1) for _ in range(6)]
         if k % 7 == 0:
-            psi[k % 6] = 0.0          # the no-rotation branch of a row
+            psi[k % 6] = 0.0  # the no-rotation branch of a row
         if k % 501 == 0:
-            psi = [0.0] * 6           # no information: skipped by both
+            psi = [0.0] * 6  # no information: skipped by both
         y = rng.gauss(0, 1)
-        forget = k % 3 != 0           # both with and without forgetting
+        forget = k % 3 != 0  # both with and without forgetting
         assert f.update(psi, y, forget) == g.update6(*psi, y, forget)
         assert f.S == g.S and f.b == g.b and f.loss == g.loss and f.count == g.count
     assert f.theta == g.theta and f.ready and g.ready
@@ -113,8 +114,8 @@ def test_update_without_forgetting_keeps_the_past():
     f = DSFI(n, lam)
     for psi, y, fg in zip(Psi.tolist(), Y.tolist(), forget.tolist()):
         f.update(psi, y, fg)
-    later = np.concatenate((np.cumsum(forget[::-1])[::-1][1:], [0]))   # forgetting updates after k
-    w = lam ** later
+    later = np.concatenate((np.cumsum(forget[::-1])[::-1][1:], [0]))  # forgetting updates after k
+    w = lam**later
     M = (Psi * w[:, None]).T @ Psi
     th_ref = np.linalg.solve(M, (Psi * w[:, None]).T @ Y)
     assert np.max(np.abs(np.array(f.theta) - th_ref)) <= 1e-9 * np.max(np.abs(th_ref))

@@ -1,4 +1,5 @@
 """The commissioned envelope (faultmanager.envelope) and the regimes of the thresholds (faultmanager.regimes)."""
+
 import numpy as np
 import pytest
 
@@ -33,14 +34,14 @@ def test_record_keeps_the_ranges_per_direction_and_opening():
 
 
 def test_inside_where_recorded_outside_elsewhere(env):
-    assert env.inside(80e5, 31e5, 50e5, 313.15, 4e-4, 0.009)            # recorded
-    assert env.inside(80e5, 32e5, 55e5, 313.15, 0.0, 0.0)               # at rest
-    assert not env.inside(80e5, 31e5, 50e5, 283.15, 4e-4, 0.009)        # a cold start
-    assert not env.inside(80e5, 31e5, 50e5, 313.15, 9e-4, 0.009)        # an opening never recorded
-    assert not env.inside(80e5, 31e5, 50e5, 313.15, 4e-4, 0.02)         # faster than recorded
-    assert not env.inside(80e5, 31e5, 70e5, 313.15, 4e-4, 0.009)        # outlet drop beyond its range
-    assert not env.inside(80e5, 1e5, 50e5, 313.15, 4e-4, 0.009)         # near cavitation
-    assert not env.inside(80e5, 75e5, 10e5, 313.15, 0.0, 0.0)           # a load pressure never recorded
+    assert env.inside(80e5, 31e5, 50e5, 313.15, 4e-4, 0.009)  # recorded
+    assert env.inside(80e5, 32e5, 55e5, 313.15, 0.0, 0.0)  # at rest
+    assert not env.inside(80e5, 31e5, 50e5, 283.15, 4e-4, 0.009)  # a cold start
+    assert not env.inside(80e5, 31e5, 50e5, 313.15, 9e-4, 0.009)  # an opening never recorded
+    assert not env.inside(80e5, 31e5, 50e5, 313.15, 4e-4, 0.02)  # faster than recorded
+    assert not env.inside(80e5, 31e5, 70e5, 313.15, 4e-4, 0.009)  # outlet drop beyond its range
+    assert not env.inside(80e5, 1e5, 50e5, 313.15, 4e-4, 0.009)  # near cavitation
+    assert not env.inside(80e5, 75e5, 10e5, 313.15, 0.0, 0.0)  # a load pressure never recorded
 
 
 def test_ranges_widen_by_their_span_and_at_least_the_margin():
@@ -62,4 +63,4 @@ def test_regime_tracker_equals_the_windowed_maximum():
     got = np.array([tr.update(v) for v in yv])
     assert (got[:, 0] == window_regimes(yv, 50, 1e-3)).all() and (got[:, 1] == window_regimes(yv, 400, 1e-3)).all()
     assert [opening_class(a) for a in (0.0, 0.1, 0.2, 0.35, 0.95)] == [0, 1, 1, 2, 3]
-    assert RegimeTracker(50, 400, 1e-3, edges=()).update(1e-3) == (0, 0)      # one regime
+    assert RegimeTracker(50, 400, 1e-3, edges=()).update(1e-3) == (0, 0)  # one regime

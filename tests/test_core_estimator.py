@@ -119,9 +119,9 @@ def test_data_at_rest_enter_without_forgetting():
     M0 = np.array(est.neg.information())
     c0 = est.neg.count
     y = 0.15
-    for _k in range(3000):                    # 3 s at rest on the negative side, just beyond null
+    for _k in range(3000):  # 3 s at rest on the negative side, just beyond null
         est.push(80e5, 30e5, 50e5, -0.9 * p.y_V_min, y)
-    assert est.neg.count > c0 + 2500         # they entered
+    assert est.neg.count > c0 + 2500  # they entered
     dM = np.array(est.neg.information()) - M0
     assert np.min(np.linalg.eigvalsh(dM)) >= -1e-9 * np.max(np.abs(M0))
 
@@ -152,7 +152,7 @@ def _plain_filter_step(est, p_S, p_A, p_B, y_V, y, xs):
 def test_written_out_filter_equals_the_plain_loop():
     est = ValveEstimator(Params(d=0))
     data = synthetic(T=0.5)
-    est._process(*(float(a[0]) for a in data))     # starts the filters in steady state
+    est._process(*(float(a[0]) for a in data))  # starts the filters in steady state
     xs = list(est.x)
     for k in range(1, len(data[0])):
         sample = [float(a[k]) for a in data]

@@ -1,4 +1,5 @@
 """Fuzzy symptoms and the direction-resolved rules of Table 1."""
+
 import pytest
 
 from faultmanager.classes import CODE, INDEX, TABLE_CLASSES
@@ -32,14 +33,16 @@ def test_fault_free_raises_nothing():
     assert dg.degrees[0] > 0.99 and max(dg.degrees[1:]) < 0.01
 
 
-@pytest.mark.parametrize("name", [c for c in TABLE_CLASSES if physics_table()[c]["pos"][0] is not None
-                                  or physics_table()[c]["pos"][2] is not None])
+@pytest.mark.parametrize(
+    "name",
+    [c for c in TABLE_CLASSES if physics_table()[c]["pos"][0] is not None or physics_table()[c]["pos"][2] is not None],
+)
 def test_each_class_from_its_two_directions(name):
     table = physics_table()
     dg = Diagnoser(THR, table, settle=50)
     _feed(dg, (0,) * 5, 3e-4, 100)
     _feed(dg, table[name]["pos"], 3e-4, 100)
-    _feed(dg, (0,) * 5, -3e-4, 60)       # reversal: the window empties
+    _feed(dg, (0,) * 5, -3e-4, 60)  # reversal: the window empties
     _feed(dg, table[name]["neg"], -3e-4, 100)
     assert dg.detected
     assert dg.fault_class == CODE[name], (name, dg.degrees)
@@ -49,11 +52,11 @@ def test_each_class_from_its_two_directions(name):
 def test_one_direction_suffices_where_it_is_unambiguous():
     dg = Diagnoser(THR, physics_table(), settle=50)
     _feed(dg, (0, 0, 0, 0, 0), 3e-4, 60)
-    _feed(dg, (0, -1, 0, 0, 0), 3e-4, 60)       # p_S offset + while extending: only r_2
+    _feed(dg, (0, -1, 0, 0, 0), 3e-4, 60)  # p_S offset + while extending: only r_2
     assert dg.fault_class == CODE["p_S_offset_pos"] and dg.latched
     dg = Diagnoser(THR, physics_table(), settle=50)
     _feed(dg, (0, 0, 0, 0, 0), -3e-4, 60)
-    _feed(dg, (0, 0, 0, 1, 0), -3e-4, 60)       # ... and while retracting: only r_4
+    _feed(dg, (0, 0, 0, 1, 0), -3e-4, 60)  # ... and while retracting: only r_4
     assert dg.fault_class == CODE["p_S_offset_pos"]
 
 
@@ -82,12 +85,16 @@ def test_paper_table_reproduces_its_rows():
     dg_rows = paper_table_undirected()
     for name in TABLE_CLASSES:
         dg = Diagnoser(THR, dg_rows, settle=5)
-        _feed(dg, dg_rows[name]["pos"], 3e-4, 40)    # settle + dwell
+        _feed(dg, dg_rows[name]["pos"], 3e-4, 40)  # settle + dwell
         assert dg.degrees[INDEX[name]] > 0.9
-        assert max(range(1, 14), key=lambda i: dg.degrees[i]) in (INDEX[name], INDEX["supply_line_congestion"], INDEX["internal_leakage"])
+        assert max(range(1, 14), key=lambda i: dg.degrees[i]) in (
+            INDEX[name],
+            INDEX["supply_line_congestion"],
+            INDEX["internal_leakage"],
+        )
         if name not in ("supply_line_congestion", "internal_leakage"):
             assert dg.fault_class == CODE[name]
-        else:   # the paper's two rows are identical: both degrees high
+        else:  # the paper's two rows are identical: both degrees high
             assert dg.degrees[INDEX["supply_line_congestion"]] == pytest.approx(dg.degrees[INDEX["internal_leakage"]])
 
 
@@ -110,7 +117,7 @@ def test_weak_entry_accepts_normal_and_its_sign_but_not_the_opposite():
         for _ in range(30):
             dg.step([0.0] * 5, -3e-4)
         for _ in range(30):
-            dg.step([2 * THR[0], 2 * THR[1], 0.0, 0.0, 0.96 * THR[4]], -3e-4)   # r_5 just under threshold
+            dg.step([2 * THR[0], 2 * THR[1], 0.0, 0.0, 0.96 * THR[4]], -3e-4)  # r_5 just under threshold
         assert dg.detected
         assert (dg.fault_class == CODE["p_A_offset_pos"]) == ok, (r1, dg.degrees)
 
@@ -138,8 +145,8 @@ def test_position_sensor_without_a_step_waits_for_the_dwell_and_needs_a_small_sp
         if dg.detected and dg.fault_class != 99:
             break
     assert dg.fault_class == CODE["y_offset_pos"]
-    n_detect = next(k for k in range(200) if 1e-5 * k > 2e-4)   # all five beyond their thresholds
-    assert k >= n_detect + 15          # not in the sample the pattern appeared
+    n_detect = next(k for k in range(200) if 1e-5 * k > 2e-4)  # all five beyond their thresholds
+    assert k >= n_detect + 15  # not in the sample the pattern appeared
     # all five increased and growing apart (internal leakage: chamber B models deflect ~1.7 x
     # chamber A): never the position sensor, though the residuals were equal-ish at first
     dg = Diagnoser(THR, physics_table(), dwell=20, spread=(5e-5, 0.0))
@@ -172,17 +179,17 @@ def _feed_long(dg, r, rL, y_V, n):
 
 
 def test_long_window_patterns_read_against_the_long_table_when_the_short_window_is_quiet():
-    rL = [-3.0 * max(THR), 0.0, 0.0, 0.0, 0.0]       # only the long r_1 beyond threshold, extending
+    rL = [-3.0 * max(THR), 0.0, 0.0, 0.0, 0.0]  # only the long r_1 beyond threshold, extending
     quiet = [0.0] * 5
     dg = Diagnoser(THR, physics_table(), settle=50, long=_long_cfg(), long_table=_swapped_long_table())
     _feed_long(dg, quiet, [0.0] * 5, 3e-4, 150)
     assert not dg.detected
     _feed_long(dg, quiet, rL, 3e-4, 60)
     assert dg.detected and dg.use_long
-    assert dg.fault_class == 99         # long memory alone: waits for the other direction
+    assert dg.fault_class == 99  # long memory alone: waits for the other direction
     _feed_long(dg, quiet, [0.0] * 5, -3e-4, 160)
     assert dg.use_long
-    assert dg.fault_class == CODE["p_S_offset_pos"], dg.degrees   # the long table's row
+    assert dg.fault_class == CODE["p_S_offset_pos"], dg.degrees  # the long table's row
     # without a long table the long memory is not read: detected, but no pattern
     dg = Diagnoser(THR, physics_table(), settle=50, long=_long_cfg())
     _feed_long(dg, quiet, [0.0] * 5, 3e-4, 150)
@@ -194,7 +201,7 @@ def test_short_window_symptoms_keep_the_short_table_and_a_class_must_fit_both_me
     r = [-3.0 * max(THR), 0.0, 0.0, 0.0, 0.0]
     dg = Diagnoser(THR, physics_table(), settle=50, long=_long_cfg(), long_table=_swapped_long_table())
     _feed_long(dg, [0.0] * 5, [0.0] * 5, 3e-4, 150)
-    _feed_long(dg, r, [0.0] * 5, 3e-4, 60)          # the long window quiet: the short table decides
+    _feed_long(dg, r, [0.0] * 5, 3e-4, 60)  # the long window quiet: the short table decides
     assert not dg.use_long and not dg.both_mem and dg.fault_class == CODE["p_P_offset_pos"], dg.degrees
     # both windows deflected, and the tables disagree on the class (p_P short, p_S long): neither
     dg = Diagnoser(THR, physics_table(), settle=50, long=_long_cfg(), long_table=_swapped_long_table())
@@ -227,7 +234,7 @@ def test_lone_class_near_its_thresholds_is_taken_after_the_longer_dwell(level_al
     deg = dg.degrees[INDEX["p_B_offset_pos"]]
     assert 0.35 < deg < 0.5
     assert max(d for i, d in enumerate(dg.degrees[1:14], 1) if i != INDEX["p_B_offset_pos"]) < deg - 0.3
-    assert dg.detected and dg.fault_class == 99          # 100 - settle samples < tie_dwell
+    assert dg.detected and dg.fault_class == 99  # 100 - settle samples < tie_dwell
     _feed_z(dg, (0, 0, -1.5, -0.95, 0), -3e-4, 100)
     assert dg.fault_class == (CODE["p_B_offset_pos"] if level_alone < 0.5 else 99)
 
@@ -235,17 +242,20 @@ def test_lone_class_near_its_thresholds_is_taken_after_the_longer_dwell(level_al
 def test_tie_break_waits_for_the_longer_dwell():
     """Two classes within the margin once both directions are seen: the tie-break (best fit)
     decides only after tie_dwell samples (a newly seen direction may still be deflecting)."""
-    table = {"supply_line_congestion": {"pos": (-1, -1, 0, 0, 0), "neg": (0, 0, 0, 0, 0)},
-             "p_A_offset_neg": {"pos": (-1, -1, 0, 0, 0), "neg": (-1, -1, 0, 0, -1)}}
+    table = {
+        "supply_line_congestion": {"pos": (-1, -1, 0, 0, 0), "neg": (0, 0, 0, 0, 0)},
+        "p_A_offset_neg": {"pos": (-1, -1, 0, 0, 0), "neg": (-1, -1, 0, 0, -1)},
+    }
 
     def run(tie_dwell, n):
         dg = Diagnoser(THR, table, settle=20, dwell=10, tie_dwell=tie_dwell)
         _feed_z(dg, (0,) * 5, 3e-4, 30)
-        _feed_z(dg, (-1.5, -1.5, 0, 0, 0), 3e-4, 60)     # the same extending pattern
-        _feed_z(dg, (0,) * 5, -3e-4, 20 + n)             # retracting: nothing (yet)
+        _feed_z(dg, (-1.5, -1.5, 0, 0, 0), 3e-4, 60)  # the same extending pattern
+        _feed_z(dg, (0,) * 5, -3e-4, 20 + n)  # retracting: nothing (yet)
         return dg
+
     quick = run(10, 15)
-    assert quick.fault_class == CODE["supply_line_congestion"]   # the tie-break decided
+    assert quick.fault_class == CODE["supply_line_congestion"]  # the tie-break decided
     slow = run(200, 150)
     assert slow.fault_class == 99 and not slow.latched
     slow = run(200, 205)

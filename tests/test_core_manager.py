@@ -1,4 +1,5 @@
 """The manager: contract of DEVELOPERS.md, pickle round trip, bad input, cost per sample."""
+
 import math
 import pickle
 import time
@@ -17,7 +18,7 @@ def _inputs(N, seed=0, y_offset=0.0, k_fault=None):
     from faultmanager.parity import nominal_theta
 
     p = Params()
-    a1 = nominal_theta(p)[1][1] * p.A_A        # b_V = a1 y_V
+    a1 = nominal_theta(p)[1][1] * p.A_A  # b_V = a1 y_V
     rng = random.Random(seed)
     out = []
     y = 0.15
@@ -75,15 +76,22 @@ def test_pickle_round_trip_is_bit_identical(manager):
     for s in data[2000:]:
         m.step(*s)
         m2.step(*s)
-        assert (m.y_C, m.y_hat, m.r, m.degrees, m.theta_pos, m.fault_class) == \
-               (m2.y_C, m2.y_hat, m2.r, m2.degrees, m2.theta_pos, m2.fault_class)
+        assert (m.y_C, m.y_hat, m.r, m.degrees, m.theta_pos, m.fault_class) == (
+            m2.y_C,
+            m2.y_hat,
+            m2.r,
+            m2.degrees,
+            m2.theta_pos,
+            m2.fault_class,
+        )
     # the same state, byte for byte (each through one more round trip: pickle's memo shares equal
     # strings only where they were one object, which a live manager and a loaded one differ in)
     assert pickle.dumps(pickle.loads(pickle.dumps(m))) == pickle.dumps(pickle.loads(pickle.dumps(m2)))
 
 
-@pytest.mark.parametrize("index,name", [(0, "p_S"), (1, "p_P"), (2, "p_A"), (3, "p_B"), (4, "T_P"),
-                                        (5, "y_V"), (6, "y")])
+@pytest.mark.parametrize(
+    "index,name", [(0, "p_S"), (1, "p_P"), (2, "p_A"), (3, "p_B"), (4, "T_P"), (5, "y_V"), (6, "y")]
+)
 @pytest.mark.parametrize("bad", [float("nan"), float("inf"), -1e9, 1e12])
 def test_bad_input_is_a_symptom_of_its_sensor_never_nan(index, name, bad):
     with warnings.catch_warnings():
@@ -135,7 +143,7 @@ def test_long_window_from_the_commissioning_file_and_off_without_it():
     assert m.long is not None and m.long["W"] == Params().W_long
     rows = m.long["thresholds"]
     assert len(rows) == len(m.regimes.edges) + 1 and all(len(r) == 5 for r in rows) and m.diagnoser.long is not None
-    assert Manager(Params(W_long=0)).long is None          # W_long differs from the file's: unused
+    assert Manager(Params(W_long=0)).long is None  # W_long differs from the file's: unused
     assert Manager(Params(W_long=0)).diagnoser.long is None
 
 
@@ -145,7 +153,7 @@ def test_placeholder_inputs_at_start_are_held_not_diagnosed():
         warnings.simplefilter("ignore")
         m = Manager(Params(**WIDE))
     data = _inputs(800)
-    m.step(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)   # T_P = 0 K is impossible
+    m.step(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)  # T_P = 0 K is impossible
     for s in data:
         m.step(*s)
         assert math.isfinite(m.y_C)

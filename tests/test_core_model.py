@@ -1,4 +1,5 @@
 """The physical model: signs of eqs. (1), (2), (4) and the chamber-B analogue."""
+
 import math
 import random
 
@@ -44,7 +45,9 @@ def test_balance_recomposes_eq4():
         Vdot = P.A_A * ydot + G * (p_A - p_B) + kap * (P.V_0A + P.A_A * y) * pdot
         assert model.velocity_A(Vdot, p_A, p_B, pdot, y, G, kap, P.A_A, P.V_0A) == pytest.approx(ydot, abs=1e-12)
         VdotB = -P.A_B * ydot - G * (p_A - p_B) + kap * (P.V_0B + P.A_B * (P.stroke - y)) * pdot
-        assert model.velocity_B(VdotB, p_A, p_B, pdot, y, G, kap, P.A_B, P.V_0B, P.stroke) == pytest.approx(ydot, abs=1e-12)
+        assert model.velocity_B(VdotB, p_A, p_B, pdot, y, G, kap, P.A_B, P.V_0B, P.stroke) == pytest.approx(
+            ydot, abs=1e-12
+        )
 
 
 def test_regressor_is_eq10_and_eq11():
@@ -65,10 +68,18 @@ def test_tank_edge_model_uses_the_open_tank_edge():
     ch, q = model.flow_tank_edge(-5e-4, 30e5, 20e5, A_POS, A_NEG)
     assert ch == "A" and q == pytest.approx(model.b_V(A_NEG, -5e-4) * math.sqrt(30e5)) and q < 0
     # Table 1, r_5: +dp_A (retracting) -> model retracts faster -> y - yhat > 0
-    v0 = model.velocity_A(model.flow_tank_edge(-5e-4, 30e5, 20e5, A_POS, A_NEG)[1], 30e5, 20e5, 0, 0.1, 0, 0, P.A_A, P.V_0A)
-    v1 = model.velocity_A(model.flow_tank_edge(-5e-4, 31.6e5, 20e5, A_POS, A_NEG)[1], 31.6e5, 20e5, 0, 0.1, 0, 0, P.A_A, P.V_0A)
+    v0 = model.velocity_A(
+        model.flow_tank_edge(-5e-4, 30e5, 20e5, A_POS, A_NEG)[1], 30e5, 20e5, 0, 0.1, 0, 0, P.A_A, P.V_0A
+    )
+    v1 = model.velocity_A(
+        model.flow_tank_edge(-5e-4, 31.6e5, 20e5, A_POS, A_NEG)[1], 31.6e5, 20e5, 0, 0.1, 0, 0, P.A_A, P.V_0A
+    )
     assert v1 < v0 < 0
     # +dp_B (extending) -> model extends faster -> y - yhat < 0
-    w0 = model.velocity_B(model.flow_tank_edge(5e-4, 30e5, 20e5, A_POS, A_NEG)[1], 30e5, 20e5, 0, 0.1, 0, 0, P.A_B, P.V_0B, P.stroke)
-    w1 = model.velocity_B(model.flow_tank_edge(5e-4, 30e5, 21.6e5, A_POS, A_NEG)[1], 30e5, 21.6e5, 0, 0.1, 0, 0, P.A_B, P.V_0B, P.stroke)
+    w0 = model.velocity_B(
+        model.flow_tank_edge(5e-4, 30e5, 20e5, A_POS, A_NEG)[1], 30e5, 20e5, 0, 0.1, 0, 0, P.A_B, P.V_0B, P.stroke
+    )
+    w1 = model.velocity_B(
+        model.flow_tank_edge(5e-4, 30e5, 21.6e5, A_POS, A_NEG)[1], 30e5, 21.6e5, 0, 0.1, 0, 0, P.A_B, P.V_0B, P.stroke
+    )
     assert w1 > w0 > 0

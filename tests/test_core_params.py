@@ -1,4 +1,5 @@
 """Params.thresholds_for_plot: what the residual figure (servoaxis demo, Fig. 8) draws."""
+
 import json
 
 from faultmanager import Params
@@ -23,8 +24,7 @@ def test_plot_thresholds_of_the_packaged_commissioning_are_five_positive_floats(
 
 def test_plot_thresholds_are_the_lowest_floor_of_each_residual_over_the_regimes(tmp_path):
     """Per residual the smallest floor of any regime: the tightest bound the residual is held to."""
-    rows = [[5.0, 1.0, 3.0, 4.0, 9.0],
-            [2.0, 6.0, 3.5, 1.5, 8.0]]
+    rows = [[5.0, 1.0, 3.0, 4.0, 9.0], [2.0, 6.0, 3.5, 1.5, 8.0]]
     assert _commissioning_with(tmp_path, rows).thresholds_for_plot() == [2.0, 1.0, 3.0, 1.5, 8.0]
 
 

@@ -1,4 +1,5 @@
 """Parity equations: hot path equals the vectorised regression, bounded, y offsets show at once."""
+
 import numpy as np
 import pytest
 
@@ -28,12 +29,11 @@ def test_hot_path_equals_vectorised_window(dp_lam):
     th *= np.random.default_rng(1).uniform(0.8, 1.2, size=th.shape)
     bank = ParityBank(p, ParitySet([313.15], [th.tolist()]), dp_lam=dp_lam)
     y_V, p_S, p_P, p_A, p_B, T, y = _data()
-    p_B = p_B + 52e5 * (y_V < 0)           # the inlet edge P->B near and through zero drop retracting
-    r_hot = np.array([list(bank.step(p_S[k], p_P[k], p_A[k], p_B[k], T[k], y_V[k], y[k]))
-                      for k in range(len(y))])
+    p_B = p_B + 52e5 * (y_V < 0)  # the inlet edge P->B near and through zero drop retracting
+    r_hot = np.array([list(bank.step(p_S[k], p_P[k], p_A[k], p_B[k], T[k], y_V[k], y[k])) for k in range(len(y))])
     R = regressors(y_V, p_S, p_P, p_A, p_B, y, p, dp_lam=dp_lam)
     Rw = window_sums(R, p.W)
-    dy = y - np.concatenate([np.full(p.W, y[0]), y[:-p.W]])
+    dy = y - np.concatenate([np.full(p.W, y[0]), y[: -p.W]])
     r_vec = dy[:, None] - np.einsum("nij,ij->ni", Rw, th)
     assert np.max(np.abs(r_hot - r_vec)) < 1e-12
 
@@ -49,7 +49,7 @@ def test_zero_for_data_the_model_generates_and_bounded_for_a_wrong_model():
     bank = ParityBank(pp, ParitySet([313.15], [th.tolist()]))
     # the regressors used y = 0.15; recompute with the bank on the generated y: V_A differs slightly
     r = np.array([list(bank.step(p_S[k], p_P[k], p_A[k], p_B[k], T[k], y_V[k], y[k])) for k in range(len(y))])
-    assert np.max(np.abs(r[:, 1])) < 3e-5      # only the V_A(y) of the compressibility term differs
+    assert np.max(np.abs(r[:, 1])) < 3e-5  # only the V_A(y) of the compressibility term differs
     # the other residuals have model errors, but a windowed residual cannot drift
     first, last = np.abs(r[:1000]).max(axis=0), np.abs(r[-1000:]).max(axis=0)
     assert np.all(last < 3 * first + 1e-4)
@@ -68,7 +68,7 @@ def test_y_offset_shows_at_once_in_all_residuals_for_W_samples():
         r0 = list(ref.step(p_S[k], p_P[k], p_A[k], p_B[k], T[k], y_V[k], y[k]))
         diff = np.array(r) - np.array(r0)
         if k0 <= k < k0 + p.W:
-            assert diff == pytest.approx([0.02] * N_RES, abs=2e-5)   # V_A changes the compressibility term a little
+            assert diff == pytest.approx([0.02] * N_RES, abs=2e-5)  # V_A changes the compressibility term a little
         elif k >= k0 + p.W + 1:
             assert np.max(np.abs(diff)) < 1e-4
 
@@ -78,7 +78,7 @@ def test_temperature_interpolation():
     a = np.array(nominal_theta(p))
     s = ParitySet([333.15, 293.15], [(2 * a).tolist(), a.tolist()])
     assert np.allclose(s.at(313.15), 1.5 * a)
-    assert np.allclose(s.at(250.0), a)      # clamped
+    assert np.allclose(s.at(250.0), a)  # clamped
     assert np.allclose(s.at(400.0), 2 * a)
 
 
@@ -131,7 +131,7 @@ def test_temperature_low_pass_selects_the_parameters(tau_T):
     if tau_T == 0.0:
         assert _CountingSet.calls > 1000
         return
-    assert _CountingSet.calls <= 10      # the start value (one noisy sample) settling
+    assert _CountingSet.calls <= 10  # the start value (one noisy sample) settling
     n = int(round(tau_T / p.T_0))
     for k in range(n):
         bank.step(p_S[k], p_P[k], p_A[k], p_B[k], 323.15, y_V[k], y[k])
@@ -147,6 +147,6 @@ def test_edge_law_is_the_square_root_far_from_the_transition_and_laminar_near_ze
     lam = 1e5
     g = edge_factor(dp, lam)
     assert np.allclose(g[[0, -1]], np.sign(dp[[0, -1]]) * np.sqrt(80e5), rtol=2e-4)
-    assert np.allclose(g[[2, 4]], dp[[2, 4]] / np.sqrt(lam), rtol=1e-4)       # (1 + 1e-4)^(-1/4) at dp = lam / 100
-    assert g[3] == 0.0 and np.all(np.diff(g) > 0)                       # monotone through zero
-    assert abs(g[5] / np.sqrt(3e5) - (1 + (lam / 3e5) ** 2) ** -0.25) < 1e-12   # 2.6 % below sqrt at 3 dp_lam
+    assert np.allclose(g[[2, 4]], dp[[2, 4]] / np.sqrt(lam), rtol=1e-4)  # (1 + 1e-4)^(-1/4) at dp = lam / 100
+    assert g[3] == 0.0 and np.all(np.diff(g) > 0)  # monotone through zero
+    assert abs(g[5] / np.sqrt(3e5) - (1 + (lam / 3e5) ** 2) ** -0.25) < 1e-12  # 2.6 % below sqrt at 3 dp_lam

@@ -3,6 +3,7 @@
 Runs the lead's master (servoaxis.sim.master.simulate, FaultManager as the core).
 Skipped when build/fmus has not been built yet.
 """
+
 import numpy as np
 import pytest
 
@@ -11,9 +12,10 @@ from faultmanager.model import b_V
 
 master = pytest.importorskip("servoaxis.sim.master")
 FMU_DIR = master.FMU_DIR
-pytestmark = pytest.mark.skipif(not ((FMU_DIR / "HydraulicServoAxis.fmu").exists()
-                                     and (FMU_DIR / "PositionController.fmu").exists()),
-                                reason="build/fmus not built yet (make test builds them)")
+pytestmark = pytest.mark.skipif(
+    not ((FMU_DIR / "HydraulicServoAxis.fmu").exists() and (FMU_DIR / "PositionController.fmu").exists()),
+    reason="build/fmus not built yet (make test builds them)",
+)
 
 MS = {"kind": "multisine", "offset": 0.15, "amplitude": 0.06, "frequencies": [0.13, 0.31, 0.57, 1.1]}
 
@@ -25,8 +27,9 @@ def run(plant, stop_time, trajectory=MS):
 
 @pytest.fixture(scope="module")
 def paper():
-    return run({"fault_sensor": 7, "fault_kind": 1, "fault_magnitude": 0.02, "fault_time": 10.0,
-                "noise_seed": 1}, 20.0)[1]
+    return run(
+        {"fault_sensor": 7, "fault_kind": 1, "fault_magnitude": 0.02, "fault_time": 10.0, "noise_seed": 1}, 20.0
+    )[1]
 
 
 def test_paper_experiment(paper):
@@ -40,7 +43,7 @@ def test_paper_experiment(paper):
     assert paper["soft_sensor_active"][-1] == 1
     sel = (t >= t_det) & (t < t_det + 10.0)
     err = paper["y_C"][sel] - paper["y_true"][sel]
-    rms = float(np.sqrt(np.mean(err ** 2)))
+    rms = float(np.sqrt(np.mean(err**2)))
     print(f"\npaper: detected after {1e3 * (t_det - 10.0):.0f} ms, y_C - y_true rms {1e3 * rms:.3f} mm")
     assert rms < 1e-3
 
@@ -80,8 +83,9 @@ CASES = [(3, "p_A"), (4, "p_B"), (2, "p_P"), (1, "p_S"), (7, "y")]
 @pytest.mark.parametrize("sign", [1, -1])
 def test_one_percent_offsets_detected_and_diagnosed(sensor, name, sign):
     mag = sign * (0.01 * 160e5 if name != "y" else 0.01 * 0.3)
-    _, res = run({"fault_sensor": sensor, "fault_kind": 1, "fault_magnitude": mag, "fault_time": 10.0,
-                  "noise_seed": 2}, 30.0)
+    _, res = run(
+        {"fault_sensor": sensor, "fault_kind": 1, "fault_magnitude": mag, "fault_time": 10.0, "noise_seed": 2}, 30.0
+    )
     t = res["time"]
     det = res["fault_detected"] > 0.5
     assert not det[t < 10.0 - 1e-9].any()

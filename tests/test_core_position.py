@@ -1,4 +1,5 @@
 """Never harm (faultmanager.position): what the equal deflections show, and when the switch is allowed."""
+
 import pytest
 
 from faultmanager.position import DRIFT, GROSS, SCALE, STEP, FitMonitor, PositionEvidence, kind, may_switch
@@ -11,14 +12,17 @@ def _evidence(*samples):
     return kind(ev.sign, ev.rho_max, ev.step)
 
 
-@pytest.mark.parametrize("samples, expect", [
-    ([(3e-4, 0.02), (3e-4, -0.02)], DRIFT),      # same sign both ways: a drift of y (or y_V offset)
-    ([(3e-4, 5e-5)], DRIFT),                     # deflected at standstill
-    ([(-3e-4, 0.02), (3e-4, -0.02)], SCALE),     # the sign follows the motion: a gain or a flow model off
-    ([(-0.02, 0.02)], GROSS),                    # rho = -1: stuck y
-    ([(-1e-3, 1e-3)], None),                     # rho = -1 over 1 mm only: a creep of that size is no proof
-    ([(3e-4, 0.02)], None),                      # one direction only: undetermined
-])
+@pytest.mark.parametrize(
+    "samples, expect",
+    [
+        ([(3e-4, 0.02), (3e-4, -0.02)], DRIFT),  # same sign both ways: a drift of y (or y_V offset)
+        ([(3e-4, 5e-5)], DRIFT),  # deflected at standstill
+        ([(-3e-4, 0.02), (3e-4, -0.02)], SCALE),  # the sign follows the motion: a gain or a flow model off
+        ([(-0.02, 0.02)], GROSS),  # rho = -1: stuck y
+        ([(-1e-3, 1e-3)], None),  # rho = -1 over 1 mm only: a creep of that size is no proof
+        ([(3e-4, 0.02)], None),  # one direction only: undetermined
+    ],
+)
 def test_kind(samples, expect):
     assert _evidence(*samples) == expect
 
@@ -29,41 +33,47 @@ def test_a_step_is_kept():
     assert kind(ev.sign, ev.rho_max, ev.step) == STEP
 
 
-@pytest.mark.parametrize("evidence, invalid_y, fits, valid, u, inputs_ok, ok", [
-    (STEP, False, True, True, False, True, True),
-    (STEP, False, True, False, False, True, True),     # a step needs no model: outside the envelope too
-    (STEP, False, False, True, False, True, False),    # but the model must have fitted this axis
-    (GROSS, False, True, True, True, True, True),      # the spool residual vouches for y_V
-    (GROSS, False, True, True, False, True, False),    # without u a y_V offset makes the model travel too
-    (GROSS, False, True, False, True, True, False),    # outside the envelope a gross deflection proves nothing
-    (DRIFT, False, True, True, True, True, False),     # with u still a leakage deflects like a drift
-    (DRIFT, False, True, True, False, True, False),    # without u a y_V offset looks the same
-    (SCALE, False, True, True, True, True, False),     # a valve flow off looks the same
-    (None, False, True, True, True, True, False),
-    (DRIFT, False, True, True, True, False, False),    # the soft sensor's own inputs in doubt
-    (None, True, False, False, False, False, True),    # y gone: the soft sensor is all that is left
-])
+@pytest.mark.parametrize(
+    "evidence, invalid_y, fits, valid, u, inputs_ok, ok",
+    [
+        (STEP, False, True, True, False, True, True),
+        (STEP, False, True, False, False, True, True),  # a step needs no model: outside the envelope too
+        (STEP, False, False, True, False, True, False),  # but the model must have fitted this axis
+        (GROSS, False, True, True, True, True, True),  # the spool residual vouches for y_V
+        (GROSS, False, True, True, False, True, False),  # without u a y_V offset makes the model travel too
+        (GROSS, False, True, False, True, True, False),  # outside the envelope a gross deflection proves nothing
+        (DRIFT, False, True, True, True, True, False),  # with u still a leakage deflects like a drift
+        (DRIFT, False, True, True, False, True, False),  # without u a y_V offset looks the same
+        (SCALE, False, True, True, True, True, False),  # a valve flow off looks the same
+        (None, False, True, True, True, True, False),
+        (DRIFT, False, True, True, True, False, False),  # the soft sensor's own inputs in doubt
+        (None, True, False, False, False, False, True),  # y gone: the soft sensor is all that is left
+    ],
+)
 def test_may_switch(evidence, invalid_y, fits, valid, u, inputs_ok, ok):
     assert may_switch(evidence, invalid_y, fits, valid, u, inputs_ok) == ok
 
 
-@pytest.mark.parametrize("evidence, valid, frozen, ok", [
-    (GROSS, True, True, True),      # a reading repeated exactly while the model travelled: stuck
-    (GROSS, False, True, False),    # still only inside the envelope
-    (DRIFT, True, True, False),     # a frozen reading proves no drift
-])
+@pytest.mark.parametrize(
+    "evidence, valid, frozen, ok",
+    [
+        (GROSS, True, True, True),  # a reading repeated exactly while the model travelled: stuck
+        (GROSS, False, True, False),  # still only inside the envelope
+        (DRIFT, True, True, False),  # a frozen reading proves no drift
+    ],
+)
 def test_without_u_a_gross_deflection_switches_only_on_a_frozen_reading(evidence, valid, frozen, ok):
     assert may_switch(evidence, False, True, valid, False, True, frozen) == ok
 
 
 def test_fit_needs_a_quiet_stretch_with_motion():
     f = FitMonitor(3, 0.01)
-    assert not any(f.update(True, True, 0.001) for _ in range(5))       # quiet but hardly moving
+    assert not any(f.update(True, True, 0.001) for _ in range(5))  # quiet but hardly moving
     f = FitMonitor(3, 0.01)
     assert [f.update(True, True, 0.004) for _ in range(3)] == [False, False, True]
     f = FitMonitor(3, 0.01)
     f.update(True, True, 0.004)
-    f.update(True, False, 0.004)                                         # a symptom starts it again
+    f.update(True, False, 0.004)  # a symptom starts it again
     assert [f.update(True, True, 0.004) for _ in range(3)] == [False, False, True]
     f = FitMonitor(2, 0.0)
-    assert not f.update(False, True, 0.1) and not f.update(False, True, 0.1)   # outside: no evidence
+    assert not f.update(False, True, 0.1) and not f.update(False, True, 0.1)  # outside: no evidence

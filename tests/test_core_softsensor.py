@@ -1,4 +1,5 @@
 """Soft sensor: eq. (13) shift register against a direct integration, eq. (12) integrator."""
+
 import random
 
 import pytest
@@ -20,7 +21,7 @@ def test_initial_condition_matches_direct_integration(d):
         vs.append(v)
         if k >= d:
             direct = ys[k - d]
-            for m in range(k - d, k):        # G_I(z) = T0/(z-1) started at y(k-d)
+            for m in range(k - d, k):  # G_I(z) = T0/(z-1) started at y(k-d)
                 direct = direct + T0 * vs[m]
             assert out == pytest.approx(direct, abs=1e-15)
             assert s.initial_condition() == pytest.approx(direct, abs=1e-15)
@@ -34,10 +35,10 @@ def test_integrates_after_switch_and_ignores_y():
     y0 = s.y_hat
     s.switch()
     assert s.active
-    outs = [s.step(99.0, 0.05) for _ in range(100)]   # faulty y is ignored
+    outs = [s.step(99.0, 0.05) for _ in range(100)]  # faulty y is ignored
     assert outs[0] == pytest.approx(y0 + T0 * 0.1)
     assert outs[-1] == pytest.approx(y0 + T0 * 0.1 + 99 * T0 * 0.05)
-    s.switch()                                        # permanent, idempotent
+    s.switch()  # permanent, idempotent
     assert s.active
 
 
@@ -57,11 +58,11 @@ def test_hold_after_detection_takes_no_new_position():
     s = SoftSensor(T0, d)
     ys, vs = [], []
     for k in range(200):
-        y = 0.1 + 0.05 * k * T0 if k < k_det + 2 else 0.777      # y stuck (wrong) after the detection
+        y = 0.1 + 0.05 * k * T0 if k < k_det + 2 else 0.777  # y stuck (wrong) after the detection
         v = 0.05
         out = s.step(y, v, hold=k >= k_det)
         ys.append(y)
         vs.append(v)
         if k >= d:
-            direct = ys[min(k, k_det) - d] + T0 * sum(vs[min(k, k_det) - d:k])
+            direct = ys[min(k, k_det) - d] + T0 * sum(vs[min(k, k_det) - d : k])
             assert out == pytest.approx(direct, abs=1e-12)

@@ -1,5 +1,6 @@
 """Spool residual: the exact discretisation of the valve drive, zero on its own response, an
 offset of y_V seen at its size after one window, and the Manager's direct diagnosis."""
+
 import math
 
 import numpy as np
@@ -18,7 +19,7 @@ def test_discretisation_equals_the_matrix_exponential_and_the_step_response():
     A = np.array([[0.0, 1.0], [-w * w, -2 * zeta * w]])
     assert np.allclose(ad, expm(A * T_0), rtol=1e-12, atol=1e-12)
     # unit step of the target from rest: y(t) = 1 - exp(-zeta w t) (cos(wd t) + zeta w / wd sin(wd t))
-    wd = w * math.sqrt(1 - zeta ** 2)
+    wd = w * math.sqrt(1 - zeta**2)
     x = np.zeros(2)
     for k in range(1, 21):
         x = np.array(ad) @ x + np.array(bd)
@@ -41,13 +42,13 @@ def _drive(p, u):
 def test_zero_on_the_drives_response_and_an_offset_at_its_size():
     p = Params()
     rng = np.random.default_rng(4)
-    u = np.repeat(rng.uniform(-1.2, 1.2, size=40), 50)       # steps, some beyond saturation
+    u = np.repeat(rng.uniform(-1.2, 1.2, size=40), 50)  # steps, some beyond saturation
     y_V = _drive(p, u)
     sp = SpoolResidual(p)
     for k in range(len(u)):
         assert sp.update(y_V[k], u[k - 1] if k else 0.0) == 0
         assert abs(sp.r) < 1e-12
-    delta = 1e-5                                              # 1 % of y_V_max
+    delta = 1e-5  # 1 % of y_V_max
     for _k in range(p.W):
         sp.update(y_V[-1] + delta, u[-1])
     assert sp.r == pytest.approx(delta, rel=1e-3) and sp.symptom == 1
@@ -63,4 +64,4 @@ def test_manager_diagnoses_a_spool_sensor_offset_directly_and_keeps_y():
             assert not m.fault_detected
     assert m.fault_class == CODE["y_V_offset_pos"] and not m.soft_sensor_active and m.y_C == 0.15
     assert m.degrees[INDEX["y_V_offset_pos"]] == 1.0 and m.symptom_V == 1 and m.r_V > 3e-6
-    assert Manager(Params()).spool is None                   # without u from the host: not evaluated
+    assert Manager(Params()).spool is None  # without u from the host: not evaluated

@@ -1,5 +1,6 @@
 """The pieces of the diagnosis below the decision: symptoms (fuzzification, fusion, step and equality
 tests), the direction memory, the rule degrees."""
+
 import pickle
 
 import pytest
@@ -20,10 +21,10 @@ from faultmanager.rules import (
     strong,
 )
 from faultmanager.symptoms import (
-    adaptive_thresholds,
     ALL_RESIDUALS,
     CHAMBER_A_RESIDUALS,
     CHAMBER_B_RESIDUALS,
+    adaptive_thresholds,
     all_stepped,
     direction_of,
     equality_degree,
@@ -41,15 +42,18 @@ def test_adaptive_thresholds_are_floor_plus_slope_times_travel():
     assert adaptive_thresholds(out, [1, 2, 3, 4, 5], [0.5] * 5, 2.0) == [2, 3, 4, 5, 6] and out == [2, 3, 4, 5, 6]
 
 
-@pytest.mark.parametrize("r, stepped", [
-    ([3e-4] * 5, True),                                  # a step of y: all five, one sign
-    ([3e-4, 3e-4, 3e-4, 3e-4, -3e-4], False),            # one against the others
-    ([3e-4, 3e-4, 3e-4, 3e-4, 0.5e-4], False),           # one below its threshold
-    ([-3e-4] * 5, True),
-    ([float("nan")] * 5, False),
-    ([3e-4, 3.5e-4, 2.5e-4, 3.9e-4, 2.1e-4], True),      # the same step within each threshold
-    ([65e-4, 65e-4, 3e-4, 3e-4, 2.4e-4], False),         # together, one sign, unrelated sizes: no step of y
-])
+@pytest.mark.parametrize(
+    "r, stepped",
+    [
+        ([3e-4] * 5, True),  # a step of y: all five, one sign
+        ([3e-4, 3e-4, 3e-4, 3e-4, -3e-4], False),  # one against the others
+        ([3e-4, 3e-4, 3e-4, 3e-4, 0.5e-4], False),  # one below its threshold
+        ([-3e-4] * 5, True),
+        ([float("nan")] * 5, False),
+        ([3e-4, 3.5e-4, 2.5e-4, 3.9e-4, 2.1e-4], True),  # the same step within each threshold
+        ([65e-4, 65e-4, 3e-4, 3e-4, 2.4e-4], False),  # together, one sign, unrelated sizes: no step of y
+    ],
+)
 def test_all_stepped(r, stepped):
     assert all_stepped(r, [0.0] * 5, THR) == stepped
 
@@ -59,16 +63,19 @@ def test_a_step_judged_on_the_physical_chamber_only():
     r = [278e-4, 277e-4, 200.2e-4, 200.2e-4, 200.2e-4]
     assert not all_stepped(r, [0.0] * 5, THR)
     assert all_stepped(r, [0.0] * 5, THR, CHAMBER_B_RESIDUALS)
-    assert not all_stepped(r, [0.0] * 5, THR, ())          # no chamber physical: no step test
+    assert not all_stepped(r, [0.0] * 5, THR, ())  # no chamber physical: no step test
 
 
-@pytest.mark.parametrize("window, A, B, use, need_dy", [
-    (True, True, True, ALL_RESIDUALS, False),           # physical over the window: all five
-    (False, True, True, ALL_RESIDUALS[:4], True),        # physical now, not over the window: y must show it
-    (False, False, True, CHAMBER_B_RESIDUALS, True),
-    (False, True, False, CHAMBER_A_RESIDUALS, True),
-    (False, False, False, (), True),
-])
+@pytest.mark.parametrize(
+    "window, A, B, use, need_dy",
+    [
+        (True, True, True, ALL_RESIDUALS, False),  # physical over the window: all five
+        (False, True, True, ALL_RESIDUALS[:4], True),  # physical now, not over the window: y must show it
+        (False, False, True, CHAMBER_B_RESIDUALS, True),
+        (False, True, False, CHAMBER_A_RESIDUALS, True),
+        (False, False, False, (), True),
+    ],
+)
 def test_step_residuals(window, A, B, use, need_dy):
     assert step_residuals(window, A, B) == (use, need_dy)
 
@@ -109,12 +116,12 @@ def test_memory_keeps_the_extremes_per_direction_and_counts_its_changes():
     assert mem.seen == [True, False] and mem.hit == [True, False] and mem.mus[1] is None
     v1 = mem.version
     assert v1 > v0
-    assert not mem.update(0, [0.4, -1.0, 0.0, 0.0, 0.0], None, False)     # nothing more deflected
+    assert not mem.update(0, [0.4, -1.0, 0.0, 0.0, 0.0], None, False)  # nothing more deflected
     assert mem.version == v1 and mem.mem[0] == [0.5, -2.0, 0.0, 0.0, 0.1]
-    assert mem.update(1, [0.2, 0.1, 0.0, 0.0, 0.0], None, False)          # retracting seen, no symptom
+    assert mem.update(1, [0.2, 0.1, 0.0, 0.0, 0.0], None, False)  # retracting seen, no symptom
     assert mem.hit == [True, False] and mem.mus[1] is not None
-    assert not mem.update(-1, [9.0] * 5, None, False)                      # no direction: nothing memorised
-    mem.update(0, [0.0] * 5, [1.5, 0, 0, 0, 0], True)                      # the long window
+    assert not mem.update(-1, [9.0] * 5, None, False)  # no direction: nothing memorised
+    mem.update(0, [0.0] * 5, [1.5, 0, 0, 0, 0], True)  # the long window
     assert mem.seenL == [True, False] and mem.hitL == [True, False] and mem.musL[0] is not None
     mem.reset()
     assert not mem.any_seen and mem.mus is None and mem.version > v1
@@ -133,8 +140,9 @@ def test_rule_degree_is_the_minimum_and_memory_degree_needs_positive_evidence():
     assert rule_degree(p, mus) == pytest.approx(min(mus[0][INC], *(m[NORM] for m in mus[1:])))
     # the memory: the extending direction raised r_1; a rule asking only for '0' has no evidence
     only_zero = compile_pattern((0, 0, 0, 0, 0))
-    d_zero = memory_degree(only_zero, only_zero, (relaxed(only_zero),) * 2, (strong(only_zero),) * 2,
-                           (mus, None), (True, False))
+    d_zero = memory_degree(
+        only_zero, only_zero, (relaxed(only_zero),) * 2, (strong(only_zero),) * 2, (mus, None), (True, False)
+    )
     d_p = memory_degree(p, p, (relaxed(p),) * 2, (strong(p),) * 2, (mus, None), (True, False))
     assert d_zero == 0.0 and d_p > 0.9
 

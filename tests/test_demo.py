@@ -1,5 +1,6 @@
 """The demo's result files: the full-rate result as Parquet that reads back exactly, and a CSV at a
 tenth of the rate for people (the full-rate CSV of the paper's 70 s was 86 MB)."""
+
 import math
 
 import numpy as np
@@ -59,7 +60,7 @@ def test_parquet_result_reads_with_pandas_too(tmp_path):
 
 def test_csv_result_still_reads_with_fmpy(tmp_path):
     """Any other suffix is the CSV of before, which fmpy.util.read_csv reads back."""
-    res = _awkward_result(50)[8:]                   # finite values: fmpy's CSV
+    res = _awkward_result(50)[8:]  # finite values: fmpy's CSV
     path = write_result(tmp_path / "r.csv", res)
     back = read_result(path)
     assert back.dtype.names == res.dtype.names
@@ -134,4 +135,3 @@ def test_demo_end_to_end_parquet_is_the_simulated_result_and_csv_a_tenth(tmp_pat
     assert not (out / "paper.csv").exists()
     for name in ("metrics.json", "report.html", "fig9_consolidated.png"):
         assert (out / name).is_file()
-

@@ -1,4 +1,5 @@
 """FaultManager.fmu: authored modelDescription, validation, reproducible build, unique module names."""
+
 import json
 import re
 import xml.etree.ElementTree as ET
@@ -52,7 +53,7 @@ def test_authored_model_description_is_complete():
             assert t.get("unit") in units, sv.get("name")
         if sv.get("causality") == "parameter":
             assert sv.get("initial") == "exact" and t.get("start") is not None, sv.get("name")
-            if t.tag not in ("Boolean", "String"):      # (a String has no min/max in FMI 2.0)
+            if t.tag not in ("Boolean", "String"):  # (a String has no min/max in FMI 2.0)
                 assert t.get("min") is not None and t.get("max") is not None, sv.get("name")
     index = {sv.get("name"): i for i, sv in enumerate(svs, start=1)}
     outputs = [sv.get("name") for sv in svs if sv.get("causality") == "output"]
@@ -74,8 +75,15 @@ def test_interface_names_and_units_match_interface_md():
     assert v["T_P"][0].get("unit") == "K" and v["T_P"][0].get("displayUnit") == "degC"
     for n in ("y_V", "y", "y_C", "y_hat", *[f"r_{i}" for i in range(1, 6)]):
         assert v[n][0].get("unit") == "m", n
-    expect = {"y_C": "Real", "y_hat": "Real", "soft_sensor_active": "Boolean", "fault_detected": "Boolean",
-              "fault_class": "Integer", "G_AB_hat": "Real", "kappa_A_hat": "Real"}
+    expect = {
+        "y_C": "Real",
+        "y_hat": "Real",
+        "soft_sensor_active": "Boolean",
+        "fault_detected": "Boolean",
+        "fault_class": "Integer",
+        "G_AB_hat": "Real",
+        "kappa_A_hat": "Real",
+    }
     expect.update({f"r_{i}": "Real" for i in range(1, 6)})
     expect.update({f"symptom_{i}": "Integer" for i in range(1, 6)})
     expect.update({f"theta_{b}_{j}": "Real" for b in ("pos", "neg") for j in range(4)})
@@ -102,6 +110,7 @@ def test_parameters_are_params_fields_with_the_same_defaults():
     from dataclasses import fields
 
     from faultmanager import Params
+
     root = ET.parse(XML).getroot()
     defaults = Params()
     names = {f.name for f in fields(Params)}
@@ -168,6 +177,7 @@ def test_the_fmu_carries_its_interpreter_and_nothing_of_the_build_machine(fmu):
         found = {(n, p.decode()) for n in names for p in BUILD_PATHS if p in z.read(n)}
         # members of the stdlib zip too
         import io
+
         with zipfile.ZipFile(io.BytesIO(z.read("resources/python/python311.zip"))) as std:
             found |= {(n, p.decode()) for n in std.namelist() for p in BUILD_PATHS if p in std.read(n)}
     assert found == set()
@@ -195,8 +205,14 @@ def test_module_name_changes_with_the_sources(tmp_path):
     xml = tmp_path / "FaultManager.xml"
     xml.write_text(XML.read_text().replace('version="0.1.0"', 'version="0.1.0-test"'))
     a = pyfmu.build_faultmanager(tmp_path / "a")
-    b = pyfmu.build_python_fmu("FaultManager", xml, "faultmanager_slave", "FaultManagerSlave",
-                               {"faultmanager": ROOT / "src" / "faultmanager"}, tmp_path / "b")
+    b = pyfmu.build_python_fmu(
+        "FaultManager",
+        xml,
+        "faultmanager_slave",
+        "FaultManagerSlave",
+        {"faultmanager": ROOT / "src" / "faultmanager"},
+        tmp_path / "b",
+    )
     ma = zipfile.ZipFile(a).read("resources/pyfmu.cfg")
     mb = zipfile.ZipFile(b).read("resources/pyfmu.cfg")
     assert ma != mb
@@ -213,8 +229,12 @@ def test_build_writes_the_closed_loop_ssp(tmp_path):
     paths = pyfmu.build(out)
     assert paths == [out / "FaultManager.fmu", tmp_path / "ClosedLoop.ssp"]
     with zipfile.ZipFile(paths[1]) as z:
-        assert sorted(z.namelist()) == ["SystemStructure.ssd", "resources/FaultManager.fmu",
-                                        "resources/HydraulicServoAxis.fmu", "resources/PositionController.fmu"]
+        assert sorted(z.namelist()) == [
+            "SystemStructure.ssd",
+            "resources/FaultManager.fmu",
+            "resources/HydraulicServoAxis.fmu",
+            "resources/PositionController.fmu",
+        ]
     from fmpy.ssp.ssd import read_ssd
 
     ssd = read_ssd(str(paths[1]))
@@ -232,8 +252,10 @@ def test_closed_loop_ssd_is_valid_ssp_and_hands_the_valve_command_to_the_faultma
     doc = etree.fromstring(pyfmu.closed_loop_ssd().encode())
     assert schema.validate(doc), schema.error_log
     ns = {"ssd": pyfmu.SSD_NS, "ssv": pyfmu.SSV_NS}
-    conns = {(c.get("startElement"), c.get("startConnector"), c.get("endElement"), c.get("endConnector"))
-             for c in doc.iterfind(".//ssd:Connection", ns)}
+    conns = {
+        (c.get("startElement"), c.get("startConnector"), c.get("endElement"), c.get("endConnector"))
+        for c in doc.iterfind(".//ssd:Connection", ns)
+    }
     assert ("controller", "u", "faultmanager", "u") in conns
     fm = doc.find(".//ssd:Component[@name='faultmanager']", ns)
     p = fm.find(".//ssv:Parameter[@name='u_available']/ssv:Boolean", ns)

@@ -3,6 +3,7 @@
 No LD_PRELOAD, PYTHONPATH, PYTHONHOME, not even PATH: the FMU starts the
 interpreter it carries (resources/python/) by itself.
 """
+
 import shutil
 import subprocess
 import zipfile
@@ -26,9 +27,21 @@ def host(tmp_path_factory):
 
     d = tmp_path_factory.mktemp("c_host")
     exe = d / "fmu_c_host"
-    subprocess.run([CC, "-std=gnu11", "-O2", "-Wall", f"-I{Path(fmpy.__file__).parent / 'c-code'}",
-                    str(ROOT / "fmus" / "pyruntime" / "fmu_c_host.c"), "-o", str(exe), "-ldl", "-lm"],
-                   check=True)
+    subprocess.run(
+        [
+            CC,
+            "-std=gnu11",
+            "-O2",
+            "-Wall",
+            f"-I{Path(fmpy.__file__).parent / 'c-code'}",
+            str(ROOT / "fmus" / "pyruntime" / "fmu_c_host.c"),
+            "-o",
+            str(exe),
+            "-ldl",
+            "-lm",
+        ],
+        check=True,
+    )
     return exe
 
 
@@ -42,8 +55,12 @@ def fmu_dir(tmp_path_factory):
 
 
 def run(host, fmu_dir, *args, env=None, timeout=300):
-    r = subprocess.run(["env", "-i", *[f"{k}={v}" for k, v in (env or {}).items()], str(host), str(fmu_dir),
-                        *map(str, args)], capture_output=True, text=True, timeout=timeout)
+    r = subprocess.run(
+        ["env", "-i", *[f"{k}={v}" for k, v in (env or {}).items()], str(host), str(fmu_dir), *map(str, args)],
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+    )
     out = {}
     for line in r.stdout.splitlines():
         key, _, rest = line.partition(" ")
@@ -84,11 +101,29 @@ def test_calls_out_of_order_and_bad_steps_are_refused(host, fmu_dir):
     r, out = run(host, fmu_dir, "misuse")
     assert r.returncode == 0, r.stdout + r.stderr
     err = "3"  # fmi2Error
-    for key in ("step_before_init", "exit_before_enter", "enter_twice", "step_zero", "step_negative", "step_nan",
-                "set_output", "step_in_error_state", "step_wrong_size", "step_after_terminate"):
+    for key in (
+        "step_before_init",
+        "exit_before_enter",
+        "enter_twice",
+        "step_zero",
+        "step_negative",
+        "step_nan",
+        "set_output",
+        "step_in_error_state",
+        "step_wrong_size",
+        "step_after_terminate",
+    ):
         assert out[key] == [err], key
-    for key in ("init", "step_ok", "step_nan_inputs", "reset", "init_after_reset", "step_after_reset",
-                "step_after_second_reset", "terminate"):
+    for key in (
+        "init",
+        "step_ok",
+        "step_nan_inputs",
+        "reset",
+        "init_after_reset",
+        "step_after_reset",
+        "step_after_second_reset",
+        "terminate",
+    ):
         assert out[key] == ["0"], key
     assert out["bad_guid"] == ["1"] and out["model_exchange"] == ["1"]
     # non-finite inputs: y_C stays finite
@@ -120,8 +155,13 @@ def test_thousand_instantiate_run_free_cycles_do_not_grow(host, fmu_dir):
 
 def test_the_hosts_python_variables_are_ignored(host, fmu_dir):
     # the FMU starts the interpreter it carries, isolated: whatever the environment says
-    env = {"PYTHONHOME": "/nonexistent", "PYTHONPATH": "/nonexistent", "PYTHONSTARTUP": "/nonexistent",
-           "PYTHONNOUSERSITE": "0", "FAULTMANAGER_PYTHON": "/nonexistent/bin/python"}
+    env = {
+        "PYTHONHOME": "/nonexistent",
+        "PYTHONPATH": "/nonexistent",
+        "PYTHONSTARTUP": "/nonexistent",
+        "PYTHONNOUSERSITE": "0",
+        "FAULTMANAGER_PYTHON": "/nonexistent/bin/python",
+    }
     r, out = run(host, fmu_dir, "run", 10, env=env)
     assert r.returncode == 0, r.stdout + r.stderr
     assert out["init"] == ["0"] and out["terminate"] == ["0"]

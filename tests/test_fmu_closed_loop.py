@@ -7,6 +7,7 @@
 * libcosim (libcosimpy), an independent master: the FaultManager's outputs
   equal the core's on the inputs libcosim delivered;
 """
+
 import math
 
 import numpy as np
@@ -18,6 +19,7 @@ from servoaxis import paths  # noqa: E402
 ROOT = paths.ROOT
 
 from fmpy import extract, read_model_description  # noqa: E402
+from fmpy.fmi1 import FMICallException  # noqa: E402
 from fmpy.fmi2 import FMU2Slave  # noqa: E402
 
 from servoaxis.fmubuild import pyfmu  # noqa: E402
@@ -48,8 +50,12 @@ class Fmu:
     def __init__(self, path, name):
         self.md = read_model_description(str(path))
         self.vr = {v.name: v for v in self.md.modelVariables}
-        self.f = FMU2Slave(guid=self.md.guid, unzipDirectory=extract(str(path)),
-                           modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=name)
+        self.f = FMU2Slave(
+            guid=self.md.guid,
+            unzipDirectory=extract(str(path)),
+            modelIdentifier=self.md.coSimulation.modelIdentifier,
+            instanceName=name,
+        )
         self.f.instantiate()
         self.f.setupExperiment(startTime=0.0)
         self.f.enterInitializationMode()
@@ -58,15 +64,19 @@ class Fmu:
         for k, v in kw.items():
             var = self.vr[k]
             {"Real": self.f.setReal, "Integer": self.f.setInteger, "Boolean": self.f.setBoolean}[var.type](
-                [var.valueReference], [v])
+                [var.valueReference], [v]
+            )
 
     def reals(self, names):
         return self.f.getReal([self.vr[n].valueReference for n in names])
 
 
 def closed_loop(fm_path, stop, plant_params):
-    plant, fm, ctl = (Fmu(need("HydraulicServoAxis.fmu"), "plant"), Fmu(fm_path, "fm"),
-                      Fmu(need("PositionController.fmu"), "controller"))
+    plant, fm, ctl = (
+        Fmu(need("HydraulicServoAxis.fmu"), "plant"),
+        Fmu(fm_path, "fm"),
+        Fmu(need("PositionController.fmu"), "controller"),
+    )
     plant.set(**plant_params)
     for x in (plant, fm, ctl):
         x.f.exitInitializationMode()
@@ -130,8 +140,9 @@ def test_simulate_fmu_gives_the_same_y_c(fm, paper):
     sig["time"] = np.arange(n) * T0
     for i, name in enumerate(INPUTS):
         sig[name] = inputs[:n, i]
-    res = simulate_fmu(str(fm), start_time=0.0, stop_time=(n - 1) * T0, step_size=T0, input=sig,
-                       output=["y_C"], output_interval=T0)
+    res = simulate_fmu(
+        str(fm), start_time=0.0, stop_time=(n - 1) * T0, step_size=T0, input=sig, output=["y_C"], output_interval=T0
+    )
     # simulate_fmu records the initial outputs first, then after each step
     got = res["y_C"][1:]
     y_C_core, _m = core_y_C(inputs[: len(got)])
@@ -150,8 +161,10 @@ def test_libcosim_master_with_the_plant_connected(fm):
     plant_path, ctl_path = need("HydraulicServoAxis.fmu"), need("PositionController.fmu")
     log_output_level(CosimLogLevel.WARNING)
     ex = CosimExecution.from_step_size(int(T0 * 1e9))
-    idx = {name: ex.add_local_slave(CosimLocalSlave(fmu_path=str(p), instance_name=name))
-           for name, p in (("plant", plant_path), ("fm", fm), ("controller", ctl_path))}
+    idx = {
+        name: ex.add_local_slave(CosimLocalSlave(fmu_path=str(p), instance_name=name))
+        for name, p in (("plant", plant_path), ("fm", fm), ("controller", ctl_path))
+    }
 
     def vrs(i):
         return {v.name.decode(): v.reference for v in ex.slave_variables(i)}
@@ -190,8 +203,12 @@ def test_master_stops_at_an_fmi_error_and_names_the_fmu():
     refuses a communication step that differs from its T_0 (fmi2Error), and the run stops there."""
     from servoaxis.sim.master import Scenario, simulate
 
-    scenario = Scenario(stop_time=0.01, trajectory={"kind": "constant", "offset": 0.15},
-                        fault_manager={"T_0": 2e-3}, use_fault_manager="fmu")
+    scenario = Scenario(
+        stop_time=0.01,
+        trajectory={"kind": "constant", "offset": 0.15},
+        fault_manager={"T_0": 2e-3},
+        use_fault_manager="fmu",
+    )
     with pytest.raises(RuntimeError, match=r"fault_manager: an FMI call at t = 0\.0 failed \(status 3"):
         simulate(scenario, fmu_dir=FMUS)
 
@@ -204,13 +221,16 @@ def test_reused_instances_give_the_runs_of_new_ones():
     from servoaxis.sim.master import INSTANCES, Scenario, simulate
 
     need("FaultManager.fmu")
-    runs = [dict(stop_time=1.5, trajectory={"kind": "multisine", "amplitude": 0.06},
-                 plant={"noise_seed": 3}),
-            dict(stop_time=1.5, trajectory={"kind": "sine"},
-                 plant=dict(PAPER_FAULT, noise_seed=4, T_P_start=298.15, fault_time=0.5)),
-            dict(stop_time=1.0, trajectory={"kind": "steps"}, plant={"noise_seed": 5},
-                 fault_manager={"lambda": 0.99}),
-            dict(stop_time=1.0, trajectory={"kind": "steps"}, use_fault_manager="none")]
+    runs = [
+        dict(stop_time=1.5, trajectory={"kind": "multisine", "amplitude": 0.06}, plant={"noise_seed": 3}),
+        dict(
+            stop_time=1.5,
+            trajectory={"kind": "sine"},
+            plant=dict(PAPER_FAULT, noise_seed=4, T_P_start=298.15, fault_time=0.5),
+        ),
+        dict(stop_time=1.0, trajectory={"kind": "steps"}, plant={"noise_seed": 5}, fault_manager={"lambda": 0.99}),
+        dict(stop_time=1.0, trajectory={"kind": "steps"}, use_fault_manager="none"),
+    ]
     fresh = [simulate(Scenario(**r), fmu_dir=FMUS) for r in runs]
     INSTANCES.clear()
     for _ in range(2):
@@ -219,9 +239,9 @@ def test_reused_instances_give_the_runs_of_new_ones():
             assert got.dtype == f.dtype
             assert [n for n in f.dtype.names if not np.array_equal(got[n], f[n], equal_nan=True)] == []
     assert sorted(k[2] for k in INSTANCES._idle) == ["controller", "fault_manager", "plant"]
-    with pytest.raises(Exception):   # W differs from the packaged commissioning: refused at init
+    with pytest.raises(FMICallException, match="ExitInitializationMode"):  # W differs from the packaged commissioning
         simulate(Scenario(**dict(runs[0], fault_manager={"W": 40})), fmu_dir=FMUS, reuse=True)
-    assert all(len(v) == 0 for v in INSTANCES._idle.values())   # a failed run keeps nothing
+    assert all(len(v) == 0 for v in INSTANCES._idle.values())  # a failed run keeps nothing
     got = simulate(Scenario(**runs[0]), fmu_dir=FMUS, reuse=True)
     assert all(np.array_equal(got[n], fresh[0][n], equal_nan=True) for n in got.dtype.names)
     INSTANCES.clear()

@@ -1,5 +1,6 @@
 """FaultManager.fmu and commissioning files: the String parameter commissioning_file, refusal of a file of
 another version or geometry (fmi2Error naming the field), and servoaxis build --commissioning."""
+
 import json
 import re
 import zipfile
@@ -98,7 +99,7 @@ def test_build_with_commissioning_packs_the_file_and_its_geometry(fm, other_axis
     for k in GEOMETRY:
         start = re.search(r'name="' + k + r'"[^>]*>\s*<Real[^>]*?start="([^"]+)"', md).group(1)
         assert float(start) == data["geometry"][k], k
-    assert read_model_description(str(built)).guid != fm[1].guid      # the GUID changes with the data
+    assert read_model_description(str(built)).guid != fm[1].guid  # the GUID changes with the data
     y_C, messages = _run((built, read_model_description(str(built)), extract(str(built))))
     assert y_C == pytest.approx(0.15)
 

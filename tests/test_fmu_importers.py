@@ -15,6 +15,7 @@ of calling an FMU; two independent hosts show what it may hide:
   signals of a closed-loop run of the paper's scenario, +2 cm on y at 10 s)
   must give what fmpy gives with the same FMU on the same inputs.
 """
+
 from __future__ import annotations
 
 import re
@@ -68,6 +69,7 @@ def needed(binary: Path) -> list[str]:
 # the plain C host
 # ---------------------------------------------------------------------------
 
+
 @pytest.fixture(scope="module")
 def host(tmp_path_factory):
     import fmpy
@@ -75,8 +77,21 @@ def host(tmp_path_factory):
     if CC is None or shutil.which("readelf") is None:
         pytest.skip("no C compiler or readelf")
     exe = tmp_path_factory.mktemp("dlopen_host") / "dlopen_host"
-    subprocess.run([CC, "-std=c99", "-Wall", "-Wextra", "-Werror", f"-I{Path(fmpy.__file__).parent / 'c-code'}",
-                    str(HERE / "importers" / "dlopen_host.c"), "-o", str(exe), "-ldl"], check=True)
+    subprocess.run(
+        [
+            CC,
+            "-std=c99",
+            "-Wall",
+            "-Wextra",
+            "-Werror",
+            f"-I{Path(fmpy.__file__).parent / 'c-code'}",
+            str(HERE / "importers" / "dlopen_host.c"),
+            "-o",
+            str(exe),
+            "-ldl",
+        ],
+        check=True,
+    )
     libs = needed(exe)
     assert not any(lib.startswith("libm.") for lib in libs), f"the host must not bring libm: {libs}"
     return exe
@@ -85,9 +100,9 @@ def host(tmp_path_factory):
 def host_args(model, md):
     """What the host does with each FMU: load and resolve only (FaultManager), or run too."""
     vr = {v.name: v.valueReference for v in md.modelVariables}
-    if model == "HydraulicServoAxis":   # valve open 30 %: the piston extends; ME: derivatives
+    if model == "HydraulicServoAxis":  # valve open 30 %: the piston extends; ME: derivatives
         return [f"me={len(md.derivatives)}", md.guid, "200", str(vr["u"]), "0.3", str(vr["y_true"])]
-    if model == "PositionController":   # reference 1 cm above the position: u > 0
+    if model == "PositionController":  # reference 1 cm above the position: u > 0
         return ["cs", md.guid, "200", str(vr["y_ref"]), "0.16", str(vr["u"])]
     return ["cs"]
 
@@ -97,8 +112,13 @@ def test_plain_c_host_without_libm_loads_every_fmu(host, fmus, model):
     fmu, unz, md = fmus[model]
     ident = md.coSimulation.modelIdentifier
     binary = unz / "binaries" / "linux64" / f"{ident}.so"
-    r = subprocess.run([str(host), str(binary), *host_args(model, md)], capture_output=True, text=True,
-                       timeout=120, env={"PATH": "/usr/bin:/bin"})
+    r = subprocess.run(
+        [str(host), str(binary), *host_args(model, md)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        env={"PATH": "/usr/bin:/bin"},
+    )
     where = f"{fmu.name} in the plain C host (libc + libdl only, dlopen RTLD_NOW | RTLD_LOCAL)"
     assert r.returncode == 0, f"{where}: exit {r.returncode}\n{r.stdout}{r.stderr}"
     assert "resolved" in r.stdout, f"{where}:\n{r.stdout}"
@@ -114,14 +134,16 @@ def test_plain_c_host_without_libm_loads_every_fmu(host, fmus, model):
 # fmusim
 # ---------------------------------------------------------------------------
 
+
 @pytest.fixture(scope="module")
 def fmusim():
     """build/tools/fmusim, built by ../shared/tools/fmusim/build.sh (which installs its Debian
     build dependencies if missing, and rebuilds only when the binary is older than the script)."""
     if not FMUSIM_BUILD.is_file():
         pytest.skip(f"{FMUSIM_BUILD} not found (the shared folder beside the checkout)")
-    r = subprocess.run(["bash", str(FMUSIM_BUILD), str(ROOT / "build" / "tools")], capture_output=True,
-                       text=True, timeout=1800)
+    r = subprocess.run(
+        ["bash", str(FMUSIM_BUILD), str(ROOT / "build" / "tools")], capture_output=True, text=True, timeout=1800
+    )
     if r.returncode != 0 or not r.stdout.strip():
         pytest.fail(f"building fmusim failed (exit {r.returncode}):\n{r.stderr[-3000:]}")
     return Path(r.stdout.strip().splitlines()[-1])
@@ -141,13 +163,24 @@ def run_fmusim(fmusim, fmu, tmp_path, kind, stop_time, input_file=None, options=
     from fmpy.util import read_csv
 
     out = tmp_path / f"{fmu.stem}_{kind}.csv"
-    cmd = [str(fmusim), "--interface-type", kind, "--output-interval", "0.001", "--stop-time", str(stop_time),
-           "--output-file", str(out), *options]
+    cmd = [
+        str(fmusim),
+        "--interface-type",
+        kind,
+        "--output-interval",
+        "0.001",
+        "--stop-time",
+        str(stop_time),
+        "--output-file",
+        str(out),
+        *options,
+    ]
     if input_file is not None:
         cmd += ["--input-file", str(input_file)]
     r = subprocess.run([*cmd, str(fmu)], capture_output=True, text=True, timeout=300)
-    assert r.returncode == 0 and out.is_file(), \
+    assert r.returncode == 0 and out.is_file(), (
         f"{fmu.name} ({kind}) in fmusim, the Reference FMUs' C importer: exit {r.returncode}\n{r.stdout}{r.stderr}"
+    )
     return read_csv(str(out))
 
 
@@ -167,8 +200,9 @@ def test_fmusim_cs_plant_reproduces_the_reference_result(fmusim, fmus, tmp_path)
     np.testing.assert_allclose(r["time"], ref["time"], atol=1e-12)
     for name in ref.dtype.names[1:]:
         atol = 1e-9 * SCALE.get(name[0], 1.0) if not name.startswith("y_V") else 1e-13
-        np.testing.assert_allclose(r[name], ref[name], rtol=1e-9, atol=atol,
-                                   err_msg=f"{fmu.name} (CS) in fmusim: {name}")
+        np.testing.assert_allclose(
+            r[name], ref[name], rtol=1e-9, atol=atol, err_msg=f"{fmu.name} (CS) in fmusim: {name}"
+        )
 
 
 def test_fmusim_me_plant_agrees_with_the_cs_reference(fmusim, fmus, tmp_path):
@@ -178,8 +212,17 @@ def test_fmusim_me_plant_agrees_with_the_cs_reference(fmusim, fmus, tmp_path):
 
     fmu = fmus["HydraulicServoAxis"][0]
     ref = read_csv(str(PLANT_DIR / "HydraulicServoAxis_ref.csv"))
-    r = last_of_each_time(run_fmusim(fmusim, fmu, tmp_path, "me", 2.0, PLANT_DIR / "HydraulicServoAxis_in.csv",
-                                     ["--solver", "cvode", "--tolerance", "1e-7"]))
+    r = last_of_each_time(
+        run_fmusim(
+            fmusim,
+            fmu,
+            tmp_path,
+            "me",
+            2.0,
+            PLANT_DIR / "HydraulicServoAxis_in.csv",
+            ["--solver", "cvode", "--tolerance", "1e-7"],
+        )
+    )
 
     def at(name):
         return np.interp(ref["time"], r["time"], r[name])
@@ -200,12 +243,14 @@ def test_fmusim_cs_controller_equals_fmpy(fmusim, fmus, tmp_path):
     data["y_ref"] = 0.15 + 0.02 * np.sin(2 * np.pi * 2.0 * t)
     data["y_C"] = 0.15 + 0.02 * np.sin(2 * np.pi * 2.0 * (t - 0.02))
     r = run_fmusim(fmusim, fmu, tmp_path, "cs", 1.0, write_input(tmp_path / "ctrl_in.csv", data))
-    f = simulate_fmu(str(fmu), stop_time=1.0, step_size=1e-3, output_interval=1e-3, input=data,
-                     output=["u", "e", "v_ref"])
+    f = simulate_fmu(
+        str(fmu), stop_time=1.0, step_size=1e-3, output_interval=1e-3, input=data, output=["u", "e", "v_ref"]
+    )
     assert len(r) == len(f), f"{fmu.name} in fmusim: {len(r)} rows, fmpy {len(f)}"
     for name in ("u", "e", "v_ref"):
-        np.testing.assert_allclose(r[name], f[name], rtol=1e-12, atol=1e-15,
-                                   err_msg=f"{fmu.name} (CS) in fmusim vs fmpy: {name}")
+        np.testing.assert_allclose(
+            r[name], f[name], rtol=1e-12, atol=1e-15, err_msg=f"{fmu.name} (CS) in fmusim vs fmpy: {name}"
+        )
     assert np.ptp(r["u"]) > 0.1
 
 
@@ -225,20 +270,35 @@ def test_fmusim_cs_faultmanager_equals_fmpy_on_the_paper_scenario(fmusim, fmus, 
     data = np.zeros(len(loop), dtype=[("time", float)] + [(n, float) for n in (*SENSORS, "u")])
     for name in ("time", *SENSORS):
         data[name] = loop[name]
-    data["u"][1:] = loop["u"][:-1]          # the command that acted over the sample just ended
+    data["u"][1:] = loop["u"][:-1]  # the command that acted over the sample just ended
     outputs = ["y_C", "fault_class", "soft_sensor_active", "r_1", "r_2", "r_3", "r_4", "r_5"]
-    r = run_fmusim(fmusim, fmu, tmp_path, "cs", 12.0, write_input(tmp_path / "fm_in.csv", data),
-                   ["--start-value", "u_available", "true"])
-    f = simulate_fmu(str(fmu), stop_time=12.0, step_size=1e-3, output_interval=1e-3, input=data,
-                     start_values={"u_available": True}, output=outputs)
+    r = run_fmusim(
+        fmusim,
+        fmu,
+        tmp_path,
+        "cs",
+        12.0,
+        write_input(tmp_path / "fm_in.csv", data),
+        ["--start-value", "u_available", "true"],
+    )
+    f = simulate_fmu(
+        str(fmu),
+        stop_time=12.0,
+        step_size=1e-3,
+        output_interval=1e-3,
+        input=data,
+        start_values={"u_available": True},
+        output=outputs,
+    )
     assert len(r) == len(f), f"{fmu.name} in fmusim: {len(r)} rows, fmpy {len(f)}"
     np.testing.assert_allclose(r["time"], f["time"], atol=1e-12)
     for name in ("fault_class", "soft_sensor_active"):
         diff = np.flatnonzero(r[name].astype(int) != f[name].astype(int))
         assert diff.size == 0, f"{fmu.name} in fmusim vs fmpy: {name} differs from t = {r['time'][diff[0]]} s"
     for name in ("y_C", "r_1", "r_2", "r_3", "r_4", "r_5"):
-        np.testing.assert_allclose(r[name], f[name], rtol=1e-12, atol=1e-15,
-                                   err_msg=f"{fmu.name} (CS) in fmusim vs fmpy: {name}")
+        np.testing.assert_allclose(
+            r[name], f[name], rtol=1e-12, atol=1e-15, err_msg=f"{fmu.name} (CS) in fmusim vs fmpy: {name}"
+        )
     # not a trivial comparison: the offset is diagnosed and y_C switches to the soft sensor
     on = r["soft_sensor_active"].astype(int) > 0
     assert on.any() and r["time"][np.argmax(on)] > 10.0, "no switch to the soft sensor after the onset"

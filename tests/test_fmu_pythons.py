@@ -6,6 +6,7 @@ Python of /root/.pyenv/versions gets a venv with fmpy (cached in build/pyvenvs/,
 fast) and replays the paper scenario's recorded sensor inputs (tests/fmu_replay.py); every
 output of every step must equal the replay on this process's 3.11.
 """
+
 import subprocess
 import sys
 from pathlib import Path
@@ -51,8 +52,12 @@ def venv(minor):
 def test_outputs_equal_those_on_311(minor, fmu, paper_inputs, reference, tmp_path):  # noqa: F811
     py = venv(minor)
     out = tmp_path / f"py3{minor}.csv"
-    r = subprocess.run([str(py), str(Path(fmu_replay.__file__)), str(fmu), str(paper_inputs[0]), str(out)],
-                       capture_output=True, text=True, timeout=600)
+    r = subprocess.run(
+        [str(py), str(Path(fmu_replay.__file__)), str(fmu), str(paper_inputs[0]), str(out)],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert r.returncode == 0, r.stderr[-3000:]
     ver = subprocess.run([str(py), "-c", "import sys; print(sys.version_info[:2])"], capture_output=True, text=True)
     assert ver.stdout.strip() == f"(3, {minor})"

@@ -5,6 +5,7 @@ message, an exception that escapes the facade does not crash the host (reset
 recovers), logging categories, several Python FMUs (and two versions of one) in
 one process, many instantiate/free cycles, y_C and y_hat at initialisation.
 """
+
 import math
 import sys
 import textwrap
@@ -32,7 +33,6 @@ def fm(tmp_path_factory):
     return path, read_model_description(str(path)), extract(str(path))
 
 
-
 def _callbacks(logger):
     """fmi2CallbackFunctions that route the FMU's messages to ``logger`` (kept alive by the caller)."""
     from fmpy import calloc, free
@@ -48,6 +48,7 @@ def _callbacks(logger):
     cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
     cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
     return cb
+
 
 class Inst:
     def __init__(self, fm, name="fm", logger=None, logging=False):
@@ -76,8 +77,18 @@ class Inst:
     def step(self, k):
         t = k * 1e-3
         s = math.sin(2 * math.pi * 0.5 * t)
-        self.f.setReal(self.inputs, [80e5, 79.5e5, 40e5 + 5e5 * s, 30e5 - 5e5 * s, 313.15, 2e-4 * s,
-                                     0.15 + 0.05 * math.sin(2 * math.pi * 0.5 * t - 1.0)])
+        self.f.setReal(
+            self.inputs,
+            [
+                80e5,
+                79.5e5,
+                40e5 + 5e5 * s,
+                30e5 - 5e5 * s,
+                313.15,
+                2e-4 * s,
+                0.15 + 0.05 * math.sin(2 * math.pi * 0.5 * t - 1.0),
+            ],
+        )
         self.f.doStep(t, 1e-3)
 
     def outputs(self):
@@ -210,7 +221,7 @@ PROBE_XML = """<?xml version="1.0" encoding="UTF-8"?>
 </fmiModelDescription>
 """
 
-PROBE_FACADE = '''
+PROBE_FACADE = """
 from .xmlslave import XmlSlave
 
 GAIN = {gain}
@@ -237,7 +248,7 @@ class ProbeSlave(XmlSlave):
         if self._core is not None and self._core.mode == 2:
             raise RuntimeError("escapes the facade")
         return XmlSlave.step(self)
-'''
+"""
 
 
 def build_probe(d, gain):
@@ -365,11 +376,11 @@ def test_y_c_and_y_hat_start_at_the_input_y(fm):
     a.f.enterInitializationMode()
     a.f.setReal(a.inputs, [80e5, 79.5e5, 40e5, 30e5, 313.15, 1e-5, 0.1234])
     y_C, y_hat = a.f.getReal([a.vr["y_C"], a.vr["y_hat"]])
-    assert y_C == y_hat == 0.1234                  # in initialisation mode already
+    assert y_C == y_hat == 0.1234  # in initialisation mode already
     a.f.exitInitializationMode()
     assert a.f.getReal([a.vr["y_C"], a.vr["y_hat"]]) == [0.1234, 0.1234]
-    a.f.setReal([a.vr["y"]], [0.2])               # no direct feedthrough while stepping
+    a.f.setReal([a.vr["y"]], [0.2])  # no direct feedthrough while stepping
     assert a.f.getReal([a.vr["y_C"]]) == [0.1234]
     a.f.doStep(0.0, 1e-3)
-    assert a.f.getReal([a.vr["y_C"]]) == [0.2]     # the core's, after its first sample
+    assert a.f.getReal([a.vr["y_C"]]) == [0.2]  # the core's, after its first sample
     a.free()

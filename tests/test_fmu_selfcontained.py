@@ -12,6 +12,7 @@ spool residual runs) by
 Their outputs must equal, value for value, those of the same replay through fmpy in this
 Python process (where the FMU runs on the host's interpreter instead of its own).
 """
+
 import glob
 import os
 import shutil
@@ -37,19 +38,28 @@ PAPER = paths.SCENARIOS / "paper.toml"
 
 def hidden_pythons():
     """(directories, files) that hold a Python interpreter, its library or packages."""
-    dirs = ["/root/.pyenv", *glob.glob("/usr/lib/python3*"), *glob.glob("/usr/lib/python2*"),
-            *glob.glob("/usr/local/lib/python3*"), str(ROOT / ".venv"), *glob.glob("/opt/*python*")]
+    dirs = [
+        "/root/.pyenv",
+        *glob.glob("/usr/lib/python3*"),
+        *glob.glob("/usr/lib/python2*"),
+        *glob.glob("/usr/local/lib/python3*"),
+        str(ROOT / ".venv"),
+        *glob.glob("/opt/*python*"),
+    ]
     dirs += [str(Path(sys.prefix)), str(Path(sys.base_prefix))]
-    files = [*glob.glob("/usr/bin/python*"), *glob.glob("/usr/local/bin/python*"),
-             *glob.glob("/usr/lib/x86_64-linux-gnu/libpython*"), *glob.glob("/usr/local/lib/libpython*")]
+    files = [
+        *glob.glob("/usr/bin/python*"),
+        *glob.glob("/usr/local/bin/python*"),
+        *glob.glob("/usr/lib/x86_64-linux-gnu/libpython*"),
+        *glob.glob("/usr/local/lib/libpython*"),
+    ]
     dirs = sorted({os.path.realpath(d) for d in dirs if os.path.isdir(d)} - {"/", "/usr", "/usr/local"})
     dirs = [d for d in dirs if not any(d != o and d.startswith(o + "/") for o in dirs)]  # outermost only
-    files = sorted({os.path.realpath(f) for f in files if os.path.exists(f)}
-                   | {f for f in files if os.path.isfile(f)})
+    files = sorted({os.path.realpath(f) for f in files if os.path.exists(f)} | {f for f in files if os.path.isfile(f)})
     return dirs, files
 
 
-NS_SCRIPT = r'''
+NS_SCRIPT = r"""
 for f in $FILES; do mount --bind /dev/null "$f" 2>/dev/null || true; done
 for d in $DIRS; do mount -t tmpfs -o size=1m,mode=0755 none "$d" || exit 96; done
 for p in python python3 python3.10 python3.11 python3.12 python3.13; do
@@ -59,7 +69,7 @@ for p in python python3 python3.10 python3.11 python3.12 python3.13; do
 done
 for d in $DIRS; do [ -z "$(ls -A "$d")" ] || { echo "$d not hidden" >&2; exit 98; }; done
 exec env -i "$@"
-'''
+"""
 
 
 def run_without_python(cmd, timeout=600):
@@ -70,8 +80,13 @@ def run_without_python(cmd, timeout=600):
         pytest.skip("no unshare (util-linux)")
     dirs, files = hidden_pythons()
     env = {"PATH": "/usr/sbin:/usr/bin:/sbin:/bin", "DIRS": " ".join(dirs), "FILES": " ".join(files)}
-    r = subprocess.run([unshare, "--mount", "--propagation", "private", "sh", "-c", NS_SCRIPT, "sh", *map(str, cmd)],
-                       capture_output=True, text=True, timeout=timeout, env=env)
+    r = subprocess.run(
+        [unshare, "--mount", "--propagation", "private", "sh", "-c", NS_SCRIPT, "sh", *map(str, cmd)],
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+        env=env,
+    )
     if r.returncode in (96, 97, 98):
         raise AssertionError(f"the namespace does not hide Python: {r.stderr}")
     return r
@@ -129,11 +144,11 @@ def test_reference_replay_is_the_paper_scenario(reference):
     a = as_floats(rows)
     col = {n: a[:, i] for i, n in enumerate(names)}
     k_switch = np.argmax(col["soft_sensor_active"] > 0)
-    assert 10.0 <= k_switch * T0 <= 10.2          # diagnosed within the replay, soon after the fault
+    assert 10.0 <= k_switch * T0 <= 10.2  # diagnosed within the replay, soon after the fault
     from faultmanager.classes import CLASSES
 
     assert col["fault_class"][-1] == {n: c for c, n in CLASSES}["y_offset_pos"]
-    assert col["y_C"][0] != 0.0                      # y_C starts at y, not 0
+    assert col["y_C"][0] != 0.0  # y_C starts at y, not 0
 
 
 @pytest.fixture(scope="module")
@@ -143,9 +158,23 @@ def c_host(tmp_path_factory):
     import fmpy
 
     exe = tmp_path_factory.mktemp("c_host_ns") / "fmu_c_host"
-    subprocess.run([CC, "-std=gnu11", "-O2", "-Wall", "-Wextra", "-Werror",
-                    f"-I{Path(fmpy.__file__).parent / 'c-code'}", str(ROOT / "fmus" / "pyruntime" / "fmu_c_host.c"),
-                    "-o", str(exe), "-ldl", "-lm"], check=True)
+    subprocess.run(
+        [
+            CC,
+            "-std=gnu11",
+            "-O2",
+            "-Wall",
+            "-Wextra",
+            "-Werror",
+            f"-I{Path(fmpy.__file__).parent / 'c-code'}",
+            str(ROOT / "fmus" / "pyruntime" / "fmu_c_host.c"),
+            "-o",
+            str(exe),
+            "-ldl",
+            "-lm",
+        ],
+        check=True,
+    )
     return exe
 
 
@@ -157,7 +186,7 @@ def test_c_host_without_any_python_gives_the_same_outputs(c_host, unzipped, pape
     names, rows = fmu_replay.read_outputs(out)
     assert names == reference[0]
     assert len(rows) == len(reference[1])
-    assert np.array_equal(as_floats(rows), as_floats(reference[1]))   # exact, every output, every step
+    assert np.array_equal(as_floats(rows), as_floats(reference[1]))  # exact, every output, every step
 
 
 @pytest.fixture(scope="module")
@@ -174,13 +203,29 @@ def fmusim(tmp_path_factory):
 def test_fmusim_without_any_python_gives_the_same_outputs(fmusim, fmu, paper_inputs, reference, tmp_path):
     import shutil as sh
 
-    local = tmp_path / "FaultManager.fmu"   # outside every hidden folder
+    local = tmp_path / "FaultManager.fmu"  # outside every hidden folder
     sh.copyfile(fmu, local)
     out = tmp_path / "fmusim.csv"
     n = paper_inputs[1]
-    r = run_without_python([fmusim, "--interface-type", "cs", "--input-file", paper_inputs[0],
-                            "--output-file", out, "--output-interval", "0.001", "--stop-time", repr(n * T0),
-                            "--start-value", "u_available", "true", local])
+    r = run_without_python(
+        [
+            fmusim,
+            "--interface-type",
+            "cs",
+            "--input-file",
+            paper_inputs[0],
+            "--output-file",
+            out,
+            "--output-interval",
+            "0.001",
+            "--stop-time",
+            repr(n * T0),
+            "--start-value",
+            "u_available",
+            "true",
+            local,
+        ]
+    )
     assert r.returncode == 0, r.stdout + r.stderr
     import csv
 
@@ -188,7 +233,7 @@ def test_fmusim_without_any_python_gives_the_same_outputs(fmusim, fmu, paper_inp
         rows = list(csv.reader(f))
     header, body = rows[0], rows[1:]
     ref_names, ref_rows = reference
-    assert sorted(header[1:]) == sorted(ref_names)   # every output (fmusim groups them by type)
+    assert sorted(header[1:]) == sorted(ref_names)  # every output (fmusim groups them by type)
     assert len(body) == len(ref_rows)
     # fmusim prints Reals with %.16g: compare at that precision, every output, every step
     order = [ref_names.index(n) for n in header[1:]]
@@ -264,19 +309,40 @@ def test_two_builds_in_one_c_host_without_python(fmu, unzipped, tmp_path):
     if CC is None:
         pytest.skip("no C compiler")
     xml = tmp_path / "FaultManager.xml"
-    xml.write_text((ROOT / "fmus" / "FaultManager" / "modelDescription.xml").read_text().replace(
-        'version="0.1.0"', 'version="0.1.0-second"'))
-    other = pyfmu.build_python_fmu("FaultManager", xml, "faultmanager_slave", "FaultManagerSlave",
-                                   {"faultmanager": ROOT / "src" / "faultmanager"}, tmp_path / "b",
-                                   facade_dir=ROOT / "fmus" / "FaultManager")
+    xml.write_text(
+        (ROOT / "fmus" / "FaultManager" / "modelDescription.xml")
+        .read_text()
+        .replace('version="0.1.0"', 'version="0.1.0-second"')
+    )
+    other = pyfmu.build_python_fmu(
+        "FaultManager",
+        xml,
+        "faultmanager_slave",
+        "FaultManagerSlave",
+        {"faultmanager": ROOT / "src" / "faultmanager"},
+        tmp_path / "b",
+        facade_dir=ROOT / "fmus" / "FaultManager",
+    )
     b = tmp_path / "b_unzipped"
     zipfile.ZipFile(other).extractall(b)
     (b / "binaries" / "linux64" / "FaultManager.so").chmod(0o755)
     src = tmp_path / "two.c"
     src.write_text(TWO_FMUS_C)
     exe = tmp_path / "two"
-    subprocess.run([CC, "-std=gnu11", "-O2", f"-I{Path(fmpy.__file__).parent / 'c-code'}", str(src), "-o", str(exe),
-                    "-ldl", "-lm"], check=True)
+    subprocess.run(
+        [
+            CC,
+            "-std=gnu11",
+            "-O2",
+            f"-I{Path(fmpy.__file__).parent / 'c-code'}",
+            str(src),
+            "-o",
+            str(exe),
+            "-ldl",
+            "-lm",
+        ],
+        check=True,
+    )
     r = run_without_python([exe, unzipped, b])
     assert r.returncode == 0, r.stdout + r.stderr
     both = dict(line.split()[1:] for line in r.stdout.splitlines() if line.startswith("y_C "))
@@ -296,12 +362,28 @@ def test_a_c_host_that_links_another_libpython_keeps_it_and_the_fmu_runs_its_own
     if not libs or CC is None:
         pytest.skip("no libpython3.12 to link against (or no C compiler)")
     exe = tmp_path / "host312"
-    subprocess.run([CC, "-std=gnu11", "-O2", f"-I{Path(fmpy.__file__).parent / 'c-code'}",
-                    str(ROOT / "fmus" / "pyruntime" / "fmu_c_host.c"), "-o", str(exe), "-ldl", "-lm",
-                    "-Wl,--no-as-needed", f"-L{libs[-1].parent}", "-lpython3.12", f"-Wl,-rpath,{libs[-1].parent}"],
-                   check=True)
-    runs = [subprocess.run(["env", "-i", str(h), str(unzipped), "run", "2000"], capture_output=True, text=True)
-            for h in (exe, c_host)]
+    subprocess.run(
+        [
+            CC,
+            "-std=gnu11",
+            "-O2",
+            f"-I{Path(fmpy.__file__).parent / 'c-code'}",
+            str(ROOT / "fmus" / "pyruntime" / "fmu_c_host.c"),
+            "-o",
+            str(exe),
+            "-ldl",
+            "-lm",
+            "-Wl,--no-as-needed",
+            f"-L{libs[-1].parent}",
+            "-lpython3.12",
+            f"-Wl,-rpath,{libs[-1].parent}",
+        ],
+        check=True,
+    )
+    runs = [
+        subprocess.run(["env", "-i", str(h), str(unzipped), "run", "2000"], capture_output=True, text=True)
+        for h in (exe, c_host)
+    ]
     assert all(r.returncode == 0 for r in runs), [r.stdout + r.stderr for r in runs]
     outs = [[line for line in r.stdout.splitlines() if line.startswith("out ")] for r in runs]
     assert outs[0] == outs[1] and outs[0]
@@ -328,8 +410,19 @@ def test_any_user_from_any_folder_without_python(c_host, unzipped, paper_inputs,
             p.chmod(mode)
         (d / "out").chmod(0o777)
         out = d / "out" / "replay.csv"
-        r = run_without_python([setpriv, "--reuid=65534", "--regid=65534", "--clear-groups", d / "host",
-                                d / "some folder" / "FaultManager", "replay", d / "inputs.csv", out])
+        r = run_without_python(
+            [
+                setpriv,
+                "--reuid=65534",
+                "--regid=65534",
+                "--clear-groups",
+                d / "host",
+                d / "some folder" / "FaultManager",
+                "replay",
+                d / "inputs.csv",
+                out,
+            ]
+        )
         assert r.returncode == 0, r.stdout + r.stderr
         names, rows = fmu_replay.read_outputs(out)
         assert names == reference[0]

@@ -5,6 +5,7 @@ its input u), the axis follows the set point, no false diagnosis.
 ecospy 0.7.2 needs Intel TBB (Debian: libtbb12); the test installs it when it is missing and it
 can (root with apt-get, as CI), else it is skipped with the reason.
 """
+
 import ctypes.util
 import os
 import shutil
@@ -20,7 +21,7 @@ from servoaxis.fmubuild import ssp
 
 FMUS = paths.ROOT / "build" / "fmus"
 T0 = 1e-3
-Y_REF = 0.2   # the controller's set point (the plant starts at 0.15 m)
+Y_REF = 0.2  # the controller's set point (the plant starts at 0.15 m)
 
 
 @pytest.fixture(scope="module")
@@ -43,10 +44,10 @@ def test_the_ssps_faultmanager_starts_with_u_available_true(closed_loop_ssp):
         fm = zipfile.ZipFile(io.BytesIO(z.read("resources/FaultManager.fmu")))
     md = fm.read("modelDescription.xml").decode()
     i = md.index('name="u_available"')
-    assert '<Boolean start="true"/>' in md[i:i + 400]
-    assert "<ssd:Connectors>" in ssd and "startElement=\"\"" not in ssd
-    head = ssd[:ssd.index("<ssd:Elements>")]
-    assert "<ssd:Connector " not in head   # no system-level connectors (ecospy cannot resolve them)
+    assert '<Boolean start="true"/>' in md[i : i + 400]
+    assert "<ssd:Connectors>" in ssd and 'startElement=""' not in ssd
+    head = ssd[: ssd.index("<ssd:Elements>")]
+    assert "<ssd:Connector " not in head  # no system-level connectors (ecospy cannot resolve them)
 
 
 def test_fmpy_simulates_the_closed_loop_with_the_spool_residual(closed_loop_ssp):
@@ -56,7 +57,7 @@ def test_fmpy_simulates_the_closed_loop_with_the_spool_residual(closed_loop_ssp)
     res = simulate_ssp(str(closed_loop_ssp), stop_time=2.0, step_size=T0, parameter_set=ps)
     # (fmpy records its 0.0 placeholder for the parameter connector u_available: r_V tells)
     r_V = res["faultmanager.r_V"]
-    assert np.count_nonzero(r_V) > 0.9 * len(r_V)        # computed every sample (0 without u)
+    assert np.count_nonzero(r_V) > 0.9 * len(r_V)  # computed every sample (0 without u)
     assert np.all(np.isfinite(res["faultmanager.y_C"]))
     assert abs(res["faultmanager.y_C"][-1] - Y_REF) < 1e-3 and abs(res["plant.y_true"][-1] - Y_REF) < 1e-3
     # fmpy hands every connector 0.0 at t = 0; that placeholder must not latch a diagnosis (class 98,

@@ -1,5 +1,6 @@
 """servoaxis.sim.metrics: the figures of merit of one run, on small hand-built results whose answers
 are known by construction (the campaigns' summaries and the demo's report are built from these)."""
+
 import numpy as np
 import pytest
 
@@ -29,26 +30,34 @@ def _between(a, b, inside=1.0, outside=0.0):
 # --------------------------------------------------------------------------- the scenario's fault
 
 
-@pytest.mark.parametrize("plant, expected", [
-    (Y_OFFSET, 5.0),
-    ({"process_fault": 2, "process_fault_magnitude": 0.3, "process_fault_time": 7.5}, 7.5),
-    ({"fault_sensor": 0, "fault_time": 3.0}, None),
-    ({}, None),
-    (None, None),
-], ids=["sensor", "process", "sensor-0", "empty", "none"])
+@pytest.mark.parametrize(
+    "plant, expected",
+    [
+        (Y_OFFSET, 5.0),
+        ({"process_fault": 2, "process_fault_magnitude": 0.3, "process_fault_time": 7.5}, 7.5),
+        ({"fault_sensor": 0, "fault_time": 3.0}, None),
+        ({}, None),
+        (None, None),
+    ],
+    ids=["sensor", "process", "sensor-0", "empty", "none"],
+)
 def test_onset_is_the_injected_faults_time(plant, expected):
     """The sensor fault's fault_time, the process fault's process_fault_time, None without a fault."""
     assert metrics.onset(plant) == expected
 
 
-@pytest.mark.parametrize("plant, expected", [
-    (Y_OFFSET, "y_offset_pos"),
-    (dict(Y_OFFSET, fault_magnitude=-0.01), "y_offset_neg"),
-    ({"fault_sensor": 3, "fault_kind": 1, "fault_magnitude": -1e5}, "p_A_offset_neg"),
-    ({"fault_sensor": 7, "fault_kind": 3, "fault_magnitude": -0.001}, "y_fault"),
-    ({"process_fault": 3, "process_fault_magnitude": 0.3}, "internal_leakage"),
-    ({}, "fault_free"),
-], ids=["y+", "y-", "p_A-", "y-drift", "leakage", "none"])
+@pytest.mark.parametrize(
+    "plant, expected",
+    [
+        (Y_OFFSET, "y_offset_pos"),
+        (dict(Y_OFFSET, fault_magnitude=-0.01), "y_offset_neg"),
+        ({"fault_sensor": 3, "fault_kind": 1, "fault_magnitude": -1e5}, "p_A_offset_neg"),
+        ({"fault_sensor": 7, "fault_kind": 3, "fault_magnitude": -0.001}, "y_fault"),
+        ({"process_fault": 3, "process_fault_magnitude": 0.3}, "internal_leakage"),
+        ({}, "fault_free"),
+    ],
+    ids=["y+", "y-", "p_A-", "y-drift", "leakage", "none"],
+)
 def test_expected_class_names_the_table_row(plant, expected):
     """Offsets map to <sensor>_offset_<sign>, other kinds of a sensor fault to <sensor>_fault,
     process faults to their names."""
@@ -80,7 +89,7 @@ def test_tracking_rms_all_and_after_cover_the_run_after_1_s_and_after_the_onset(
     mean of the squares over t >= 1."""
     res = _result(y_ref=0.1, y_true=lambda t: 0.1 + np.where(t < 5.0 - 1e-9, 0.001, 0.002))
     m = metrics.run_metrics(res, Y_OFFSET)
-    n1, n2 = 400, 501                               # samples in [1, 5) and [5, 10]
+    n1, n2 = 400, 501  # samples in [1, 5) and [5, 10]
     assert m["tracking_rms_after"] == pytest.approx(0.002, rel=1e-9)
     assert m["tracking_rms_all"] == pytest.approx(np.sqrt((n1 * 1e-6 + n2 * 4e-6) / (n1 + n2)), rel=1e-9)
 
@@ -107,11 +116,13 @@ def test_a_result_without_fault_manager_outputs_has_no_detection_figures():
 def test_false_alarms_count_the_rising_edges_before_the_onset():
     """Three alarms before the onset at 5 s (one already on at t = 0), each 0.2 s long: 3 false
     alarms, 0.6 s of false alarm; the detection after the onset is not a false alarm."""
+
     def detected(t):
         on = np.zeros_like(t)
         for a in (0.0, 1.0, 3.0, 6.0):
             on += _between(a, a + 0.2)(t)
         return on
+
     res = _result(fault_detected=detected, fault_class=0.0)
     m = metrics.run_metrics(res, Y_OFFSET)
     assert m["false_alarms"] == 3
@@ -160,9 +171,10 @@ def test_an_undetected_fault_has_no_delays_and_is_diagnosed_fault_free():
 def test_isolation_is_the_first_class_diagnosed_after_the_onset():
     """Detected at 5.1 s, 'unknown' (99) first, y_offset_pos (12) from 5.5 s, p_A (5) later: the
     isolation delay is 0.5 s and the class the first one, y_offset_pos."""
-    res = _result(fault_detected=_between(5.1, 99.0),
-                  fault_class=lambda t: _between(5.1, 5.5, 99.0)(t) + _between(5.5, 8.0, 12.0)(t)
-                  + _between(8.0, 99.0, 5.0)(t))
+    res = _result(
+        fault_detected=_between(5.1, 99.0),
+        fault_class=lambda t: _between(5.1, 5.5, 99.0)(t) + _between(5.5, 8.0, 12.0)(t) + _between(8.0, 99.0, 5.0)(t),
+    )
     m = metrics.run_metrics(res, Y_OFFSET, NAMES)
     assert m["isolation_delay"] == pytest.approx(0.5, abs=1e-9)
     assert m["diagnosed"] == "y_offset_pos"
@@ -170,8 +182,10 @@ def test_isolation_is_the_first_class_diagnosed_after_the_onset():
 
 def test_a_diagnosis_before_the_onset_does_not_count_as_isolation():
     """A class shown before the onset (a false alarm's) is not the isolation of the injected fault."""
-    res = _result(fault_detected=lambda t: _between(2.0, 3.0)(t) + _between(5.2, 99.0)(t),
-                  fault_class=lambda t: _between(2.0, 3.0, 5.0)(t) + _between(5.2, 99.0, 12.0)(t))
+    res = _result(
+        fault_detected=lambda t: _between(2.0, 3.0)(t) + _between(5.2, 99.0)(t),
+        fault_class=lambda t: _between(2.0, 3.0, 5.0)(t) + _between(5.2, 99.0, 12.0)(t),
+    )
     m = metrics.run_metrics(res, Y_OFFSET, NAMES)
     assert m["isolation_delay"] == pytest.approx(0.2, abs=1e-9)
     assert m["diagnosed"] == "y_offset_pos"
@@ -179,8 +193,10 @@ def test_a_diagnosis_before_the_onset_does_not_count_as_isolation():
 
 def test_model_not_valid_is_not_a_diagnosis():
     """Class 98 (model not valid) says that no diagnosis is made: isolation waits for a real class."""
-    res = _result(fault_detected=_between(5.0, 99.0),
-                  fault_class=lambda t: _between(5.0, 6.0, 98.0)(t) + _between(6.0, 99.0, 12.0)(t))
+    res = _result(
+        fault_detected=_between(5.0, 99.0),
+        fault_class=lambda t: _between(5.0, 6.0, 98.0)(t) + _between(6.0, 99.0, 12.0)(t),
+    )
     m = metrics.run_metrics(res, Y_OFFSET, NAMES)
     assert m["isolation_delay"] == pytest.approx(1.0, abs=1e-9)
     assert m["diagnosed"] == "y_offset_pos"
@@ -211,9 +227,14 @@ def test_model_not_valid_time_counts_the_samples_with_model_valid_false():
 def _switched(stop, t_sw=5.5, err=None):
     """Soft sensor active from t_sw; y_C - y_true = err(t) (default: 1 mm for 5 s, then -4 mm)."""
     err = err or (lambda t: np.where(t < t_sw + 5.0 - 1e-9, 0.001, -0.004))
-    return _result(stop, fault_detected=_between(5.1, 999.0), fault_class=_between(5.1, 999.0, 12.0),
-                   soft_sensor_active=_between(t_sw, 999.0), y_true=lambda t: 0.1 + 0.01 * t,
-                   y_C=lambda t: 0.1 + 0.01 * t + err(t))
+    return _result(
+        stop,
+        fault_detected=_between(5.1, 999.0),
+        fault_class=_between(5.1, 999.0, 12.0),
+        soft_sensor_active=_between(t_sw, 999.0),
+        y_true=lambda t: 0.1 + 0.01 * t,
+        y_C=lambda t: 0.1 + 0.01 * t + err(t),
+    )
 
 
 def test_switch_time_is_the_first_sample_with_the_soft_sensor_active():
@@ -257,8 +278,9 @@ def _line(text, key):
 
 
 def test_format_metrics_shows_delays_in_ms_times_in_s_and_flags_as_words():
-    text = metrics.format_metrics({"detection_delay": 0.0421, "switch_time": 5.5, "detected": True,
-                                   "isolation_delay": None, "false_alarms": 0})
+    text = metrics.format_metrics(
+        {"detection_delay": 0.0421, "switch_time": 5.5, "detected": True, "isolation_delay": None, "false_alarms": 0}
+    )
     assert _line(text, "detection_delay") == "42.1 ms"
     assert _line(text, "switch_time") == "5.5 s"
     assert _line(text, "detected") == "yes"
@@ -269,8 +291,9 @@ def test_format_metrics_shows_delays_in_ms_times_in_s_and_flags_as_words():
 def test_format_metrics_shows_every_position_error_in_mm():
     """The position errors (tracking and soft sensor) are all in mm: the report lists them side by
     side, and a bare 0.0012 among values in mm reads as 0.0012 mm."""
-    text = metrics.format_metrics({"tracking_rms": 0.0012, "tracking_rms_all": 0.0015, "tracking_rms_after": 0.002,
-                                   "y_C_rms_10s": 0.0003})
+    text = metrics.format_metrics(
+        {"tracking_rms": 0.0012, "tracking_rms_all": 0.0015, "tracking_rms_after": 0.002, "y_C_rms_10s": 0.0003}
+    )
     assert _line(text, "tracking_rms") == "1.2 mm"
     assert _line(text, "tracking_rms_all") == "1.5 mm"
     assert _line(text, "tracking_rms_after") == "2 mm"

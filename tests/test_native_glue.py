@@ -9,6 +9,7 @@
 * the generated header follows the modelDescription; the <SourceFiles> are checked;
 * the build fails on a compiler warning and every binary declares libm.
 """
+
 from __future__ import annotations
 
 import ctypes
@@ -25,21 +26,38 @@ from servoaxis import paths
 from servoaxis.fmubuild import native
 
 GLUE = paths.COMMON_C / "fmi2Functions.c"
-STATES = ["instantiated", "initializationMode", "eventMode", "continuousTimeMode", "stepComplete",
-          "terminated", "error"]
-MASK_BITS = {"S_INST": {"instantiated"}, "S_INIT": {"initializationMode"}, "S_EVENT": {"eventMode"},
-             "S_CONT": {"continuousTimeMode"}, "S_STEP": {"stepComplete"}, "S_TERM": {"terminated"},
-             "S_ERROR": {"error"}, "S_ANY": set(STATES), "S_NEVER": set()}
+STATES = [
+    "instantiated",
+    "initializationMode",
+    "eventMode",
+    "continuousTimeMode",
+    "stepComplete",
+    "terminated",
+    "error",
+]
+MASK_BITS = {
+    "S_INST": {"instantiated"},
+    "S_INIT": {"initializationMode"},
+    "S_EVENT": {"eventMode"},
+    "S_CONT": {"continuousTimeMode"},
+    "S_STEP": {"stepComplete"},
+    "S_TERM": {"terminated"},
+    "S_ERROR": {"error"},
+    "S_ANY": set(STATES),
+    "S_NEVER": set(),
+}
 INTERFACES = {"IF_ME": {"ME"}, "IF_CS": {"CS"}, "IF_BOTH": {"ME", "CS"}}
 # the states each interface has (CS never passes through event or continuous-time mode)
-REACHABLE = {"CS": ["instantiated", "initializationMode", "stepComplete", "terminated", "error"],
-             "ME": ["instantiated", "initializationMode", "eventMode", "continuousTimeMode", "terminated", "error"]}
+REACHABLE = {
+    "CS": ["instantiated", "initializationMode", "stepComplete", "terminated", "error"],
+    "ME": ["instantiated", "initializationMode", "eventMode", "continuousTimeMode", "terminated", "error"],
+}
 
 
 def call_table():
     """{function: (allowed states, interfaces)} from the FMI2_CALLS table of fmi2Functions.c."""
     text = GLUE.read_text()
-    block = text[text.index("#define FMI2_CALLS(X)"):text.index("#define CALL_ID")]
+    block = text[text.index("#define FMI2_CALLS(X)") : text.index("#define CALL_ID")]
     table = {}
     for name, mask, interfaces in re.findall(r"X\((\w+),\s*([^,]+?),\s*(IF_\w+)\)", block):
         states = set().union(*(MASK_BITS[m.strip()] for m in mask.split("|")))
@@ -55,8 +73,7 @@ def test_the_table_covers_every_exported_function_but_the_instance_free_ones(fmu
         with zipfile.ZipFile(fmu) as zf:
             so = tmp_path / f"{model}.so"
             so.write_bytes(zf.read(f"binaries/linux64/{model}.so"))
-        out = subprocess.run(["nm", "-D", "--defined-only", str(so)], capture_output=True, text=True,
-                             check=True).stdout
+        out = subprocess.run(["nm", "-D", "--defined-only", str(so)], capture_output=True, text=True, check=True).stdout
         exported = set(re.findall(r"\b(fmi2\w+)$", out, re.M))
         assert exported - set(table) == {"fmi2Instantiate", "fmi2GetVersion", "fmi2GetTypesPlatform"}, model
         assert set(table) <= exported, model
@@ -65,6 +82,7 @@ def test_the_table_covers_every_exported_function_but_the_instance_free_ones(fmu
 # ---------------------------------------------------------------------------
 # driving an instance into each state, raw calls
 # ---------------------------------------------------------------------------
+
 
 class Instance:
     """One instance through fmpy (its logger prints the FMU's messages), called raw."""
@@ -76,15 +94,16 @@ class Instance:
         ident = (unzipped.md.coSimulation if kind == "CS" else unzipped.md.modelExchange).modelIdentifier
         self.kind = kind
         self.u = unzipped
-        self.fmu = cls(guid=unzipped.md.guid, unzipDirectory=unzipped.dir, modelIdentifier=ident,
-                       instanceName=f"glue_{kind}")
+        self.fmu = cls(
+            guid=unzipped.md.guid, unzipDirectory=unzipped.dir, modelIdentifier=ident, instanceName=f"glue_{kind}"
+        )
         self.fmu.instantiate()
         self.c = self.fmu.component
 
     def raw(self, name, *args):
         """``name(instance, *args)``; plain ints go as 64-bit words (fit for both the size_t and
         the int parameters on x86-64), pointers and doubles as given."""
-        f = self.fmu.dll[name]   # a new function object each time: fmpy's own keep their argtypes
+        f = self.fmu.dll[name]  # a new function object each time: fmpy's own keep their argtypes
         f.restype = c_int
         return f(c_void_p(self.c), *[c_size_t(a) if isinstance(a, int) else a for a in args])
 
@@ -93,7 +112,7 @@ class Instance:
         if state == "instantiated":
             return
         if state == "error":
-            assert self.raw("fmi2CancelStep") == 3   # refused in every state: leaves it in error
+            assert self.raw("fmi2CancelStep") == 3  # refused in every state: leaves it in error
             return
         assert self.raw("fmi2SetupExperiment", 0, c_double(0.0), c_double(0.0), 0, c_double(0.0)) == 0
         assert self.raw("fmi2EnterInitializationMode") == 0
@@ -120,8 +139,9 @@ def arguments(name, nx):
     states = (c_double * max(nx, 1))()
     if name in ("fmi2GetReal", "fmi2SetReal"):
         return vr, 1, real
-    if name.startswith(("fmi2GetInteger", "fmi2SetInteger", "fmi2GetBoolean", "fmi2SetBoolean")) and \
-            not name.endswith("Status"):
+    if name.startswith(("fmi2GetInteger", "fmi2SetInteger", "fmi2GetBoolean", "fmi2SetBoolean")) and not name.endswith(
+        "Status"
+    ):
         return vr, 1, integer
     if name in ("fmi2GetString", "fmi2SetString"):
         return vr, 0, ptr
@@ -154,8 +174,9 @@ def arguments(name, nx):
     }.get(name, ())
 
 
-@pytest.mark.parametrize("model, kind", [("HydraulicServoAxis", "CS"), ("HydraulicServoAxis", "ME"),
-                                         ("PositionController", "CS")])
+@pytest.mark.parametrize(
+    "model, kind", [("HydraulicServoAxis", "CS"), ("HydraulicServoAxis", "ME"), ("PositionController", "CS")]
+)
 def test_every_function_refuses_the_states_outside_its_mask(request, capsys, model, kind):
     unzipped = request.getfixturevalue("plant" if model == "HydraulicServoAxis" else "controller")
     nx = len(unzipped.md.derivatives)
@@ -200,9 +221,9 @@ def test_the_allowed_calls_of_a_whole_run_pass_and_reset_leaves_the_error_state(
         vr = (c_uint * 1)(plant.vr["y_true"])
         assert inst.raw("fmi2GetReal", vr, 1, real) == 0 and real[0] == 0.15
         assert inst.raw("fmi2CancelStep") == 3
-        assert "fmi2CancelStep: not " in capsys.readouterr().out   # in no state, and no ME function
-        assert inst.raw("fmi2GetReal", vr, 1, real) == 0          # getters stay allowed in error
-        assert inst.raw("fmi2Terminate") == 3                     # FMI 2.0: not from the error state
+        assert "fmi2CancelStep: not " in capsys.readouterr().out  # in no state, and no ME function
+        assert inst.raw("fmi2GetReal", vr, 1, real) == 0  # getters stay allowed in error
+        assert inst.raw("fmi2Terminate") == 3  # FMI 2.0: not from the error state
         assert inst.raw("fmi2Reset") == 0
         inst.go("initializationMode")
         assert inst.raw("fmi2ExitInitializationMode") == 0
@@ -218,13 +239,14 @@ def test_the_allowed_calls_of_a_whole_run_pass_and_reset_leaves_the_error_state(
 # get/set by value reference (common/variables.c on the generated lists)
 # ---------------------------------------------------------------------------
 
+
 def test_set_checks_settable_range_and_the_parameters_variability(plant, controller, capsys):
     from fmpy.fmi1 import FMICallException
 
     s = plant.slave("vars")
     try:
         with pytest.raises(FMICallException):
-            s.setReal([plant.vr["y_true"]], [0.1])          # an output
+            s.setReal([plant.vr["y_true"]], [0.1])  # an output
         assert "variable 20 cannot be set now" in capsys.readouterr().out
         s.reset()
         s.setupExperiment(startTime=0.0)
@@ -244,17 +266,17 @@ def test_set_checks_settable_range_and_the_parameters_variability(plant, control
         s.setInteger([plant.vr["n_substeps_min"]], [7])
         s.exitInitializationMode()
         assert s.getInteger([plant.vr["n_substeps_min"]]) == [7]
-        with pytest.raises(FMICallException):                # fixed: only before the end of initialization
+        with pytest.raises(FMICallException):  # fixed: only before the end of initialization
             s.setReal([plant.vr["m_load"]], [60.0])
         assert "variable 166 cannot be set now" in capsys.readouterr().out
     finally:
         s.freeInstance()
     c = controller.slave("gains")
     try:
-        c.setReal([controller.vr["K_p"]], [100.0])           # tunable: also after initialization
+        c.setReal([controller.vr["K_p"]], [100.0])  # tunable: also after initialization
         assert c.getReal([controller.vr["K_p"]]) == [100.0]
         with pytest.raises(FMICallException):
-            c.setReal([controller.vr["u_overlap"]], [2.0])   # max 1 in the modelDescription
+            c.setReal([controller.vr["u_overlap"]], [2.0])  # max 1 in the modelDescription
         assert "value of variable 13 out of range" in capsys.readouterr().out
     finally:
         c.freeInstance()
@@ -273,8 +295,10 @@ def test_generated_header_follows_the_model_description(model):
             tunable = 1 if sv.get("variability") == "tunable" else 0
             assert f"    {typ} {cname};" in header and f"X({cname}, {tunable})" in header
     assert native._c_name("der(p_S_true)") == "der_p_S_true"
-    flag = ('<ScalarVariable name="flag" valueReference="900" causality="parameter" variability="fixed"'
-            ' description="a Boolean parameter"><Boolean start="true"/></ScalarVariable>')
+    flag = (
+        '<ScalarVariable name="flag" valueReference="900" causality="parameter" variability="fixed"'
+        ' description="a Boolean parameter"><Boolean start="true"/></ScalarVariable>'
+    )
     with_flag = native.variables_header(xml.replace("</ModelVariables>", flag + "</ModelVariables>"), model)
     assert "#define FMU_PARAMETERS_Boolean(X) \\\n    X(flag, 0)" in with_flag
     assert all(d in with_flag for d in ("START_flag (1)", "MIN_flag (0)", "MAX_flag (1)", "    int flag;"))
@@ -295,6 +319,7 @@ def test_source_files_must_list_what_is_shipped():
 # ---------------------------------------------------------------------------
 # the build: warnings are errors, libm is declared
 # ---------------------------------------------------------------------------
+
 
 def test_a_compiler_warning_fails_the_build(controller, tmp_path):
     src = tmp_path / "PositionController"

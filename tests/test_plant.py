@@ -3,6 +3,7 @@
 The FMUs are taken from build/fmus/ (``make test`` builds them first); if they
 are missing they are built into a temporary folder.
 """
+
 from __future__ import annotations
 
 import importlib.util
@@ -28,8 +29,7 @@ TRUE = ["y_true", "v_true", "p_A_true", "p_B_true", "p_S_true", "p_P_true", "y_V
 # ---------------------------------------------------------------------------
 
 
-def run_open_loop(plant, t_end, u_of_t, outputs, F_of_t=None, h=T0, start_values=None, inst=None,
-                  t_start=0.0):
+def run_open_loop(plant, t_end, u_of_t, outputs, F_of_t=None, h=T0, start_values=None, inst=None, t_start=0.0):
     """Open-loop CS run; u and F_load are evaluated at the start of each step.
     Returns dict name -> array with the samples at t_start, t_start + h, ..."""
     s = inst or plant.slave(**(start_values or {}))
@@ -53,12 +53,14 @@ def run_open_loop(plant, t_end, u_of_t, outputs, F_of_t=None, h=T0, start_values
 
 def steps(*pairs):
     """Piecewise-constant signal from (t_from, value) pairs."""
+
     def f(t):
         v = 0.0
         for t0, val in pairs:
             if t >= t0 - 1e-12:
                 v = val
         return v
+
     return f
 
 
@@ -68,6 +70,7 @@ U_SEQUENCE = steps((0.0, 0.0), (0.2, 0.4), (0.5, -0.4), (0.9, 0.15), (1.3, -0.1)
 # ---------------------------------------------------------------------------
 # model description, build
 # ---------------------------------------------------------------------------
+
 
 @pytest.mark.parametrize("model", ["HydraulicServoAxis", "PositionController"])
 def test_validate_fmu_clean(fmu_paths, model):
@@ -90,15 +93,23 @@ def test_model_description_contents(plant):
     for n in MEASURED + TRUE:
         assert names[n].causality == "output", n
     ints = ["fault_sensor", "fault_kind", "process_fault", "noise_seed"]
-    reals = ["fault_magnitude", "fault_time", "process_fault_magnitude", "process_fault_time",
-             "T_P_start", "stroke", "p_sensor_range", "y_start"]
+    reals = [
+        "fault_magnitude",
+        "fault_time",
+        "process_fault_magnitude",
+        "process_fault_time",
+        "T_P_start",
+        "stroke",
+        "p_sensor_range",
+        "y_start",
+    ]
     for n in ints:
         assert names[n].causality == "parameter" and names[n].type == "Integer", n
     for n in reals:
         assert names[n].causality == "parameter" and names[n].type == "Real", n
     for v in md.modelVariables:
         assert v.description, v.name
-        if v.type == "Real" and v.name != "fault_magnitude":   # its unit is that of the sensor
+        if v.type == "Real" and v.name != "fault_magnitude":  # its unit is that of the sensor
             assert v.unit is not None, v.name
         if v.causality == "parameter" and v.type in ("Real", "Integer"):
             assert v.min is not None and v.max is not None, v.name
@@ -122,8 +133,9 @@ def test_start_values_in_binary_equal_xml(plant):
     initialization mode: FMI 2.0 allows no fmi2Get<Type> before it)."""
     from fmpy.fmi2 import FMU2Slave
 
-    s = FMU2Slave(guid=plant.md.guid, unzipDirectory=plant.dir,
-                  modelIdentifier="HydraulicServoAxis", instanceName="starts")
+    s = FMU2Slave(
+        guid=plant.md.guid, unzipDirectory=plant.dir, modelIdentifier="HydraulicServoAxis", instanceName="starts"
+    )
     s.instantiate()
     s.setupExperiment(startTime=0.0)
     s.enterInitializationMode()
@@ -173,6 +185,7 @@ def test_guid_is_hash_of_sources_and_zip_is_deterministic(fmu_paths, tmp_path):
 # CS vs ME, mass balance, numerics
 # ---------------------------------------------------------------------------
 
+
 def _unique_last(res):
     t = res["time"]
     keep = np.r_[t[1:] != t[:-1], True]
@@ -184,19 +197,41 @@ def test_cs_and_me_agree_on_valve_steps(plant):
 
     t_end = 2.0
     rows = []
-    for t0, t1, u in ((0, 0.2, 0.0), (0.2, 0.5, 0.4), (0.5, 0.9, -0.4), (0.9, 1.3, 0.15),
-                      (1.3, 1.6, -0.1), (1.6, 2.0, 0.0)):
+    for t0, t1, u in (
+        (0, 0.2, 0.0),
+        (0.2, 0.5, 0.4),
+        (0.5, 0.9, -0.4),
+        (0.9, 1.3, 0.15),
+        (1.3, 1.6, -0.1),
+        (1.6, 2.0, 0.0),
+    ):
         rows += [(t0, u, 0.0), (t1, u, 0.0)]
     sig = np.array(rows, dtype=[("time", float), ("u", float), ("F_load", float)])
     outputs = TRUE
-    cs = simulate_fmu(str(plant.path), fmi_type="CoSimulation", stop_time=t_end, step_size=T0,
-                      output_interval=T0, input=sig, output=outputs)
-    me = simulate_fmu(str(plant.path), fmi_type="ModelExchange", stop_time=t_end, output_interval=T0,
-                      input=sig, output=outputs, relative_tolerance=1e-7)
+    cs = simulate_fmu(
+        str(plant.path),
+        fmi_type="CoSimulation",
+        stop_time=t_end,
+        step_size=T0,
+        output_interval=T0,
+        input=sig,
+        output=outputs,
+    )
+    me = simulate_fmu(
+        str(plant.path),
+        fmi_type="ModelExchange",
+        stop_time=t_end,
+        output_interval=T0,
+        input=sig,
+        output=outputs,
+        relative_tolerance=1e-7,
+    )
     me = _unique_last(me)
     dy = np.max(np.abs(cs["y_true"] - np.interp(cs["time"], me["time"], me["y_true"])))
-    dp = max(np.max(np.abs(cs[n] - np.interp(cs["time"], me["time"], me[n])))
-             for n in ("p_A_true", "p_B_true", "p_S_true", "p_P_true"))
+    dp = max(
+        np.max(np.abs(cs[n] - np.interp(cs["time"], me["time"], me[n])))
+        for n in ("p_A_true", "p_B_true", "p_S_true", "p_P_true")
+    )
     print(f"CS vs ME: max |dy| = {dy * 1e3:.2e} mm, max |dp| = {dp / 1e5:.4f} bar")
     assert dy < 0.1e-3
     assert dp < 0.5e5
@@ -212,10 +247,24 @@ def test_mass_balance_of_the_cylinder(plant, chamber):
     A_B = math.pi / 4 * (float(md["d_piston"].start) ** 2 - float(md["d_rod"].start) ** 2)
     V0A, V0B, stroke = float(md["V_0A"].start), float(md["V_0B"].start), float(md["stroke"].start)
     h = 1e-4
-    r = run_open_loop(plant, 0.4, lambda t: 0.4 * math.sin(2 * math.pi * 3 * t), h=h,
-                      outputs=["Q_A_true", "Q_B_true", "Q_leak_true", "E_A_true", "E_B_true",
-                               "p_A_true", "p_B_true", "y_true", "v_true"],
-                      start_values={"y_start": 0.1})
+    r = run_open_loop(
+        plant,
+        0.4,
+        lambda t: 0.4 * math.sin(2 * math.pi * 3 * t),
+        h=h,
+        outputs=[
+            "Q_A_true",
+            "Q_B_true",
+            "Q_leak_true",
+            "E_A_true",
+            "E_B_true",
+            "p_A_true",
+            "p_B_true",
+            "y_true",
+            "v_true",
+        ],
+        start_values={"y_start": 0.1},
+    )
 
     def dpdt(p):
         return (p[2:] - p[:-2]) / (2 * h)
@@ -231,7 +280,7 @@ def test_mass_balance_of_the_cylinder(plant, chamber):
         rhs = -A_B * r["v_true"][s] + V / r["E_B_true"][s] * dpdt(r["p_B_true"]) - r["Q_leak_true"][s]
     err = np.max(np.abs(lhs - rhs)) / np.max(np.abs(lhs))
     print(f"chamber {chamber}: max mass-balance error {err:.2e} of max |Q|")
-    assert np.max(np.abs(lhs)) > 1e-4       # real flow (> 6 l/min)
+    assert np.max(np.abs(lhs)) > 1e-4  # real flow (> 6 l/min)
     assert err < 2e-3
 
 
@@ -252,7 +301,8 @@ def test_end_stops_hold(plant):
 
 def test_valve_curve_matches_true_coefficient(plant):
     spec = importlib.util.spec_from_file_location(
-        "valve_curve", ROOT / "fmus" / "HydraulicServoAxis" / "valve_curve.py")
+        "valve_curve", ROOT / "fmus" / "HydraulicServoAxis" / "valve_curve.py"
+    )
     vc = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(vc)
     p = vc.load_params()
@@ -270,6 +320,7 @@ def test_valve_curve_matches_true_coefficient(plant):
 # sensors: noise, seeds, faults
 # ---------------------------------------------------------------------------
 
+
 def _u_sine(t):
     return 0.25 * math.sin(2 * math.pi * 2.0 * t)
 
@@ -285,7 +336,13 @@ def reference_run(plant):
 
 
 MAGNITUDE = {  # (offset/drift/noise, gain) per sensor, in the sensor's unit
-    "p_S": 2e5, "p_P": 2e5, "p_A": 2e5, "p_B": 2e5, "T_P": 2.0, "y_V": 5e-5, "y": 0.02,
+    "p_S": 2e5,
+    "p_P": 2e5,
+    "p_A": 2e5,
+    "p_B": 2e5,
+    "T_P": 2.0,
+    "y_V": 5e-5,
+    "y": 0.02,
 }
 
 
@@ -294,9 +351,19 @@ MAGNITUDE = {  # (offset/drift/noise, gain) per sensor, in the sensor's unit
 def test_sensor_fault_changes_exactly_its_sensor(plant, reference_run, sensor, kind):
     name = MEASURED[sensor - 1]
     mag = 1.05 if kind == 2 else MAGNITUDE[name]
-    r = run_open_loop(plant, FAULT_RUN, _u_sine, outputs=OUTS,
-                      start_values={"noise_seed": 7, "fault_sensor": sensor, "fault_kind": kind,
-                                    "fault_magnitude": mag, "fault_time": FAULT_T})
+    r = run_open_loop(
+        plant,
+        FAULT_RUN,
+        _u_sine,
+        outputs=OUTS,
+        start_values={
+            "noise_seed": 7,
+            "fault_sensor": sensor,
+            "fault_kind": kind,
+            "fault_magnitude": mag,
+            "fault_time": FAULT_T,
+        },
+    )
     ref = reference_run
     t = r["time"]
     on = t >= FAULT_T - 1e-12
@@ -330,18 +397,21 @@ def test_sensor_fault_changes_exactly_its_sensor(plant, reference_run, sensor, k
 
 
 def test_noise_levels_and_seeds(plant):
-    a = run_open_loop(plant, 0.3, lambda t: 0.0, outputs=OUTS + ["p_B_true", "T_P_true", "y_V_true"],
-                      start_values={"noise_seed": 11})
-    b = run_open_loop(plant, 0.3, lambda t: 0.0, outputs=OUTS + ["p_B_true", "T_P_true", "y_V_true"],
-                      start_values={"noise_seed": 11})
-    c = run_open_loop(plant, 0.3, lambda t: 0.0, outputs=OUTS + ["p_B_true", "T_P_true", "y_V_true"],
-                      start_values={"noise_seed": 12})
+    a = run_open_loop(
+        plant, 0.3, lambda t: 0.0, outputs=OUTS + ["p_B_true", "T_P_true", "y_V_true"], start_values={"noise_seed": 11}
+    )
+    b = run_open_loop(
+        plant, 0.3, lambda t: 0.0, outputs=OUTS + ["p_B_true", "T_P_true", "y_V_true"], start_values={"noise_seed": 11}
+    )
+    c = run_open_loop(
+        plant, 0.3, lambda t: 0.0, outputs=OUTS + ["p_B_true", "T_P_true", "y_V_true"], start_values={"noise_seed": 12}
+    )
     for n in a:
         assert np.array_equal(a[n], b[n]), n
     for n in MEASURED:
         assert not np.array_equal(a[n], c[n]), n
     for n in ("y_true", "p_A_true"):
-        assert np.array_equal(a[n], c[n]), n      # noise does not act on the physics
+        assert np.array_equal(a[n], c[n]), n  # noise does not act on the physics
     # noise levels: 0.075 % of 160 bar on pressures, 3 um on y, 1 um on y_V, 0.05 K
 
     def sd(m, t):
@@ -356,11 +426,17 @@ def test_noise_levels_and_seeds(plant):
 def test_me_samples_sensors_on_time_events(plant):
     from fmpy import simulate_fmu
 
-    r = simulate_fmu(str(plant.path), fmi_type="ModelExchange", stop_time=0.05, output_interval=1e-3,
-                     output=["y", "y_true"], start_values={"noise_seed": 3})
+    r = simulate_fmu(
+        str(plant.path),
+        fmi_type="ModelExchange",
+        stop_time=0.05,
+        output_interval=1e-3,
+        output=["y", "y_true"],
+        start_values={"noise_seed": 3},
+    )
     r = _unique_last(r)
     d = r["y"] - r["y_true"]
-    assert 1e-6 < np.std(d) < 1e-5     # noisy, few micrometres
+    assert 1e-6 < np.std(d) < 1e-5  # noisy, few micrometres
     assert len(np.unique(r["y"])) > 40  # a new sample every 1 ms
 
 
@@ -368,16 +444,21 @@ def test_me_samples_sensors_on_time_events(plant):
 # process faults
 # ---------------------------------------------------------------------------
 
+
 def _pf_pair(plant, fault, mag, u, outputs, t_end=0.5, F=None, y_start=0.05, window=(0.35, 0.5)):
     kw = dict(outputs=outputs, F_of_t=F, start_values={"y_start": y_start})
     ok = run_open_loop(plant, t_end, u, **kw)
-    kw["start_values"] = {"y_start": y_start, "process_fault": fault, "process_fault_magnitude": mag,
-                          "process_fault_time": 0.2}
+    kw["start_values"] = {
+        "y_start": y_start,
+        "process_fault": fault,
+        "process_fault_magnitude": mag,
+        "process_fault_time": 0.2,
+    }
     bad = run_open_loop(plant, t_end, u, **kw)
     sel = (ok["time"] >= window[0]) & (ok["time"] <= window[1])
     before = ok["time"] < 0.2
     for n in outputs:
-        assert np.array_equal(ok[n][before], bad[n][before]), n    # nothing before the onset
+        assert np.array_equal(ok[n][before], bad[n][before]), n  # nothing before the onset
     return {n: np.mean(ok[n][sel]) for n in outputs}, {n: np.mean(bad[n][sel]) for n in outputs}
 
 
@@ -389,7 +470,7 @@ def test_supply_line_congestion(plant):
     assert bad["Q_A_true"] < 0.9 * ok["Q_A_true"]
     assert bad["v_true"] < 0.9 * ok["v_true"]
     assert bad["p_V_true"] < ok["p_V_true"] - 3e5
-    assert bad["p_P_true"] - bad["p_V_true"] > 3e5       # the drop is downstream of p_P
+    assert bad["p_P_true"] - bad["p_V_true"] > 3e5  # the drop is downstream of p_P
     # at rest the congestion is invisible
     ok0, bad0 = _pf_pair(plant, 1, 0.9, lambda t: 0.0, ["p_P_true", "p_A_true", "p_V_true"])
     assert abs(bad0["p_V_true"] - ok0["p_V_true"]) < 0.05e5
@@ -399,8 +480,7 @@ def test_supply_line_congestion(plant):
 def test_return_line_congestion(plant, direction):
     """Return fitting narrowed by 90 %: the draining chamber's pressure rises."""
     outs = ["p_A_true", "p_B_true", "p_T_true", "v_true"]
-    ok, bad = _pf_pair(plant, 2, 0.9, lambda t: 0.3 * direction, outs,
-                       y_start=0.05 if direction > 0 else 0.25)
+    ok, bad = _pf_pair(plant, 2, 0.9, lambda t: 0.3 * direction, outs, y_start=0.05 if direction > 0 else 0.25)
     drain = "p_B_true" if direction > 0 else "p_A_true"
     assert bad[drain] > ok[drain] + 1.5e5
     assert bad["p_T_true"] > ok["p_T_true"] + 5e5
@@ -410,8 +490,9 @@ def test_return_line_congestion(plant, direction):
 def test_internal_leakage_holds_position_worse_under_load(plant):
     """Valve at null, 5 kN load pushing the piston in: the leaking cylinder creeps much faster."""
     outs = ["v_true", "Q_leak_true", "G_AB_true", "y_true"]
-    ok, bad = _pf_pair(plant, 3, 1.0, lambda t: 0.0, outs, t_end=1.0, F=lambda t: 5000.0,
-                       y_start=0.15, window=(0.5, 1.0))
+    ok, bad = _pf_pair(
+        plant, 3, 1.0, lambda t: 0.0, outs, t_end=1.0, F=lambda t: 5000.0, y_start=0.15, window=(0.5, 1.0)
+    )
     assert bad["G_AB_true"] > 10 * ok["G_AB_true"]
     assert bad["Q_leak_true"] > 10 * ok["Q_leak_true"] > 0
     assert bad["v_true"] < 0 and abs(bad["v_true"]) > 3 * abs(ok["v_true"])
@@ -424,7 +505,7 @@ def test_internal_leakage_closed_loop_hold(plant, controller):
         p = plant.slave(name="p", y_start=0.15, **pf)
         c = controller.slave(name="c")
         e = []
-        for k in range(1500):            # the loop order of servoaxis/sim/master.py
+        for k in range(1500):  # the loop order of servoaxis/sim/master.py
             t = k * T0
             y = p.getReal([plant.vr["y"]])[0]
             c.setReal([controller.vr["y_ref"], controller.vr["y_C"]], [0.15, y])
@@ -443,6 +524,7 @@ def test_internal_leakage_closed_loop_hold(plant, controller):
 # FMU state
 # ---------------------------------------------------------------------------
 
+
 def _run_steps(plant, s, t, n, outs):
     rows = []
     for _ in range(n):
@@ -455,8 +537,17 @@ def _run_steps(plant, s, t, n, outs):
 
 def test_get_set_and_serialize_state_roll_back_bit_identically(plant):
     outs = OUTS + ["Q_A_true", "p_V_true", "T_P_true"]
-    s = plant.slave(name="a", noise_seed=5, fault_sensor=3, fault_kind=6, fault_magnitude=1e5,
-                    fault_time=0.05, process_fault=1, process_fault_magnitude=0.5, process_fault_time=0.15)
+    s = plant.slave(
+        name="a",
+        noise_seed=5,
+        fault_sensor=3,
+        fault_kind=6,
+        fault_magnitude=1e5,
+        fault_time=0.05,
+        process_fault=1,
+        process_fault_magnitude=0.5,
+        process_fault_time=0.15,
+    )
     t, _ = _run_steps(plant, s, 0.0, 100, outs)
     state = s.getFMUstate()
     t1, first = _run_steps(plant, s, t, 150, outs)
@@ -488,8 +579,7 @@ def test_model_exchange_state_roll_back(plant):
 
     from fmpy.fmi2 import FMU2Model
 
-    m = FMU2Model(guid=plant.md.guid, unzipDirectory=plant.dir, modelIdentifier="HydraulicServoAxis",
-                  instanceName="me")
+    m = FMU2Model(guid=plant.md.guid, unzipDirectory=plant.dir, modelIdentifier="HydraulicServoAxis", instanceName="me")
     m.instantiate()
     m.setupExperiment(startTime=0.0)
     m.enterInitializationMode()

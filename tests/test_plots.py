@@ -1,6 +1,7 @@
 """servoaxis.reports.plots: the paper's figures from a tiny synthetic result (Agg backend, no
 display). Each figure is caught before it is closed, and its axes and lines are checked against the
 values put into the result (scaled to the figure's units by hand)."""
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -13,9 +14,9 @@ import pytest  # noqa: E402
 from servoaxis.reports import plots  # noqa: E402
 
 DT = 0.01
-N = 401                 # 0 ... 4 s
+N = 401  # 0 ... 4 s
 T_SWITCH = 2.5
-THETA_POS = (1e-8, 2e-5, 0.0, 0.0)      # b_V = 1e-8 + 2e-5 y_V (extending branch)
+THETA_POS = (1e-8, 2e-5, 0.0, 0.0)  # b_V = 1e-8 + 2e-5 y_V (extending branch)
 THETA_NEG = (-1e-8, 3e-5, 0.0, 0.0)
 
 
@@ -44,8 +45,8 @@ def _result(true_signals=False):
     if true_signals:
         res["y_V_true"] = np.where(t < 2.0, 5e-4, -4e-4)
         res["p_S_true"] = 8e6
-        res["p_A_true"] = np.where(t < 2.0, 4e6, 2.25e6)       # dp 4e6 (extending), p_A 2.25e6 (retracting)
-        res["Q_A_true"] = np.where(t < 2.0, 2e-4, -3e-4)        # b = 2e-4 / 2000, -3e-4 / 1500
+        res["p_A_true"] = np.where(t < 2.0, 4e6, 2.25e6)  # dp 4e6 (extending), p_A 2.25e6 (retracting)
+        res["Q_A_true"] = np.where(t < 2.0, 2e-4, -3e-4)  # b = 2e-4 / 2000, -3e-4 / 1500
     return res
 
 
@@ -84,9 +85,13 @@ def _labelled(ax, label):
 
 def _hlines(ax):
     """The y of every horizontal line (axhline) of an axes."""
-    return sorted(float(line.get_ydata()[0]) for line in ax.get_lines()
-                  if len(line.get_ydata()) == 2 and line.get_ydata()[0] == line.get_ydata()[1]
-                  and list(line.get_xdata()) == [0, 1])
+    return sorted(
+        float(line.get_ydata()[0])
+        for line in ax.get_lines()
+        if len(line.get_ydata()) == 2
+        and line.get_ydata()[0] == line.get_ydata()[1]
+        and list(line.get_xdata()) == [0, 1]
+    )
 
 
 def _is_png_of(path, width_in, height_in, dpi=110):
@@ -131,6 +136,7 @@ def test_valve_characteristic_time_beyond_the_run_takes_the_last_sample(tmp_path
 def test_valve_characteristic_convergence_panel_at_30_percent_opening(tmp_path, drawn):
     """Right panel: each branch's b_V at +/- 0.3 y_V_max over time; the true curve's value there as
     a horizontal line per branch."""
+
     def true_curve(y):
         return 5e-8 * np.sign(y)
 
@@ -155,7 +161,7 @@ def test_effective_coefficient_is_the_flow_over_the_root_of_the_pressure_drop():
     20th sample, without the samples with fault_detected."""
     y_V, b = plots._effective_coefficient(_result(true_signals=True))
     t = (np.arange(N) * DT)[::20]
-    keep = t < 2.1 - 1e-9                      # fault_detected from 2.1 s
+    keep = t < 2.1 - 1e-9  # fault_detected from 2.1 s
     np.testing.assert_allclose(y_V, np.where(t < 2.0, 5e-4, -4e-4)[keep])
     np.testing.assert_allclose(b, np.where(t < 2.0, 2e-4 / 2000.0, -3e-4 / 1500.0)[keep], rtol=1e-12)
 
@@ -165,8 +171,8 @@ def test_valve_characteristic_draws_the_effective_points_when_the_result_has_the
     dots = _labelled(drawn[0].axes[0], "plant, effective Q_A/√Δp")
     assert dots.get_linestyle() == "None" and dots.get_marker() == "."
     t = (np.arange(N) * DT)[::20]
-    kept = t[t < 2.1 - 1e-9]                  # up to fault_detected
-    np.testing.assert_allclose(dots.get_xdata(), np.where(kept < 2.0, 0.5, -0.4), rtol=1e-12)    # y_V in mm
+    kept = t[t < 2.1 - 1e-9]  # up to fault_detected
+    np.testing.assert_allclose(dots.get_xdata(), np.where(kept < 2.0, 0.5, -0.4), rtol=1e-12)  # y_V in mm
 
 
 # --------------------------------------------------------------------------- Fig. 8
@@ -224,7 +230,7 @@ def test_consolidated_position_lines_and_error_in_mm(tmp_path, figures):
         np.testing.assert_allclose(_labelled(ax, label).get_ydata(), res[field] * 1e3, rtol=1e-12)
     error = ax_err.get_lines()[0].get_ydata()
     t = res["time"]
-    expected = np.select([t < 2.0, t < T_SWITCH], [0.0, 20.0], -0.2)     # healthy, 2 cm offset, soft sensor
+    expected = np.select([t < 2.0, t < T_SWITCH], [0.0, 20.0], -0.2)  # healthy, 2 cm offset, soft sensor
     np.testing.assert_allclose(error, expected, atol=1e-9)
     for a in (ax, ax_err):
         switch = [line for line in a.get_lines() if list(line.get_ydata()) == [0, 1]]

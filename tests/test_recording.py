@@ -1,4 +1,5 @@
 """Recordings (servoaxis.design.recording): each bad input is refused with its message; CSV and Parquet round trip."""
+
 import numpy as np
 import pytest
 
@@ -9,8 +10,16 @@ def _rec(n=31000, T_0=1e-3, **change):
     t = np.arange(n) * T_0
     y_V = 6e-4 * np.sin(2 * np.pi * 0.7 * t) + 2e-4 * np.sin(2 * np.pi * 1.9 * t)
     y = 0.15 + 0.05 * np.sin(2 * np.pi * 0.7 * t - 1.5)
-    sig = {"p_S": np.full(n, 80e5), "p_P": np.full(n, 79.5e5), "p_A": 35e5 + 5e5 * np.sin(t),
-           "p_B": 50e5 + 5e5 * np.cos(t), "T_P": np.full(n, 313.15), "y_V": y_V, "y": y, "u": y_V / 1e-3}
+    sig = {
+        "p_S": np.full(n, 80e5),
+        "p_P": np.full(n, 79.5e5),
+        "p_A": 35e5 + 5e5 * np.sin(t),
+        "p_B": 50e5 + 5e5 * np.cos(t),
+        "T_P": np.full(n, 313.15),
+        "y_V": y_V,
+        "y": y,
+        "u": y_V / 1e-3,
+    }
     sig.update(change)
     return R.Recording("rec.csv", change.pop("time", t), sig)
 
@@ -21,13 +30,16 @@ def test_a_good_recording_passes():
     R.check_excitation([r, _rec()])
 
 
-@pytest.mark.parametrize("change, message", [
-    ({"p_S": np.full(31000, 80.0)}, "p_S looks like bar"),
-    ({"T_P": np.full(31000, 40.0)}, "T_P looks like degC"),
-    ({"y": np.full(31000, 150.0)}, "y looks like mm"),
-    ({"y": np.full(31000, 0.45)}, "y leaves the stroke"),
-    ({"y_V": np.full(31000, 0.02)}, "y_V reaches"),
-])
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        ({"p_S": np.full(31000, 80.0)}, "p_S looks like bar"),
+        ({"T_P": np.full(31000, 40.0)}, "T_P looks like degC"),
+        ({"y": np.full(31000, 150.0)}, "y looks like mm"),
+        ({"y": np.full(31000, 0.45)}, "y leaves the stroke"),
+        ({"y_V": np.full(31000, 0.02)}, "y_V reaches"),
+    ],
+)
 def test_units_and_ranges(change, message):
     with pytest.raises(R.RecordingError, match=message):
         R.check(_rec(**change))

@@ -1,5 +1,6 @@
 """Co-simulation regression: the reference scenarios through the three FMUs match
 their committed results in a tight tube (servoaxis/regression.py states the band)."""
+
 import numpy as np
 import pytest
 from fmpy.util import validate_result

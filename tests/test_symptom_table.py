@@ -4,6 +4,7 @@ The pure parts on tiny hand-made inputs: the quantisation of a residual's extrem
 the table built from runs (table_from_runs), the extraction of per-direction extremes from a run
 (patterns, with a scripted stand-in for the Manager), the markdown; two short closed-loop runs check
 patterns() against the physics the module's PHYSICS text states."""
+
 import json
 from types import SimpleNamespace
 
@@ -24,17 +25,21 @@ def test_sign_of_is_a_symptom_only_beyond_the_threshold(z, sign):
     assert st.sign_of(z) == sign
 
 
-@pytest.mark.parametrize("values, entry", [
-    ([1.2, 3.0, 1.01], 1),               # beyond the threshold in every run
-    ([-1.2, -7.0], -1),
-    ([0.3, -0.5, 0.89], 0),              # below ZERO_BELOW in every run: normal
-    ([2.0, 0.95, 0.2], 0.5),             # the sign holds (no run below -WEAK_FLOOR), the size not
-    ([2.0, -0.49], 0.5),
-    ([-2.0, -0.95, 0.4], -0.5),
-    ([2.0, -0.6], None),                 # the sign changes between runs
-    ([1.5, -1.5], None),
-    ([], None),                          # nothing seen
-], ids=["all+", "all-", "normal", "weak+", "weak+floor", "weak-", "mixed", "conflict", "empty"])
+@pytest.mark.parametrize(
+    "values, entry",
+    [
+        ([1.2, 3.0, 1.01], 1),  # beyond the threshold in every run
+        ([-1.2, -7.0], -1),
+        ([0.3, -0.5, 0.89], 0),  # below ZERO_BELOW in every run: normal
+        ([2.0, 0.95, 0.2], 0.5),  # the sign holds (no run below -WEAK_FLOOR), the size not
+        ([2.0, -0.49], 0.5),
+        ([-2.0, -0.95, 0.4], -0.5),
+        ([2.0, -0.6], None),  # the sign changes between runs
+        ([1.5, -1.5], None),
+        ([], None),  # nothing seen
+    ],
+    ids=["all+", "all-", "normal", "weak+", "weak+floor", "weak-", "mixed", "conflict", "empty"],
+)
 def test_combine_gives_the_entry_of_the_runs(values, entry):
     assert st.combine(values) == entry
 
@@ -59,8 +64,10 @@ def _run(cls, pos=None, neg=None, first=0.1, pos_long=None, neg_long=None, first
 
 def test_table_entry_is_the_combination_per_residual_and_direction():
     """Two detected runs of one class: each residual and direction combined on its own."""
-    runs = [_run("p_B_offset_pos", pos=[0.2, 0.1, -2.0, -1.5, -1.2], neg=[0.1, 0.3, -1.3, -1.1, 1.3]),
-            _run("p_B_offset_pos", pos=[-0.3, 0.2, -3.0, -1.1, -0.95], neg=[0.2, -0.1, -1.8, -2.5, -0.6])]
+    runs = [
+        _run("p_B_offset_pos", pos=[0.2, 0.1, -2.0, -1.5, -1.2], neg=[0.1, 0.3, -1.3, -1.1, 1.3]),
+        _run("p_B_offset_pos", pos=[-0.3, 0.2, -3.0, -1.1, -0.95], neg=[0.2, -0.1, -1.8, -2.5, -0.6]),
+    ]
     row = st.table_from_runs(runs)["p_B_offset_pos"]
     assert row["pos"] == [0, 0, -1, -1, -0.5]
     assert row["neg"] == [0, 0, -1, -1, None]
@@ -69,8 +76,10 @@ def test_table_entry_is_the_combination_per_residual_and_direction():
 def test_table_ignores_runs_in_which_the_fault_raised_no_symptom():
     """An undetected injection (first_symptom_s None) says nothing about the pattern: its 0.95 would
     have turned a '0' into a weak entry."""
-    runs = [_run("p_P_offset_pos", pos=[-2.0, 0.1, 0.1, 0.1, 0.1], neg=[0.1, 0.1, 2.0, 0.1, 0.1]),
-            _run("p_P_offset_pos", pos=[-0.5, 0.95, 0.95, 0.95, 0.95], neg=[0.95] * 5, first=None)]
+    runs = [
+        _run("p_P_offset_pos", pos=[-2.0, 0.1, 0.1, 0.1, 0.1], neg=[0.1, 0.1, 2.0, 0.1, 0.1]),
+        _run("p_P_offset_pos", pos=[-0.5, 0.95, 0.95, 0.95, 0.95], neg=[0.95] * 5, first=None),
+    ]
     row = st.table_from_runs(runs)["p_P_offset_pos"]
     assert row["pos"] == [-1, 0, 0, 0, 0]
     assert row["neg"] == [0, 0, 1, 0, 0]
@@ -79,8 +88,10 @@ def test_table_ignores_runs_in_which_the_fault_raised_no_symptom():
 def test_table_direction_counts_only_the_runs_with_a_symptom_in_that_direction():
     """A small offset that shows only while retracting: its extending extremes (below threshold)
     do not weaken the extending entries of a larger offset that shows there."""
-    runs = [_run("p_A_offset_pos", pos=[1.8, 1.3, 0.1, 0.1, 0.1], neg=[2.0, 2.0, 0.1, 0.1, 1.5]),
-            _run("p_A_offset_pos", pos=[0.95, -0.7, 0.1, 0.1, 0.1], neg=[1.4, 1.2, 0.1, 0.1, 1.1])]
+    runs = [
+        _run("p_A_offset_pos", pos=[1.8, 1.3, 0.1, 0.1, 0.1], neg=[2.0, 2.0, 0.1, 0.1, 1.5]),
+        _run("p_A_offset_pos", pos=[0.95, -0.7, 0.1, 0.1, 0.1], neg=[1.4, 1.2, 0.1, 0.1, 1.1]),
+    ]
     row = st.table_from_runs(runs)["p_A_offset_pos"]
     assert row["pos"] == [1, 1, 0, 0, 0]
     assert row["neg"] == [1, 1, 0, 0, 1]
@@ -89,8 +100,10 @@ def test_table_direction_counts_only_the_runs_with_a_symptom_in_that_direction()
 def test_table_direction_without_any_symptom_is_combined_from_all_detected_runs():
     """No run has a symptom while extending: the extending entries come from every detected run
     (normal or weak), not from none."""
-    runs = [_run("internal_leakage", pos=[0.95, 0.2, 0.3, 0.1, 0.1], neg=[1.5, 1.5, 1.5, 1.5, 1.5]),
-            _run("internal_leakage", pos=[0.5, 0.3, -0.2, 0.1, 0.1], neg=[1.2, 1.2, 1.2, 1.2, 1.2])]
+    runs = [
+        _run("internal_leakage", pos=[0.95, 0.2, 0.3, 0.1, 0.1], neg=[1.5, 1.5, 1.5, 1.5, 1.5]),
+        _run("internal_leakage", pos=[0.5, 0.3, -0.2, 0.1, 0.1], neg=[1.2, 1.2, 1.2, 1.2, 1.2]),
+    ]
     assert st.table_from_runs(runs)["internal_leakage"]["pos"] == [0.5, 0, 0, 0, 0]
 
 
@@ -121,11 +134,25 @@ def test_table_position_sensor_rows_are_the_physics_rows_whatever_the_runs():
 def test_long_table_reads_the_long_extremes_of_runs_detected_by_either_window():
     """window 'long': extreme_z_long; a run detected only by the long window counts, a run detected
     by neither does not, a run without long extremes (an older runs file) is left out."""
-    runs = [_run("p_A_offset_neg", pos=[0.1] * 5, neg=[0.1] * 5, first=None, first_long=2.0,
-                 pos_long=[-1.5, -1.5, 1.2, 1.3, 0.2], neg_long=[-2.0, -2.0, 0.1, 0.1, -1.1]),
-            _run("p_A_offset_neg", first=None, first_long=None,
-                 pos_long=[0.95, 0.95, -0.95, -0.95, 0.95], neg_long=[0.95] * 5),
-            _run("p_A_offset_neg", pos=[5.0] * 5, neg=[5.0] * 5, long=False)]
+    runs = [
+        _run(
+            "p_A_offset_neg",
+            pos=[0.1] * 5,
+            neg=[0.1] * 5,
+            first=None,
+            first_long=2.0,
+            pos_long=[-1.5, -1.5, 1.2, 1.3, 0.2],
+            neg_long=[-2.0, -2.0, 0.1, 0.1, -1.1],
+        ),
+        _run(
+            "p_A_offset_neg",
+            first=None,
+            first_long=None,
+            pos_long=[0.95, 0.95, -0.95, -0.95, 0.95],
+            neg_long=[0.95] * 5,
+        ),
+        _run("p_A_offset_neg", pos=[5.0] * 5, neg=[5.0] * 5, long=False),
+    ]
     row = st.table_from_runs(runs, "long")["p_A_offset_neg"]
     assert row["pos"] == [-1, -1, 1, 1, 0]
     assert row["neg"] == [-1, -1, 0, 0, -1]
@@ -208,9 +235,9 @@ def test_patterns_waits_for_the_direction_to_settle_after_a_reversal(monkeypatch
     belong to no direction; the third one counts."""
     y_V = [UP] * 6 + [DOWN] * 6
     r = _quiet(12)
-    r[6] = [-4.0, 0.1, 0.1, 0.1, 0.1]        # 1st sample retracting
-    r[7] = [0.1, -4.0, 0.1, 0.1, 0.1]        # 2nd
-    r[8] = [0.1, 0.1, -2.0, 0.1, 0.1]        # 3rd: settled
+    r[6] = [-4.0, 0.1, 0.1, 0.1, 0.1]  # 1st sample retracting
+    r[7] = [0.1, -4.0, 0.1, 0.1, 0.1]  # 2nd
+    r[8] = [0.1, 0.1, -2.0, 0.1, 0.1]  # 3rd: settled
     ext, _, _, _ = _patterns(monkeypatch, y_V, r)
     assert ext[1] == [0.1, 0.1, -2.0, 0.1, 0.1]
     assert ext[0] == [0.1] * 5
@@ -231,8 +258,8 @@ def test_patterns_first_symptom_is_the_first_z_beyond_1_after_the_onset(monkeypa
     None if none."""
     y_V = [UP] * 6 + [DOWN] * 6
     r = _quiet(12)
-    r[3] = [0.1, 0.1, 0.1, 0.1, 1.0]         # at the threshold: not beyond
-    r[6] = [0.1, 0.1, 0.1, -1.2, 0.1]        # beyond, the first retracting sample
+    r[3] = [0.1, 0.1, 0.1, 0.1, 1.0]  # at the threshold: not beyond
+    r[6] = [0.1, 0.1, 0.1, -1.2, 0.1]  # beyond, the first retracting sample
     _, first, _, _ = _patterns(monkeypatch, y_V, r, t_fault=0.02)
     assert first == pytest.approx(0.04)
     _, none, _, _ = _patterns(monkeypatch, y_V, _quiet(12))
@@ -244,10 +271,10 @@ def test_patterns_long_window_only_after_the_spool_kept_its_direction_for_w_long
     (the diagnosis memorises them so), with their own first-symptom time."""
     y_V = [UP] * 10 + [DOWN] * 10
     r_long = np.zeros((20, 5))
-    r_long[4] = [9.0] * 5                       # 5th sample extending: too early
-    r_long[5] = [0.1, 1.5, 0.1, 0.1, 0.1]       # 6th: counts
-    r_long[14] = [-9.0] * 5                     # 5th retracting: too early
-    r_long[16] = [0.1, 0.1, 0.1, 0.1, -0.5]     # 7th: counts
+    r_long[4] = [9.0] * 5  # 5th sample extending: too early
+    r_long[5] = [0.1, 1.5, 0.1, 0.1, 0.1]  # 6th: counts
+    r_long[14] = [-9.0] * 5  # 5th retracting: too early
+    r_long[16] = [0.1, 0.1, 0.1, 0.1, -0.5]  # 7th: counts
     _, _, extL, firstL = _patterns(monkeypatch, y_V, _quiet(20), r_long)
     assert extL[0] == [0.1, 1.5, 0.1, 0.1, 0.1]
     assert extL[1] == [0.1, 0.1, 0.1, 0.1, -0.5]
@@ -257,8 +284,13 @@ def test_patterns_long_window_only_after_the_spool_kept_its_direction_for_w_long
 # --------------------------------------------------------------------------- patterns on the plant (closed loop)
 
 
-P_A_OFFSET_3FS = {"fault_sensor": 3, "fault_kind": 1, "fault_magnitude": 0.03 * st.FS, "fault_time": 4.0,
-                  "noise_seed": 3}
+P_A_OFFSET_3FS = {
+    "fault_sensor": 3,
+    "fault_kind": 1,
+    "fault_magnitude": 0.03 * st.FS,
+    "fault_time": 4.0,
+    "noise_seed": 3,
+}
 
 
 def test_patterns_of_a_fault_free_run_stay_below_the_thresholds():
@@ -290,10 +322,14 @@ def test_markdown_rows_show_the_entries_in_the_table_notation(tmp_path):
     """'+' '-' '0' '(+)' '(-)' 'x' for 1 -1 0 0.5 -0.5 None; a direction a run never saw is 'not seen'."""
     table = {name: {"pos": [None] * 5, "neg": [None] * 5} for name in TABLE_CLASSES}
     table["p_B_offset_pos"] = {"pos": [0, 0.5, -1, -0.5, None], "neg": [1, 0, 0, 0, 0]}
-    runs = [dict(_run("p_B_offset_pos", pos=[0.1, 0.95, -2.0, -0.95, 0.1], neg=None,
-                      pos_long=[0.1, 0.95, -2.0, -0.95, 0.1]),
-                 trajectory="sine", plant={"fault_sensor": 4, "fault_magnitude": 1.6e5, "fault_time": 5.0},
-                 pattern={"pos": [0, 0, -1, 0, 0], "neg": None})]
+    runs = [
+        dict(
+            _run("p_B_offset_pos", pos=[0.1, 0.95, -2.0, -0.95, 0.1], neg=None, pos_long=[0.1, 0.95, -2.0, -0.95, 0.1]),
+            trajectory="sine",
+            plant={"fault_sensor": 4, "fault_magnitude": 1.6e5, "fault_time": 5.0},
+            pattern={"pos": [0, 0, -1, 0, 0], "neg": None},
+        )
+    ]
     path = tmp_path / "table.md"
     st.write_markdown(table, runs, path, table_long=table)
     text = path.read_text()

@@ -1,5 +1,6 @@
 """servoaxis.sim.trajectories: the reference trajectories y_ref(t), each against its closed form or
 an independent computation (slopes by finite differences, hold times by counting samples)."""
+
 import math
 
 import numpy as np
@@ -58,8 +59,9 @@ def test_triangle_turns_at_offset_minus_and_plus_amplitude():
     """Starts at the bottom (offset - A), top at half a period, bottom again after a period."""
     offset, A, f = 0.15, 0.05, 0.25
     t = np.array([0.0, 1.0 / (2 * f), 1.0 / f, 1.5 / f])
-    np.testing.assert_allclose(tr.triangle(t, offset, A, f), [offset - A, offset + A, offset - A, offset + A],
-                               atol=1e-15)
+    np.testing.assert_allclose(
+        tr.triangle(t, offset, A, f), [offset - A, offset + A, offset - A, offset + A], atol=1e-15
+    )
     y = tr.triangle(_grid(20.0), offset, A, f)
     assert y.min() == pytest.approx(offset - A, abs=1e-15)
     assert y.max() == pytest.approx(offset + A, abs=1e-15)
@@ -106,6 +108,7 @@ def test_multisine_peak_stays_at_the_amplitude_on_another_grid():
     offset, A = 0.15, 0.05
     y = tr.multisine(np.arange(0.0, 300.0, 0.00037), offset, A, seed=0)
     assert np.abs(y - offset).max() == pytest.approx(A, rel=1e-4)
+
 
 def test_multisine_value_does_not_depend_on_the_grid_it_is_evaluated_on():
     """The same instants give the same set point on a short coarse grid and on the long fine one
@@ -233,9 +236,11 @@ def test_ramp_slope_on_a_grid_is_the_speed():
 
 def test_sequence_runs_the_segments_one_after_the_other():
     """Segment i covers [sum of the earlier durations, + its own duration)."""
-    segs = [{"kind": "constant", "offset": 0.1, "duration": 1.0},
-            {"kind": "constant", "offset": 0.2, "duration": 2.0},
-            {"kind": "constant", "offset": 0.3, "duration": 1.0}]
+    segs = [
+        {"kind": "constant", "offset": 0.1, "duration": 1.0},
+        {"kind": "constant", "offset": 0.2, "duration": 2.0},
+        {"kind": "constant", "offset": 0.3, "duration": 1.0},
+    ]
     t = np.array([0.0, 0.999, 1.0, 2.999, 3.0, 3.999])
     np.testing.assert_array_equal(tr.sequence(t, segs), [0.1, 0.1, 0.2, 0.2, 0.3, 0.3])
 
@@ -243,9 +248,10 @@ def test_sequence_runs_the_segments_one_after_the_other():
 def test_sequence_segments_run_on_their_own_time_axis():
     """A segment starts at its local t = 0: a ramp with start 0 in the second segment begins to move
     where that segment begins."""
-    segs = [{"kind": "constant", "offset": 0.05, "duration": 2.0},
-            {"kind": "ramp", "start_position": 0.05, "end_position": 0.25, "speed": 0.01, "start": 0.0,
-             "duration": 30.0}]
+    segs = [
+        {"kind": "constant", "offset": 0.05, "duration": 2.0},
+        {"kind": "ramp", "start_position": 0.05, "end_position": 0.25, "speed": 0.01, "start": 0.0, "duration": 30.0},
+    ]
     t = np.array([2.0, 3.0, 12.0])
     np.testing.assert_allclose(tr.sequence(t, segs), [0.05, 0.06, 0.15], atol=1e-12)
 
@@ -260,15 +266,13 @@ def test_sequence_last_segment_goes_on_past_its_duration():
 
 def test_sequence_before_time_zero_takes_the_first_value():
     """t < 0 holds the value at the first t >= 0."""
-    segs = [{"kind": "ramp", "start_position": 0.07, "end_position": 0.2, "speed": 0.1, "start": 0.0,
-             "duration": 5.0}]
+    segs = [{"kind": "ramp", "start_position": 0.07, "end_position": 0.2, "speed": 0.1, "start": 0.0, "duration": 5.0}]
     np.testing.assert_allclose(tr.sequence(np.array([-1.0, 0.0, 0.5]), segs), [0.07, 0.07, 0.12], atol=1e-12)
 
 
 def test_sequence_blend_fades_linearly_from_the_previous_end():
     """Between two constants a blend of 0.5 s is a straight line from one to the other over 0.5 s."""
-    segs = [{"kind": "constant", "offset": 0.1, "duration": 1.0},
-            {"kind": "constant", "offset": 0.2, "duration": 2.0}]
+    segs = [{"kind": "constant", "offset": 0.1, "duration": 1.0}, {"kind": "constant", "offset": 0.2, "duration": 2.0}]
     t = np.array([0.999, 1.0, 1.125, 1.25, 1.5, 2.0])
     np.testing.assert_allclose(tr.sequence(t, segs, blend=0.5), [0.1, 0.1, 0.125, 0.15, 0.2, 0.2], atol=1e-12)
 
@@ -277,12 +281,22 @@ def _largest_step(y):
     return float(np.abs(np.diff(y)).max())
 
 
-@pytest.mark.parametrize("segments", [
-    [{"kind": "sine", "duration": 1.3}, {"kind": "triangle", "duration": 2.0},
-     {"kind": "constant", "offset": 0.2, "duration": 1.0}],
-    [{"kind": "multisine", "duration": 2.0}, {"kind": "ramp", "start": 0.0, "duration": 1.0},
-     {"kind": "trapezoid", "start": 0.0, "duration": 3.0}],
-], ids=["sine-triangle-constant", "multisine-ramp-trapezoid"])
+@pytest.mark.parametrize(
+    "segments",
+    [
+        [
+            {"kind": "sine", "duration": 1.3},
+            {"kind": "triangle", "duration": 2.0},
+            {"kind": "constant", "offset": 0.2, "duration": 1.0},
+        ],
+        [
+            {"kind": "multisine", "duration": 2.0},
+            {"kind": "ramp", "start": 0.0, "duration": 1.0},
+            {"kind": "trapezoid", "start": 0.0, "duration": 3.0},
+        ],
+    ],
+    ids=["sine-triangle-constant", "multisine-ramp-trapezoid"],
+)
 def test_sequence_blend_has_no_jump_larger_than_the_segments_own_steps(segments):
     """With a blend the set point is continuous: no sample-to-sample step is larger than the
     largest step of a segment on its own plus the blend's share (difference at the joint / blend
@@ -299,8 +313,10 @@ def test_sequence_blend_starts_where_a_steps_segment_ended():
     """A steps segment whose duration is a whole number of periods ends on its last level; the blend
     into the next segment must start from that level, not from the first level of the steps' next
     cycle (which would add a step of the set point at the joint that neither segment has)."""
-    segs = [{"kind": "steps", "levels": [0.1, 0.2], "period": 1.0, "duration": 2.0},
-            {"kind": "constant", "offset": 0.15, "duration": 2.0}]
+    segs = [
+        {"kind": "steps", "levels": [0.1, 0.2], "period": 1.0, "duration": 2.0},
+        {"kind": "constant", "offset": 0.15, "duration": 2.0},
+    ]
     t = _grid(4.0)
     y = tr.sequence(t, segs, blend=0.5)
     joint = np.searchsorted(t, 2.0)

@@ -9,6 +9,7 @@ private package next to this file):
   fields of :class:`faultmanager.Params`, through the core's own table
   :mod:`faultmanager.interface` (which the harness's direct mode uses too).
 """
+
 from pathlib import Path
 
 from .faultmanager import Manager

@@ -8,14 +8,32 @@
 
 tests/test_plant.py::test_reference_result compares the FMU against it.
 """
+
 import sys
 from pathlib import Path
 
 import numpy as np
 
 HERE = Path(__file__).resolve().parent
-COLUMNS = ["y_true", "v_true", "p_S_true", "p_P_true", "p_A_true", "p_B_true", "y_V_true",
-           "T_P_true", "Q_A_true", "Q_B_true", "p_S", "p_P", "p_A", "p_B", "T_P", "y_V", "y"]
+COLUMNS = [
+    "y_true",
+    "v_true",
+    "p_S_true",
+    "p_P_true",
+    "p_A_true",
+    "p_B_true",
+    "y_V_true",
+    "T_P_true",
+    "Q_A_true",
+    "Q_B_true",
+    "p_S",
+    "p_P",
+    "p_A",
+    "p_B",
+    "T_P",
+    "y_V",
+    "y",
+]
 STEPS = [(0.0, 0.0), (0.2, 0.4), (0.5, -0.4), (0.9, 0.15), (1.3, -0.1), (1.6, 0.0)]
 STOP = 2.0
 DECIMATE = 5
@@ -32,8 +50,9 @@ def input_signal():
 def simulate(fmu):
     from fmpy import simulate_fmu
 
-    return simulate_fmu(str(fmu), fmi_type="CoSimulation", stop_time=STOP, output_interval=1e-3,
-                        input=input_signal(), output=COLUMNS)
+    return simulate_fmu(
+        str(fmu), fmi_type="CoSimulation", stop_time=STOP, output_interval=1e-3, input=input_signal(), output=COLUMNS
+    )
 
 
 def main():

@@ -21,6 +21,7 @@ Usage (no installation needed, import by path or run as a script)::
     p = load_params()                  # start values of the modelDescription.xml beside this file
     b = b_VA(np.linspace(-1e-3, 1e-3, 201), p)
 """
+
 from __future__ import annotations
 
 import math
@@ -52,7 +53,7 @@ def edge_coefficient(x, p: dict):
     x = np.asarray(x, dtype=float)
     k_V = p["Q_V_nom"] / math.sqrt(p["dp_V_nom"])
     s = (x - p["x_overlap"]) / (p["y_V_max"] - p["x_overlap"])
-    sp = 0.5 * (s + np.sqrt(s * s + SMOOTH_EPS ** 2))
+    sp = 0.5 * (s + np.sqrt(s * s + SMOOTH_EPS**2))
     sp = np.minimum(sp, 1.0)
     return k_V * sp * (p["c_lin"] + (1.0 - p["c_lin"]) * np.sqrt(sp))
 

@@ -27,6 +27,7 @@ A subclass says only how FMI variables map to its core (:attr:`XmlSlave.INPUT_AR
 Pure Python 3.10+, standard library only (``array``, ``gc``, ``pickle``, ``warnings``): it runs
 in whichever interpreter the shim found, the host's or the one the FMU carries.
 """
+
 import gc
 import pickle
 import warnings
@@ -87,7 +88,7 @@ def _guid(resources):
         with open(f"{resources}/modelDescription.xml", "rb") as f:
             xml = f.read(8192)
         i = xml.index(b' guid="') + 7
-        return xml[i:xml.index(b'"', i)].decode()
+        return xml[i : xml.index(b'"', i)].decode()
     except (OSError, ValueError):
         return None
 
@@ -124,8 +125,7 @@ class XmlSlave:
             # address; an exported memoryview makes resizing impossible anyway); the code writes
             # through the memoryview, whose item store is ~35 % cheaper than the array's
             self._arrays = {t: array(_TYPECODE[t], [0]) * iface.size[t] for t in _TYPECODE}
-            self._values = {t: memoryview(self._arrays[t]) if t in _TYPECODE else [""] * iface.size[t]
-                            for t in TYPES}
+            self._values = {t: memoryview(self._arrays[t]) if t in _TYPECODE else [""] * iface.size[t] for t in TYPES}
             self._rv, self._iv, self._bv, self._sv = (self._values[t] for t in TYPES)
             self._inputs = {t: array("B", [0]) * max(iface.size[t], 1) for t in _TYPECODE}
             self._ctl = array("d", [0.0, 0.0])
@@ -145,8 +145,10 @@ class XmlSlave:
                     self._params.append(v)
             self._settable_cfg = {t: frozenset(s) for t, s in cfg.items()}
             self._settable_run = {t: frozenset(s) for t, s in run.items()}
-            self._bounded = {t: {v.vr: v for v in self._params
-                                 if v.type == t and (v.min is not None or v.max is not None)} for t in TYPES}
+            self._bounded = {
+                t: {v.vr: v for v in self._params if v.type == t and (v.min is not None or v.max is not None)}
+                for t in TYPES
+            }
             self._initial = [(iface.by_name[o].vr, iface.by_name[i].vr) for o, i in self.INITIAL.items()]
             self._compile()
             self._start_values()
@@ -176,8 +178,9 @@ class XmlSlave:
         missing = [v.name for v in iface.variables if v.causality == "output" and v.name not in self.OUTPUTS]
         extra = [n for n in self.OUTPUTS if n not in iface.by_name]
         if missing or extra:
-            raise ValueError(f"outputs of modelDescription.xml without a source: {missing}; "
-                             f"sources without an output: {extra}")
+            raise ValueError(
+                f"outputs of modelDescription.xml without a source: {missing}; sources without an output: {extra}"
+            )
         arr = {"Real": "rv", "Integer": "iv", "Boolean": "bv", "String": "sv"}
         lines = ["def _out(m, rv, iv, bv, sv):"]
         # one local per list the outputs index into (m.r[0], m.r[1], ... -> r = m.r; r[0], r[1])
@@ -187,8 +190,9 @@ class XmlSlave:
             if base is not None and base not in bases:
                 bases[base] = f"_l{len(bases)}"
                 lines.append(f"    {bases[base]} = {base}")
-        for name, expr in sorted(self.OUTPUTS.items(), key=lambda kv: (iface.by_name[kv[0]].type,
-                                                                      iface.by_name[kv[0]].vr)):
+        for name, expr in sorted(
+            self.OUTPUTS.items(), key=lambda kv: (iface.by_name[kv[0]].type, iface.by_name[kv[0]].vr)
+        ):
             v = iface.by_name[name]
             base, idx = _indexed(expr)
             src = f"{bases[base]}[{idx}]" if base is not None else expr
@@ -253,17 +257,27 @@ class XmlSlave:
     def layout(self):
         """(address, length) of the Real, Integer, Boolean arrays, the control block [t, h], and
         the addresses of the per-type input flags (value references the shim may write itself)."""
+
         def addr(a):
             return a.buffer_info()[0]
+
         arr = self._arrays
-        return (addr(arr["Real"]), len(self._rv), addr(arr["Integer"]), len(self._iv),
-                addr(arr["Boolean"]), len(self._bv), addr(self._ctl),
-                addr(self._inputs["Real"]), addr(self._inputs["Integer"]), addr(self._inputs["Boolean"]))
+        return (
+            addr(arr["Real"]),
+            len(self._rv),
+            addr(arr["Integer"]),
+            len(self._iv),
+            addr(arr["Boolean"]),
+            len(self._bv),
+            addr(self._ctl),
+            addr(self._inputs["Real"]),
+            addr(self._inputs["Integer"]),
+            addr(self._inputs["Boolean"]),
+        )
 
     def _param_values(self):
         vals = self._values
-        return {v.name: bool(vals[v.type][v.vr]) if v.type == "Boolean" else vals[v.type][v.vr]
-                for v in self._params}
+        return {v.name: bool(vals[v.type][v.vr]) if v.type == "Boolean" else vals[v.type][v.vr] for v in self._params}
 
     def _ensure_core(self):
         params = self._param_values()
@@ -328,9 +342,11 @@ class XmlSlave:
         h = ctl[1]
         T0 = self._T0
         if T0 is not None and abs(h - T0) > self.STEP_TOL * T0:
-            return self._error(f"doStep refused at t = {t!r}: communication step size {h!r} s "
-                               f"differs from the sample time T_0 = {T0!r} s (the FMU is a sampled system; "
-                               f"set the master's step size to T_0)")
+            return self._error(
+                f"doStep refused at t = {t!r}: communication step size {h!r} s "
+                f"differs from the sample time T_0 = {T0!r} s (the FMU is a sampled system; "
+                f"set the master's step size to T_0)"
+            )
         off = self.GC_OFF_IN_STEP and _gc_isenabled()
         if off:
             _gc_disable()
@@ -364,7 +380,7 @@ class XmlSlave:
                 raise RuntimeError(self._broken)
             vrs = memoryview(vrs).cast("I").tolist()
             if kind == "String":
-                values = [s.decode("utf-8", "replace") for s in values.split(b"\0")[:len(vrs)]]
+                values = [s.decode("utf-8", "replace") for s in values.split(b"\0")[: len(vrs)]]
             else:
                 values = memoryview(values).cast(_TYPECODE[kind]).tolist()
                 if kind == "Boolean":
@@ -373,9 +389,11 @@ class XmlSlave:
             if not settable.issuperset(vrs):
                 bad = [v for v in vrs if v not in settable]
                 names = [v.name for v in self._iface.variables if v.type == kind and v.vr in bad]
-                raise ValueError(f"{kind} value reference(s) {bad} {names} cannot be set "
-                                 f"{'after initialisation' if self._phase == 'run' else 'at all'} "
-                                 f"(only inputs{'' if self._phase == 'run' else ' and parameters'})")
+                raise ValueError(
+                    f"{kind} value reference(s) {bad} {names} cannot be set "
+                    f"{'after initialisation' if self._phase == 'run' else 'at all'} "
+                    f"(only inputs{'' if self._phase == 'run' else ' and parameters'})"
+                )
             vals = self._values[kind]
             bounded = self._bounded[kind]
             for vr, x in zip(vrs, values):
@@ -401,8 +419,20 @@ class XmlSlave:
             if self._broken:
                 raise RuntimeError(self._broken)
             values = {t: v.tolist() if t in _TYPECODE else list(v) for t, v in self._values.items()}
-            return pickle.dumps((_STATE_FORMAT, self._guid, self._phase, self._time, self._core,
-                                 self._core_params, self._T0, self._events[0], values), protocol=4)
+            return pickle.dumps(
+                (
+                    _STATE_FORMAT,
+                    self._guid,
+                    self._phase,
+                    self._time,
+                    self._core,
+                    self._core_params,
+                    self._T0,
+                    self._events[0],
+                    values,
+                ),
+                protocol=4,
+            )
         except BaseException as exc:  # noqa: BLE001
             self._error(f"getFMUstate: {_describe(exc)}")
             return b""

@@ -6,6 +6,7 @@ DSFI parameter estimation (:mod:`.dsfi`, :mod:`.estimator`) of the physical
 model (:mod:`.model`), and the soft sensor (:mod:`.softsensor`), combined
 per axis by :class:`Manager` with its :class:`Params`.
 """
+
 from .classes import CLASSES
 from .manager import Manager
 from .params import Params

@@ -13,6 +13,7 @@ file's (and with them the file's spread bound and long window, which belong
 to the file's thresholds); without a file the nominal model and wide
 thresholds are used, with a warning.
 """
+
 import os
 import warnings
 from collections.abc import Iterable
@@ -20,7 +21,7 @@ from dataclasses import dataclass, replace
 
 from .parity import ParitySet, load_commissioning, nominal_theta
 
-TYPE_CHECKING = False      # typing.TYPE_CHECKING without importing typing at run time
+TYPE_CHECKING = False  # typing.TYPE_CHECKING without importing typing at run time
 if TYPE_CHECKING:
     from typing import Any, TypedDict
 
@@ -33,7 +34,7 @@ if TYPE_CHECKING:
 
         thresholds: PerRegime
         slopes: PerRegime
-        spread: list[tuple[float, float]]   #: (s0, s1) per regime
+        spread: list[tuple[float, float]]  #: (s0, s1) per regime
         W: int
 
     class SpoolFit(TypedDict):
@@ -44,6 +45,7 @@ if TYPE_CHECKING:
         y_V_max: float
         y_V_threshold: float
         y_V_threshold_slope: float
+
 
 #: what a commissioning file says it is; a file of another format or version is refused
 FORMAT = "servoaxis-commissioning"
@@ -66,8 +68,10 @@ def check_file(data: "dict[str, Any]", p: "Params", path: str | os.PathLike[str]
     """Refuse a file of another format or version, or one whose geometry contradicts ``p``."""
     fmt, version = data.get("format"), data.get("version")
     if fmt != FORMAT or version != VERSION:
-        raise CommissioningError(f"{path}: format {fmt!r} version {version!r}; this FaultManager reads "
-                                 f"{FORMAT!r} version {VERSION} (commission the axis again with servoaxis commission)")
+        raise CommissioningError(
+            f"{path}: format {fmt!r} version {version!r}; this FaultManager reads "
+            f"{FORMAT!r} version {VERSION} (commission the axis again with servoaxis commission)"
+        )
     geo = data.get("geometry")
     if not isinstance(geo, dict):
         raise CommissioningError(f"{path}: no 'geometry' entry")
@@ -76,11 +80,14 @@ def check_file(data: "dict[str, Any]", p: "Params", path: str | os.PathLike[str]
             raise CommissioningError(f"{path}: geometry lacks {k}")
         want, have = float(geo[k]), float(getattr(p, k))
         if abs(want - have) > GEOMETRY_RTOL * max(abs(want), abs(have)):
-            raise CommissioningError(f"{path}: geometry field {k} = {want!r}, but the FaultManager's parameter "
-                                     f"{k} = {have!r}: set {k} to the file's value (or use the file of this axis)")
+            raise CommissioningError(
+                f"{path}: geometry field {k} = {want!r}, but the FaultManager's parameter "
+                f"{k} = {have!r}: set {k} to the file's value (or use the file of this axis)"
+            )
     if int(data.get("W", p.W)) != int(p.W) and p.thresholds is None:
-        raise CommissioningError(f"{path}: commissioned with W = {data['W']}, the parameter W = {p.W}: "
-                                 "commission again or give thresholds")
+        raise CommissioningError(
+            f"{path}: commissioned with W = {data['W']}, the parameter W = {p.W}: commission again or give thresholds"
+        )
 
 
 @dataclass
@@ -89,15 +96,15 @@ class Commissioned:
 
     parity_set: ParitySet
     overlap: float
-    thresholds: "PerRegime"           #: per regime once resolve() has applied the Params
-    slopes: "PerRegime | None"        #: likewise (None: none given, resolve() makes them zeros)
-    spread: list[tuple[float, float]] | None    #: (s0, s1) per regime; None: 2 max thr_i
+    thresholds: "PerRegime"  #: per regime once resolve() has applied the Params
+    slopes: "PerRegime | None"  #: likewise (None: none given, resolve() makes them zeros)
+    spread: list[tuple[float, float]] | None  #: (s0, s1) per regime; None: 2 max thr_i
     long: "LongWindow | None"
     from_file: bool
     envelope: "EnvelopeData | None" = None  #: the region the model was fitted on (faultmanager.envelope)
-    spool: "SpoolFit | None" = None   #: the fitted spool drive and its residual's thresholds
+    spool: "SpoolFit | None" = None  #: the fitted spool drive and its residual's thresholds
     regime_edges: tuple[float, ...] = ()  #: opening classes of the thresholds' regimes (faultmanager.regimes)
-    dp_lam: float = 0.0               #: [Pa] the edges' laminar-turbulent transition (0: pure square root)
+    dp_lam: float = 0.0  #: [Pa] the edges' laminar-turbulent transition (0: pure square root)
 
 
 def spool_params(p: "Params", spool: "SpoolFit | None") -> "Params":
@@ -108,9 +115,14 @@ def spool_params(p: "Params", spool: "SpoolFit | None") -> "Params":
     recording's loop did (a lag shows in proportion to the spool's travel)."""
     if not spool:
         return p
-    return replace(p, f_V=float(spool["f_V"]), zeta_V=float(spool["zeta_V"]), y_V_max=float(spool["y_V_max"]),
-                   y_V_threshold=max(float(spool["y_V_threshold"]), p.y_V_threshold),
-                   y_V_threshold_slope=max(float(spool["y_V_threshold_slope"]), p.y_V_threshold_slope))
+    return replace(
+        p,
+        f_V=float(spool["f_V"]),
+        zeta_V=float(spool["zeta_V"]),
+        y_V_max=float(spool["y_V_max"]),
+        y_V_threshold=max(float(spool["y_V_threshold"]), p.y_V_threshold),
+        y_V_threshold_slope=max(float(spool["y_V_threshold_slope"]), p.y_V_threshold_slope),
+    )
 
 
 def params_from_file(path: str | os.PathLike[str], **overrides: object) -> "Params":
@@ -126,23 +138,39 @@ def params_from_file(path: str | os.PathLike[str], **overrides: object) -> "Para
 
 def _from_file(data: "dict[str, Any]", p: "Params", path: str | os.PathLike[str]) -> Commissioned:
     check_file(data, p, path)
-    spread = (list(zip(_flat(data["spread_threshold"]), _flat(data.get("spread_slope", 0.0))))
-              if "spread_threshold" in data else None)
+    spread = (
+        list(zip(_flat(data["spread_threshold"]), _flat(data.get("spread_slope", 0.0))))
+        if "spread_threshold" in data
+        else None
+    )
     long: LongWindow | None = None  # the long window's thresholds (only from a file commissioned with W_long)
     if p.W_long and int(data.get("W_long", 0)) == int(p.W_long) and "long_thresholds" in data:
-        long = {"thresholds": data["long_thresholds"], "slopes": data["long_threshold_slopes"],
-                "spread": list(zip(_flat(data["long_spread_threshold"]), _flat(data["long_spread_slope"]))),
-                "W": int(p.W_long)}
-    return Commissioned(ParitySet(data["temperatures"], data["theta"]), float(data.get("y_V_overlap", 0.0)),
-                        data["thresholds"], data.get("threshold_slopes"), spread, long, True,
-                        data.get("envelope"), data.get("spool"), tuple(data.get("regime_edges", ())),
-                        float(data.get("dp_lam", 0.0)))
+        long = {
+            "thresholds": data["long_thresholds"],
+            "slopes": data["long_threshold_slopes"],
+            "spread": list(zip(_flat(data["long_spread_threshold"]), _flat(data["long_spread_slope"]))),
+            "W": int(p.W_long),
+        }
+    return Commissioned(
+        ParitySet(data["temperatures"], data["theta"]),
+        float(data.get("y_V_overlap", 0.0)),
+        data["thresholds"],
+        data.get("threshold_slopes"),
+        spread,
+        long,
+        True,
+        data.get("envelope"),
+        data.get("spool"),
+        tuple(data.get("regime_edges", ())),
+        float(data.get("dp_lam", 0.0)),
+    )
 
 
 def _nominal(p: "Params") -> Commissioned:
     warnings.warn("no commissioning data: nominal parity parameters and thresholds", stacklevel=3)
-    return Commissioned(ParitySet([313.15], [nominal_theta(p)]), 0.0, [1e-3 * p.W / 50.0] * 5, [0.2] * 5,
-                        None, None, False)
+    return Commissioned(
+        ParitySet([313.15], [nominal_theta(p)]), 0.0, [1e-3 * p.W / 50.0] * 5, [0.2] * 5, None, None, False
+    )
 
 
 def resolve(p: "Params") -> Commissioned:

@@ -32,6 +32,7 @@ class ``best_i`` with degree ``best`` and the runner-up degree ``second``
    (:func:`count_candidate`), then it is reported and latched; until then the
    diagnosis is ``unknown`` (99).
 """
+
 from collections.abc import Callable
 
 UNKNOWN = 99
@@ -51,8 +52,9 @@ def is_clear(best: float, second: float, level: float, margin: float, both_seen:
     return best >= level and (second < level or (both_seen and best - second >= margin))
 
 
-def near_limit(best: float, second: float, level_alone: float, margin: float, both_seen: bool,
-               best_is_position: bool) -> bool:
+def near_limit(
+    best: float, second: float, level_alone: float, margin: float, both_seen: bool, best_is_position: bool
+) -> bool:
     """Rule 7: the only consistent explanation near the detection limit (every other class is
     contradicted by a crossed threshold, degree <= best - margin)."""
     return both_seen and best >= level_alone and best - second >= margin and not best_is_position
@@ -67,11 +69,29 @@ def count_candidate(clear: bool, best_i: int, candidate: int, cand_n: int) -> tu
     return best_i, 1
 
 
-def decide(latched: bool, direct_code: int | None, detected: bool, best_i: int, best: float, second: float,
-           jump: bool, both_seen: bool, long_alone: bool, candidate: int, cand_n: int,
-           codes: list[int], position: list[bool], level: float, level_alone: float, margin: float,
-           dwell: int, tie_dwell: int, latch: bool,
-           tie_break: Callable[[], tuple[int, bool]], valid: bool = True) -> tuple[int | None, bool, int, int]:
+def decide(
+    latched: bool,
+    direct_code: int | None,
+    detected: bool,
+    best_i: int,
+    best: float,
+    second: float,
+    jump: bool,
+    both_seen: bool,
+    long_alone: bool,
+    candidate: int,
+    cand_n: int,
+    codes: list[int],
+    position: list[bool],
+    level: float,
+    level_alone: float,
+    margin: float,
+    dwell: int,
+    tie_dwell: int,
+    latch: bool,
+    tie_break: Callable[[], tuple[int, bool]],
+    valid: bool = True,
+) -> tuple[int | None, bool, int, int]:
     """One sample's decision (rules 1-8 above).
 
     ``codes[i]``/``position[i]``: the code of class index i and whether it is a position-sensor

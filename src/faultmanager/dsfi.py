@@ -47,6 +47,7 @@ directions they do not, the prior holds.
 
 Pure Python floats in fixed-size lists: this runs every sample.
 """
+
 from collections.abc import Iterable, Sequence
 from math import sqrt
 
@@ -95,8 +96,9 @@ class DSFI:
     #: class default: states pickled before the prior existed
     prior: tuple[list[list[float]], list[float]] | None = None
 
-    def __init__(self, n: int, lambda_: float = 1.0, n_min: int | None = None, min_info: float = 0.0,
-                 rank_tol: float = 1e-10) -> None:
+    def __init__(
+        self, n: int, lambda_: float = 1.0, n_min: int | None = None, min_info: float = 0.0, rank_tol: float = 1e-10
+    ) -> None:
         if n < 1:
             raise ValueError("n must be >= 1")
         if not 0.0 < lambda_ <= 1.0:
@@ -111,13 +113,13 @@ class DSFI:
 
     def reset(self) -> None:
         n = self.n
-        self.S = [[0.0] * n for _ in range(n)]   # row i holds S[i][j], j >= i (below: zeros)
+        self.S = [[0.0] * n for _ in range(n)]  # row i holds S[i][j], j >= i (below: zeros)
         self.b = [0.0] * n
         self.loss = 0.0
-        self.count = 0           # data pairs used
+        self.count = 0  # data pairs used
         self._theta = [0.0] * n
         self._dirty = False
-        self.prior = None        # (rows of R_0, c_0), see set_prior
+        self.prior = None  # (rows of R_0, c_0), see set_prior
 
     def set_prior(self, rows: Iterable[Iterable[float]] | None, targets: Iterable[float] | None) -> None:
         """Prior information: theta minimises ``|S theta - b|^2 + sum_i (rows_i . theta - targets_i)^2``.
@@ -125,8 +127,7 @@ class DSFI:
         ``rows`` (each n floats) and ``targets`` are R_0 and c_0 of the module docstring (any
         number of rows; None clears the prior). Takes effect at the next :attr:`theta`."""
         # targets: given whenever rows is (mypy cannot tie the two)
-        self.prior = None if rows is None else ([list(map(float, r)) for r in rows],
-                                                [float(c) for c in targets])  # type: ignore[union-attr]
+        self.prior = None if rows is None else ([list(map(float, r)) for r in rows], [float(c) for c in targets])  # type: ignore[union-attr]
         self._dirty = True
 
     def update(self, psi: Sequence[float], y: float, forget: bool = True) -> bool:
@@ -137,7 +138,7 @@ class DSFI:
         info = 0.0
         for v in psi:
             info += v * v
-        if not info > self.min_info:     # also catches NaN
+        if not info > self.min_info:  # also catches NaN
             return False
         sl = self._sl if forget else 1.0
         S = self.S
@@ -148,8 +149,9 @@ class DSFI:
         self._dirty = True
         return True
 
-    def update6(self, r0: float, r1: float, r2: float, r3: float, r4: float, r5: float, ry: float,
-                forget: bool = True) -> bool:
+    def update6(
+        self, r0: float, r1: float, r2: float, r3: float, r4: float, r5: float, ry: float, forget: bool = True
+    ) -> bool:
         """:meth:`update` for n = 6 with the regressor as six floats and ``y`` a float.
 
         The same floating-point operations in the same order as :meth:`update` (so the
@@ -161,7 +163,7 @@ class DSFI:
         if self.n != 6:
             raise ValueError("update6 needs n == 6")
         info = r0 * r0 + r1 * r1 + r2 * r2 + r3 * r3 + r4 * r4 + r5 * r5
-        if not info > self.min_info:     # also catches NaN
+        if not info > self.min_info:  # also catches NaN
             return False
         sl = self._sl if forget else 1.0
         S0, S1, S2, S3, S4, S5 = self.S
@@ -365,5 +367,4 @@ class DSFI:
         """P^-1 = S^T S (a new n x n list of lists)."""
         n = self.n
         S = self.S
-        return [[sum(S[k][i] * S[k][j] for k in range(min(i, j) + 1)) for j in range(n)]
-                for i in range(n)]
+        return [[sum(S[k][i] * S[k][j] for k in range(min(i, j) + 1)) for j in range(n)] for i in range(n)]

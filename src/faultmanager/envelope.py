@@ -32,17 +32,18 @@ The residuals integrate over their windows, so the model vouches for a residual
 only when every sample of its window was inside: :class:`Validity` holds
 ``model_valid`` false for W_long samples after the last sample outside.
 """
+
 from collections.abc import Iterable, Sequence
 
-TYPE_CHECKING = False      # typing.TYPE_CHECKING without importing typing at run time
+TYPE_CHECKING = False  # typing.TYPE_CHECKING without importing typing at run time
 if TYPE_CHECKING:
     from typing import TypedDict
 
     class EnvelopeData(TypedDict):
         """The ``envelope`` entry of a commissioning file (:func:`record`)."""
 
-        T_P: list[float]                                #: [lo, hi]
-        p_L: list[float]                                #: [lo, hi]
+        T_P: list[float]  #: [lo, hi]
+        p_L: list[float]  #: [lo, hi]
         p_chamber_min: float
         travel_max: float
         #: per direction and opening bin: [inlet lo, inlet hi, outlet lo, outlet hi, largest D] or None
@@ -50,12 +51,13 @@ if TYPE_CHECKING:
         opening_edges: list[float]
         rule: str
 
+
 OPENING_EDGES = (0.02, 0.05, 0.1, 0.2, 0.35, 0.5, 0.7, 0.9, 0.98)
 N_BINS = len(OPENING_EDGES) + 1
 #: widening of every recorded range: a fraction of its span, and at least the absolute margin
 REL_MARGIN = 0.1
-P_MARGIN = 2e5          # [Pa]
-T_MARGIN = 2.0          # [K]
+P_MARGIN = 2e5  # [Pa]
+T_MARGIN = 2.0  # [K]
 #: the farthest the piston can move unmodelled in one sample, as a multiple of the fastest the model
 #: travelled in a commissioning window (D_max / W): a chamber below the fit's pressures lets a load
 #: move it without flow (0.6 m/s seen in the envelope campaign where 0.56 m/s was recorded)
@@ -105,9 +107,12 @@ class Envelope:
         self.cells: dict[str, list[tuple[float, float, float, float, float] | None]] = {}
         for key in ("pos", "neg"):
             rows = data["cells"][key]
-            self.cells[key] = [None if row is None else (*widen(row[0], row[1], P_MARGIN),
-                                                         *widen(row[2], row[3], P_MARGIN),
-                                                         row[4] * (1.0 + REL_MARGIN)) for row in rows]
+            self.cells[key] = [
+                None
+                if row is None
+                else (*widen(row[0], row[1], P_MARGIN), *widen(row[2], row[3], P_MARGIN), row[4] * (1.0 + REL_MARGIN))
+                for row in rows
+            ]
         self.ratio = A_B / A_A
         self.y_V_max = y_V_max
         self.y_V_min = y_V_min
@@ -134,7 +139,7 @@ class Validity:
 
     def __init__(self, hold: int) -> None:
         self.hold = int(hold)
-        self.since_outside = self.hold     # samples since the last one outside (start: valid)
+        self.since_outside = self.hold  # samples since the last one outside (start: valid)
         self.valid = True
 
     def update(self, inside: bool) -> bool:
@@ -147,8 +152,9 @@ class Validity:
         return self.valid
 
 
-def record(samples: Iterable[Sequence[float]], A_A: float, A_B: float, y_V_max: float,
-           y_V_min: float) -> "EnvelopeData":
+def record(
+    samples: Iterable[Sequence[float]], A_A: float, A_B: float, y_V_max: float, y_V_min: float
+) -> "EnvelopeData":
     """The envelope entry of a commissioning file from the samples (p_S, p_A, p_B, T_f, y_V, D) the
     model was fitted on (their exact ranges; :class:`Envelope` widens them)."""
     T_lo = p_lo = p_min = float("inf")
@@ -168,14 +174,23 @@ def record(samples: Iterable[Sequence[float]], A_A: float, A_B: float, y_V_max: 
         j = opening_bin(abs(y_V) / y_V_max)
         d_in, d_out = edge_drops(p_S, p_A, p_B, y_V)
         c = cells[key][j]
-        cells[key][j] = [d_in, d_in, d_out, d_out, D] if c is None else [
-            min(c[0], d_in), max(c[1], d_in), min(c[2], d_out), max(c[3], d_out), max(c[4], D)]
-    return {"T_P": [T_lo, T_hi], "p_L": [p_lo, p_hi], "p_chamber_min": p_min, "travel_max": D_max, "cells": cells,
-            "opening_edges": list(OPENING_EDGES),
-            "rule": "inside: T_P (low-passed) within T_P, p_L within p_L, p_A and p_B above p_chamber_min, "
-                    "the model's travel in the window D at most travel_max, "
-                    "and with the spool open the inlet "
-                    "and outlet edge drops within the cell of its direction and opening bin and D at most its largest "
-                    "there; every range "
-                    f"widened by {REL_MARGIN:g} of its span, at least {P_MARGIN / 1e5:g} bar ({T_MARGIN:g} K), "
-                    "but p_chamber_min (the fit's own exclusion limit)"}
+        cells[key][j] = (
+            [d_in, d_in, d_out, d_out, D]
+            if c is None
+            else [min(c[0], d_in), max(c[1], d_in), min(c[2], d_out), max(c[3], d_out), max(c[4], D)]
+        )
+    return {
+        "T_P": [T_lo, T_hi],
+        "p_L": [p_lo, p_hi],
+        "p_chamber_min": p_min,
+        "travel_max": D_max,
+        "cells": cells,
+        "opening_edges": list(OPENING_EDGES),
+        "rule": "inside: T_P (low-passed) within T_P, p_L within p_L, p_A and p_B above p_chamber_min, "
+        "the model's travel in the window D at most travel_max, "
+        "and with the spool open the inlet "
+        "and outlet edge drops within the cell of its direction and opening bin and D at most its largest "
+        "there; every range "
+        f"widened by {REL_MARGIN:g} of its span, at least {P_MARGIN / 1e5:g} bar ({T_MARGIN:g} K), "
+        "but p_chamber_min (the fit's own exclusion limit)",
+    }

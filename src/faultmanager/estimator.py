@@ -69,12 +69,13 @@ estimates; the manager stops the estimator once a fault is detected.
 Internally the columns are scaled to order one (flows by ``Q_ref``, the
 spool travel by ``y_V_max``...); :meth:`refresh` returns SI values.
 """
+
 from collections.abc import Iterable, Sequence
 from math import ceil, exp, pi, sqrt
 
 from .dsfi import DSFI, _rotate_in
 
-TYPE_CHECKING = False      # typing.TYPE_CHECKING without importing typing at run time
+TYPE_CHECKING = False  # typing.TYPE_CHECKING without importing typing at run time
 if TYPE_CHECKING:
     from .params import Params
 
@@ -82,8 +83,7 @@ if TYPE_CHECKING:
 Sample = tuple[float, float, float, float, float]
 
 
-def svf_design(f0: float, T_0: float) -> tuple[tuple[tuple[float, float], tuple[float, float]],
-                                                tuple[float, float]]:
+def svf_design(f0: float, T_0: float) -> tuple[tuple[tuple[float, float], tuple[float, float]], tuple[float, float]]:
     """ZOH discretisation of F(s) = w0^2/(s+w0)^2 as x(k+1) = Phi x(k) + Gamma u(k).
 
     State x = (filtered u, its derivative): A = [[0, 1], [-w0^2, -2 w0]], B = (0, w0^2).
@@ -99,8 +99,9 @@ def svf_design(f0: float, T_0: float) -> tuple[tuple[tuple[float, float], tuple[
     return phi, (1.0 - phi[0][0], -phi[1][0])
 
 
-def _triangularise(rows: Iterable[Sequence[float]], targets: Iterable[float],
-                   n: int) -> tuple[list[list[float]], list[float]]:
+def _triangularise(
+    rows: Iterable[Sequence[float]], targets: Iterable[float], n: int
+) -> tuple[list[list[float]], list[float]]:
     """(R, Q^T y) of the rows by Givens rotations (the DSFI's own, without forgetting): R upper
     triangular with R^T R = rows^T rows; rows with targets y."""
     S = [[0.0] * n for _ in range(n)]
@@ -110,7 +111,7 @@ def _triangularise(rows: Iterable[Sequence[float]], targets: Iterable[float],
     return S, b
 
 
-N_CH = 11   # filter channels: 4 pos valve columns, 4 neg, leakage, p_A, y
+N_CH = 11  # filter channels: 4 pos valve columns, 4 neg, leakage, p_A, y
 N_PRIOR = 20  # openings per branch at which the commissioned valve curve enters as a prior
 
 
@@ -126,13 +127,13 @@ class ValveEstimator:
         self.y_V_max = p.y_V_max
         self.y_V_min = p.y_V_min
         # scales
-        self.Q_ref = p.A_A * 0.1                      # 0.1 m/s piston speed
-        self.b_ref = 32.0 / 60000.0 / sqrt(10e5)      # 32 l/min at 10 bar, full opening
-        self.g_ref = 1.0                              # valve column: ssqrt(dp) * b_ref / Q_ref
+        self.Q_ref = p.A_A * 0.1  # 0.1 m/s piston speed
+        self.b_ref = 32.0 / 60000.0 / sqrt(10e5)  # 32 l/min at 10 bar, full opening
+        self.g_ref = 1.0  # valve column: ssqrt(dp) * b_ref / Q_ref
         self.G_ref = 1e-12
         self.kappa_ref = 1.0 / 1.4e9
         self.p_ref = p.p_S_nom
-        self._k_valve = self.b_ref / self.Q_ref      # valve columns: ssqrt(dp) * b_ref / Q_ref
+        self._k_valve = self.b_ref / self.Q_ref  # valve columns: ssqrt(dp) * b_ref / Q_ref
         w0 = 2.0 * pi * p.f_svf
         self.settle = int(ceil(8.0 / (w0 * p.T_0)))
         (self._p11, self._p12), (self._p21, self._p22) = svf_design(p.f_svf, p.T_0)[0]
@@ -140,11 +141,11 @@ class ValveEstimator:
         self.pos = DSFI(6, p.lambda_, n_min=p.n_min)
         self.neg = DSFI(6, p.lambda_, n_min=p.n_min)
         self._prior_design(p)
-        self.x = [0.0] * (2 * N_CH)      # filter states, channel c at 2c, 2c+1
+        self.x = [0.0] * (2 * N_CH)  # filter states, channel c at 2c, 2c+1
         self.started = False
-        self.delay: list[Sample | None] = [None] * max(self.d, 1)   # shift register of the last d raw samples
+        self.delay: list[Sample | None] = [None] * max(self.d, 1)  # shift register of the last d raw samples
         self.k = 0
-        self.run = 0                      # consecutive delayed samples with the same y_V sign (+ pos, - neg)
+        self.run = 0  # consecutive delayed samples with the same y_V sign (+ pos, - neg)
         self.active = True
         self.a_pos = [0.0] * 4
         self.a_neg = [0.0] * 4
@@ -165,7 +166,7 @@ class ValveEstimator:
         k = self.k
         reg = self.delay
         i = k % d
-        old = reg[i]                     # the sample of k - d
+        old = reg[i]  # the sample of k - d
         reg[i] = (p_S, p_A, p_B, y_V, y)
         self.k = k + 1
         if old is not None:
@@ -182,12 +183,12 @@ class ValveEstimator:
         # A written-out hot path, pinned against that loop by
         # tests/test_core_estimator.py::test_written_out_filter_equals_the_plain_loop.
         ym = self.y_V_max
-        x = 1.0 if y_V > ym else (-1.0 if y_V < -ym else y_V / ym)   # ports fully open beyond y_V_max
+        x = 1.0 if y_V > ym else (-1.0 if y_V < -ym else y_V / ym)  # ports fully open beyond y_V_max
         u0 = u1 = u2 = u3 = u4 = u5 = u6 = u7 = 0.0
         run = self.run
         if y_V > 0.0:
             dp = p_S - p_A
-            g = (sqrt(dp) if dp >= 0.0 else -sqrt(-dp)) * self._k_valve     # ssqrt(dp) * b_ref / Q_ref
+            g = (sqrt(dp) if dp >= 0.0 else -sqrt(-dp)) * self._k_valve  # ssqrt(dp) * b_ref / Q_ref
             u0 = g
             g *= x
             u1 = g
@@ -220,8 +221,7 @@ class ValveEstimator:
             self.started = True
             return
         p11, p12, p21, p22, g1, g2 = self._p11, self._p12, self._p21, self._p22, self._g1, self._g2
-        (a0, b0, a1, b1, a2, b2, a3, b3, a4, b4, a5, b5,
-         a6, b6, a7, b7, a8, b8, a9, b9, a10, b10) = xs
+        (a0, b0, a1, b1, a2, b2, a3, b3, a4, b4, a5, b5, a6, b6, a7, b7, a8, b8, a9, b9, a10, b10) = xs
         xs[0] = p11 * a0 + p12 * b0 + g1 * u0
         xs[1] = p21 * a0 + p22 * b0 + g2 * u0
         xs[2] = p11 * a1 + p12 * b1 + g1 * u1
@@ -256,8 +256,16 @@ class ValveEstimator:
         forget = y_V > self.y_V_min or y_V < -self.y_V_min
         A_A = self.A_A
         V_A = self.V_0A + A_A * xs[20]
-        est.update6(xs[off], xs[off + 2], xs[off + 4], xs[off + 6], xs[16],
-                    -V_A * xs[19] * self.kappa_ref / Q_ref, A_A * xs[21] / Q_ref, forget)
+        est.update6(
+            xs[off],
+            xs[off + 2],
+            xs[off + 4],
+            xs[off + 6],
+            xs[16],
+            -V_A * xs[19] * self.kappa_ref / Q_ref,
+            A_A * xs[21] / Q_ref,
+            forget,
+        )
 
     # -- prior ------------------------------------------------------------
     def _prior_design(self, p: "Params") -> None:
@@ -271,9 +279,9 @@ class ValveEstimator:
         pseudo-residual does not depend on theta), so the prior costs 4 rotations per branch
         and refresh instead of N_PRIOR. The rows are fixed; c_0 is rotated anew whenever the
         commissioned curve changes (:meth:`set_prior`, when T_P moves)."""
-        sw = sqrt(1.0 / N_PRIOR)                 # all N_PRIOR rows together: one data pair
+        sw = sqrt(1.0 / N_PRIOR)  # all N_PRIOR rows together: one data pair
         g = sw * sqrt(0.5 * p.p_S_nom) * self._k_valve
-        self._prior_scale = sw * sqrt(0.5 * p.p_S_nom) / self.Q_ref    # b_V [SI] -> target
+        self._prior_scale = sw * sqrt(0.5 * p.p_S_nom) / self.Q_ref  # b_V [SI] -> target
         self._prior_y = [(i + 1) / N_PRIOR * p.y_V_max for i in range(N_PRIOR)]
         self._prior: dict[float, list[tuple[float, float, float, float]]] = {}
         for sign in (1.0, -1.0):
@@ -287,7 +295,7 @@ class ValveEstimator:
     def set_prior(self, theta: Sequence[float], x0: float = 0.0) -> None:
         """The valve prior from a parity parameter vector of chamber A (r_2: 14 values, divided by
         A_A, polynomial in the opening beyond the overlap x0; parity.py) for both branches."""
-        if theta is self._prior_src:     # parity re-selects its parameters only when T_P moves
+        if theta is self._prior_src:  # parity re-selects its parameters only when T_P moves
             return
         self._prior_src = theta
         A = self.A_A
@@ -295,7 +303,7 @@ class ValveEstimator:
         xm = ym - x0
         sc = self._prior_scale
         for sign, est, off in ((1.0, self.pos, 0), (-1.0, self.neg, 7)):
-            a0, a1, a2, a3 = theta[off:off + 4]
+            a0, a1, a2, a3 = theta[off : off + 4]
             y = []
             for yv in self._prior_y:
                 x = min(max(yv - x0, 0.0), xm) * sign

@@ -63,6 +63,7 @@ Long window (Params.W_long): its direction memory is read against its own derive
 window and a lead of ``margin`` are required, no tie-break), and as the minimum of the two degrees per
 class once both memories hold a symptom (see docs/core.md).
 """
+
 from collections.abc import Iterable, Sequence
 
 from .classes import CLASSES, DIRECT_CLASSES, INDEX
@@ -70,9 +71,9 @@ from .decision import decide
 from .memory import DirectionMemory
 from .rules import AMBIGUOUS, compile_table, current_degree, fit, memory_degree, memory_fit
 from .symptoms import (
+    ALL_RESIDUALS,
     N_RES,
     adaptive_thresholds,
-    ALL_RESIDUALS,
     all_stepped,
     direction_of,
     equality_degree,
@@ -83,7 +84,7 @@ from .symptoms import (
 )
 from .tables import Table, paper_table_undirected, physics_table
 
-TYPE_CHECKING = False      # typing.TYPE_CHECKING without importing typing at run time
+TYPE_CHECKING = False  # typing.TYPE_CHECKING without importing typing at run time
 if TYPE_CHECKING:
     from typing import Any, TypedDict
 
@@ -94,8 +95,9 @@ if TYPE_CHECKING:
 
         thr0: list[list[float]]
         thr1: list[list[float]]
-        spread: list[tuple[float, float]] | None   #: not None: a long window has its spread bound
+        spread: list[tuple[float, float]] | None  #: not None: a long window has its spread bound
         W: int
+
 
 __all__ = ["AMBIGUOUS", "Diagnoser", "memberships", "memberships5", "paper_table_undirected", "physics_table"]
 
@@ -129,17 +131,35 @@ def _long_config(long: "LongWindow | None") -> "LongConfig | None":
     lasted that long before a long deflection enters the direction memory)."""
     if long is None:
         return None
-    return {"thr0": per_regime(long["thresholds"]), "thr1": per_regime(long["slopes"]),
-            "spread": _spreads(long["spread"]), "W": int(long["W"])}
+    return {
+        "thr0": per_regime(long["thresholds"]),
+        "thr1": per_regime(long["slopes"]),
+        "spread": _spreads(long["spread"]),
+        "W": int(long["W"]),
+    }
 
 
 class Diagnoser:
     """Symptoms, fuzzy degrees of every class, and the diagnosis."""
 
-    def __init__(self, thresholds: PerRegime, table: Table, level: float = 0.5, width: float = 0.15, settle: int = 50,
-                 latch: bool = True, y_V_min: float = 2e-5, slopes: PerRegime | None = None, margin: float = 0.3,
-                 dwell: int = 25, spread: PerRegime | None = None, long: "LongWindow | None" = None,
-                 long_table: Table | None = None, tie_dwell: int | None = None, level_alone: float | None = None):
+    def __init__(
+        self,
+        thresholds: PerRegime,
+        table: Table,
+        level: float = 0.5,
+        width: float = 0.15,
+        settle: int = 50,
+        latch: bool = True,
+        y_V_min: float = 2e-5,
+        slopes: PerRegime | None = None,
+        margin: float = 0.3,
+        dwell: int = 25,
+        spread: PerRegime | None = None,
+        long: "LongWindow | None" = None,
+        long_table: Table | None = None,
+        tie_dwell: int | None = None,
+        level_alone: float | None = None,
+    ):
         # thresholds thr_i = c0_i + c1_i D of the short window per regime of the window (faultmanager.regimes),
         # and the bound of the residual spread max(r) - min(r) for the position-sensor rules: (s0, s1) of
         # s_thr = s0 + s1 D per regime from fault-free data (commissioning); None: 2 max_i thr_i
@@ -166,8 +186,15 @@ class Diagnoser:
         # the long window's own table (servoaxis symptom-table on r_L): the long direction memory is read against it
         # while the short window's memory holds no symptom; None: unused (long_patterns implies one; mypy cannot see it)
         self.long_patterns = long_table is not None and self.long is not None
-        self.rulesL = ({rule.index: rule for rule in compile_table(long_table, skip_position=True)}  # type: ignore[arg-type]
-                       if self.long_patterns else {})
+        self.rulesL = (
+            {rule.index: rule for rule in compile_table(long_table, skip_position=True)}  # type: ignore[arg-type]
+            if self.long_patterns
+            else {}
+        )
+        self._init_state()
+
+    def _init_state(self) -> None:
+        """The per-sample state and outputs, as before the first sample."""
         self._position = [False] * len(CLASSES)
         for rule in self.rules:
             self._position[rule.index] = rule.is_position
@@ -177,20 +204,20 @@ class Diagnoser:
         self.detected = False
         self.fault_class = 0
         self.latched = False
-        self.candidate = -1         # class index that has been unambiguous ...
-        self.cand_n = 0             # ... for this many consecutive samples
-        self.run = 0                # spool direction and how long it has lasted (symptoms.spool_run)
+        self.candidate = -1  # class index that has been unambiguous ...
+        self.cand_n = 0  # ... for this many consecutive samples
+        self.run = 0  # spool direction and how long it has lasted (symptoms.spool_run)
         self.memory = DirectionMemory(self.w)
-        self.use_long = False       # this sample: the patterns were read from the long window alone
-        self.both_mem = False       # ... from both windows (each against its table)
+        self.use_long = False  # this sample: the patterns were read from the long window alone
+        self.both_mem = False  # ... from both windows (each against its table)
         self._mus = [[0.0, 1.0, 0.0, 1.0, 1.0] for _ in range(N_RES)]
         self._z = [0.0] * N_RES
         self._zL = [0.0] * N_RES
         self._zm = [0.0] * N_RES
         self._r_prev = [0.0] * N_RES
-        self.jump = False           # this sample: every residual stepped by more than its threshold
-        self.any_symptom = False    # this sample: some residual beyond its threshold
-        self.valid = True           # this sample: the commissioned model vouched for the residuals
+        self.jump = False  # this sample: every residual stepped by more than its threshold
+        self.any_symptom = False  # this sample: some residual beyond its threshold
+        self.valid = True  # this sample: the commissioned model vouched for the residuals
         # the classes diagnosed without the rules (Manager.step): invalid sensors, the spool sensor;
         # consecutive in CLASSES (tests/test_core_classes.py), zeroed every sample in one store
         lo = INDEX[DIRECT_CLASSES[0]]
@@ -198,10 +225,21 @@ class Diagnoser:
         self._direct_zeros = [0.0] * len(DIRECT_CLASSES)
 
     # ------------------------------------------------------------------ one sample
-    def step(self, r: list[float], y_V: float, direct_class: str | None = None, D: float = 0.0,
-             rL: list[float] | None = None, DL: float = 0.0, regime: int = 0, regime_long: int = 0,
-             valid: bool = True, step_use: tuple[int, ...] = ALL_RESIDUALS, dy: float = 0.0,
-             dy_min: float = 0.0) -> None:
+    def step(
+        self,
+        r: list[float],
+        y_V: float,
+        direct_class: str | None = None,
+        D: float = 0.0,
+        rL: list[float] | None = None,
+        DL: float = 0.0,
+        regime: int = 0,
+        regime_long: int = 0,
+        valid: bool = True,
+        step_use: tuple[int, ...] = ALL_RESIDUALS,
+        dy: float = 0.0,
+        dy_min: float = 0.0,
+    ) -> None:
         """One sample: residuals r, spool travel y_V, a class diagnosed without the rules (an
         invalid sensor, the spool sensor's own residual; None: none),
         and D, the distance travelled in the residual window (adaptive thresholds); rL, DL: the
@@ -227,15 +265,19 @@ class Diagnoser:
         detected = self._detection(evidence)
         self.degrees[0] = ff
         if detected and valid:
-            self.memory.update(direction_of(run, self.settle), self._zm, zL if one_dir else None,
-                               self.long_patterns)
+            self.memory.update(direction_of(run, self.settle), self._zm, zL if one_dir else None, self.long_patterns)
         mem = self.memory
         long_hit = detected and self.long_patterns and (mem.hitL[0] or mem.hitL[1])
         short_hit = mem.hit[0] or mem.hit[1]
         self.use_long = long_hit and not short_hit
         self.both_mem = long_hit and short_hit
-        mu_eq = equality_degree(r, self._spread_bound(D, regime), 1.0 / self.w, rL if zL is not None else None,
-                                self._long_spread_bound(DL, regime_long))
+        mu_eq = equality_degree(
+            r,
+            self._spread_bound(D, regime),
+            1.0 / self.w,
+            rL if zL is not None else None,
+            self._long_spread_bound(DL, regime_long),
+        )
         best_i, best, second = self._class_degrees(detected, ff, fused, mu_eq)
         deg = self.degrees
         deg[self._direct] = self._direct_zeros
@@ -244,8 +286,9 @@ class Diagnoser:
         deg[_UNKNOWN] = (1.0 - best) if detected and direct_class is None else 0.0
         self._decide(direct_class, detected, best_i, best, second)
 
-    def _long_deflections(self, rL: list[float] | None, DL: float, run: int,
-                          regime: int) -> tuple[list[float] | None, bool]:
+    def _long_deflections(
+        self, rL: list[float] | None, DL: float, run: int, regime: int
+    ) -> tuple[list[float] | None, bool]:
         """(z_L or None, the long window lies wholly in one direction) of this sample."""
         lg = self.long
         if lg is None or rL is None:
@@ -346,8 +389,7 @@ class Diagnoser:
             d_mem = -1.0
             if mem.any_seen and not use_long:
                 # mem.mus: computed by the memory's first update, so not None once a direction is seen
-                d_mem = memory_degree(rule.pos, rule.neg, rule.relaxed, rule.strong,
-                                      mem.mus, mem.hit)  # type: ignore[arg-type]
+                d_mem = memory_degree(rule.pos, rule.neg, rule.relaxed, rule.strong, mem.mus, mem.hit)  # type: ignore[arg-type]
             if use_long or both_mem:
                 rL = self.rulesL.get(ci)
                 if rL is not None:
@@ -372,10 +414,28 @@ class Diagnoser:
         mem = self.memory
         both = (mem.seenL[0] and mem.seenL[1]) if self.use_long else (mem.seen[0] and mem.seen[1])
         code, latched, self.candidate, self.cand_n = decide(
-            self.latched, None if direct_class is None else _CODES[INDEX[direct_class]], detected,
-            best_i, best, second, self.jump, both, self.use_long, self.candidate, self.cand_n,
-            _CODES, self._position, self.level, self.level_alone, self.margin, self.dwell, self.tie_dwell,
-            self.latch, self._tie_break, self.valid)
+            self.latched,
+            None if direct_class is None else _CODES[INDEX[direct_class]],
+            detected,
+            best_i,
+            best,
+            second,
+            self.jump,
+            both,
+            self.use_long,
+            self.candidate,
+            self.cand_n,
+            _CODES,
+            self._position,
+            self.level,
+            self.level_alone,
+            self.margin,
+            self.dwell,
+            self.tie_dwell,
+            self.latch,
+            self._tie_break,
+            self.valid,
+        )
         if code is not None:
             self.fault_class = code
             self.latched = latched
@@ -398,7 +458,7 @@ class Diagnoser:
             # mem.mus is not None: the tie-break runs only with both directions seen (decide, rule 6)
             f, n = memory_fit(rule.pos, rule.neg, rule.relaxed, mem.mus, mem.hit)  # type: ignore[arg-type]
             rL = self.rulesL.get(ci) if both else None
-            if rL is not None:     # f + a + b in this order (the sums of the fits are compared)
+            if rL is not None:  # f + a + b in this order (the sums of the fits are compared)
                 hit = mem.hitL
                 a, na = fit(rL.pos if hit[0] else rL.relaxed[0], mem.musL[0])
                 b, nb = fit(rL.neg if hit[1] else rL.relaxed[1], mem.musL[1])

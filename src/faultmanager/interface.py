@@ -2,12 +2,13 @@
 interface (INTERFACE.md), for every host of the core: the FMU facade and the
 harness's direct mode both map through here, so the two cannot disagree.
 """
+
 from collections.abc import Callable, Iterable, Mapping
 
 from .classes import CLASSES
 from .params import Params
 
-TYPE_CHECKING = False      # typing.TYPE_CHECKING without importing typing at run time
+TYPE_CHECKING = False  # typing.TYPE_CHECKING without importing typing at run time
 if TYPE_CHECKING:
     from typing import Any
 
@@ -15,8 +16,13 @@ if TYPE_CHECKING:
 
 #: output name -> expression on the Manager ``m`` that gives its value, in
 #: the order the harness records them
-OUTPUTS = {"y_C": "m.y_C", "y_hat": "m.y_hat", "soft_sensor_active": "m.soft_sensor_active",
-           "fault_detected": "m.fault_detected", "fault_class": "m.fault_class"}
+OUTPUTS = {
+    "y_C": "m.y_C",
+    "y_hat": "m.y_hat",
+    "soft_sensor_active": "m.soft_sensor_active",
+    "fault_detected": "m.fault_detected",
+    "fault_class": "m.fault_class",
+}
 OUTPUTS.update({f"r_{i + 1}": f"m.r[{i}]" for i in range(5)})
 OUTPUTS.update({f"symptom_{i + 1}": f"m.symptoms[{i}]" for i in range(5)})
 OUTPUTS.update({f"degree_{name}": f"m.degrees[{k}]" for k, (_code, name) in enumerate(CLASSES)})
@@ -34,7 +40,8 @@ def output_getter(names: Iterable[str]) -> Callable[["Manager"], tuple[float, ..
     """A function ``m -> tuple`` of the outputs ``names`` (compiled once, one call per sample)."""
     # eval gives Any: the lambda compiled from OUTPUTS returns the named Real/Integer/Boolean outputs
     return eval(  # type: ignore[no-any-return]  # noqa: S307 - our own table
-        "lambda m: (" + ", ".join(OUTPUTS[n] for n in names) + ",)")
+        "lambda m: (" + ", ".join(OUTPUTS[n] for n in names) + ",)"
+    )
 
 
 def params_from_interface(values: "Mapping[str, Any]") -> Params:

@@ -26,6 +26,7 @@ Order within a sample:
 The whole state is plain Python objects: ``pickle`` round trips restore it
 bit-identically (the FMU's get/set FMU state relies on this).
 """
+
 from . import commissioning, position, tables
 from .classes import CLASSES, INDEX, POSITION_SENSOR_CLASSES, SUSPECT_CLASS
 from .envelope import STEP_SPEED_FACTOR, Envelope, Validity
@@ -57,7 +58,7 @@ _SOFT_INPUTS = (0, 2, 3, 4, 5)
 class Manager:
     """Fault management of one hydraulic servo axis (see the module docstring)."""
 
-    def __init__(self, params=None):
+    def __init__(self, params: Params | None = None) -> None:
         p = params if params is not None else Params()
         self.params = p
         # commissioning: temperature-dependent parity parameters and thresholds
@@ -75,21 +76,21 @@ class Manager:
         self.regimes = RegimeTracker(p.W, p.W_long or p.W, p.y_V_max, c.regime_edges)
         # never harm: the commissioned envelope, whether the model has fitted this axis, and what the
         # equal deflections of a position-sensor pattern show (faultmanager.envelope, .position)
-        self.envelope = (Envelope(c.envelope, p.A_A, p.A_B, p.y_V_max, p.y_V_min)
-                         if c.envelope and p.use_envelope else None)
+        self.envelope = (
+            Envelope(c.envelope, p.A_A, p.A_B, p.y_V_max, p.y_V_min) if c.envelope and p.use_envelope else None
+        )
         self.validity = Validity(max(int(p.W), int(p.W_long)))
         self.fit = position.FitMonitor(int(round(p.t_fit / p.T_0)), p.fit_travel)
         self.evidence = position.PositionEvidence()
         self.plausibility = Plausibility(p)
         self.invalid = self.plausibility.invalid
-        self._p_A_prev = None
-        self._since_unphysical = 1 << 30   # samples since a chamber was below the fit's pressures (step test)
+        self._p_A_prev: float | None = None
+        self._since_unphysical = 1 << 30  # samples since a chamber was below the fit's pressures (step test)
         # the farthest the piston can move in one sample, unmodelled (step test with a chamber below the
         # fit's pressures): twice the fastest the model travelled in a commissioning window
-        self._dy_credible = (STEP_SPEED_FACTOR * self.envelope.D_max / int(p.W)
-                             if self.envelope is not None else 0.0)
-        self._y_prev = None
-        self._y_frozen = 0              # samples the reading of y has repeated exactly (a stuck sensor)
+        self._dy_credible = STEP_SPEED_FACTOR * self.envelope.D_max / int(p.W) if self.envelope is not None else 0.0
+        self._y_prev: float | None = None
+        self._y_frozen = 0  # samples the reading of y has repeated exactly (a stuck sensor)
         self._k = 0
         self._n_startup = int(round(p.t_startup / p.T_0))
         # the long window is evaluated once it no longer reaches into the start transient
@@ -97,15 +98,27 @@ class Manager:
         self._zeros = [0.0] * 5
         self._init_outputs()
 
-    def _diagnoser(self, p, c):
+    def _diagnoser(self, p: Params, c: commissioning.Commissioned) -> Diagnoser:
         table, table_long = tables.for_params(p)
-        return Diagnoser(c.thresholds, table, level=p.fuzzy_level, width=p.fuzzy_width,
-                         settle=p.direction_settle or p.W, latch=p.latch, y_V_min=p.y_V_min,
-                         slopes=c.slopes, margin=p.diagnosis_margin, dwell=p.diagnosis_dwell or p.W,
-                         tie_dwell=p.tie_break_dwell or (p.W_long if c.long else 0) or p.W,
-                         level_alone=p.fuzzy_level_alone, spread=c.spread, long=c.long, long_table=table_long)
+        return Diagnoser(
+            c.thresholds,
+            table,
+            level=p.fuzzy_level,
+            width=p.fuzzy_width,
+            settle=p.direction_settle or p.W,
+            latch=p.latch,
+            y_V_min=p.y_V_min,
+            slopes=c.slopes,
+            margin=p.diagnosis_margin,
+            dwell=p.diagnosis_dwell or p.W,
+            tie_dwell=p.tie_break_dwell or (p.W_long if c.long else 0) or p.W,
+            level_alone=p.fuzzy_level_alone,
+            spread=c.spread,
+            long=c.long,
+            long_table=table_long,
+        )
 
-    def _init_outputs(self):
+    def _init_outputs(self) -> None:
         self.y_C = 0.0
         self.y_hat = 0.0
         self.soft_sensor_active = False
@@ -113,9 +126,9 @@ class Manager:
         self.fault_class = 0
         # the producers' own lists (updated in place every sample; nothing to copy per step)
         self.r = self.parity.r
-        self.r_long = self.parity.rL          # the long window's residuals (Params.W_long)
+        self.r_long = self.parity.rL  # the long window's residuals (Params.W_long)
         self.symptoms = self.diagnoser.symptoms
-        self.thr = self.diagnoser.thr         # the current (adaptive) thresholds of r_1..r_5
+        self.thr = self.diagnoser.thr  # the current (adaptive) thresholds of r_1..r_5
         self.degrees = self.diagnoser.degrees
         self.theta_pos = [0.0] * 4
         self.theta_neg = [0.0] * 4
@@ -124,19 +137,19 @@ class Manager:
         self.v_hat = 0.0
         self.r_V = 0.0
         self.symptom_V = 0
-        self.model_valid = False        # the model has not fitted this axis yet (FitMonitor)
-        self.switch_refused = False     # a position-sensor class whose evidence is ambiguous
+        self.model_valid = False  # the model has not fitted this axis yet (FitMonitor)
+        self.switch_refused = False  # a position-sensor class whose evidence is ambiguous
 
     @property
-    def fault_name(self):
+    def fault_name(self) -> str:
         return _NAME_OF_CODE.get(self.fault_class, "unknown")
 
-    def _velocity(self, p_S, p_A, p_B, y_V, y, dp_A):
+    def _velocity(self, p_S: float, p_A: float, p_B: float, y_V: float, y: float, dp_A: float) -> float:
         """Eq. (4) with the current estimates (fallback: the commissioned r_2 model)."""
         p = self.params
         est = self.estimator
         ym = p.y_V_max
-        if y_V > ym:            # ports fully open
+        if y_V > ym:  # ports fully open
             y_V = ym
         elif y_V < -ym:
             y_V = -ym
@@ -165,7 +178,9 @@ class Manager:
         q = (th[off] + y_V * (th[off + 1] + y_V * (th[off + 2] + y_V * th[off + 3]))) * g
         return q - th[off + 4] * (p_A - p_B) - th[off + 5] * (p.V_0A + p.A_A * y) * dp_A / p.T_0
 
-    def step(self, p_S, p_P, p_A, p_B, T_P, y_V, y, u=0.0):
+    def step(
+        self, p_S: float, p_P: float, p_A: float, p_B: float, T_P: float, y_V: float, y: float, u: float = 0.0
+    ) -> None:
         """Process one sample of the seven sensors (SI units) and, with ``Params.u_available``, the
         valve command ``u`` of the previous sample (spool residual). Updates the output attributes."""
         # 1. plausibility
@@ -185,12 +200,14 @@ class Manager:
         rL = pb.rL if 0 <= self._n_startup_long <= k else None
         reg, reg_long = self.regimes.update(y_V)
         env = self.envelope
-        env_valid = self.validity.update(env.inside(p_S, p_A, p_B, pb.T_f, y_V, pb.D) if env is not None else True)
+        # pb.step has set T_f (None only before the first sample)
+        inside = env.inside(p_S, p_A, p_B, pb.T_f, y_V, pb.D) if env is not None else True  # type: ignore[arg-type]
+        env_valid = self.validity.update(inside)
         valid = env_valid and self.fit.fits
         use, dy_min = self._step_test(p_A, p_B)
         dg = self.diagnoser
-        dg.step(r if k >= self._n_startup else self._zeros, y_V, direct, pb.D, rL, pb.DL, reg, reg_long, valid,
-                use, dy, dy_min)
+        r_eval = r if k >= self._n_startup else self._zeros
+        dg.step(r_eval, y_V, direct, pb.D, rL, pb.DL, reg, reg_long, valid, use, dy, dy_min)
         if k == self._n_startup - 1:
             # the step test of the first evaluated sample compares with the last start-up sample's
             # residuals, not with the zeros fed meanwhile (else every start would look like a step of y)
@@ -211,7 +228,7 @@ class Manager:
         self.fault_class = self._soft_step(p_S, p_A, p_B, y_V, y, detected, fault_class, k, valid)
         self._k = k + 1
 
-    def _step_test(self, p_A, p_B):
+    def _step_test(self, p_A: float, p_B: float) -> tuple[tuple[int, ...], float]:
         """(residuals, dy_min) of this sample's step test of y (faultmanager.symptoms.step_residuals):
         the chambers against the fit's lowest pressure, now and over the window."""
         env = self.envelope
@@ -222,7 +239,7 @@ class Manager:
         use, need_dy = step_residuals(self._since_unphysical > self.parity.W, phys_A, phys_B)
         return use, self._dy_credible if need_dy else 0.0
 
-    def _direct_class(self, invalid_class, y_V, u, k):
+    def _direct_class(self, invalid_class: str | None, y_V: float, u: float, k: int) -> str | None:
         """The class diagnosed without the parity rules this sample, or None: an invalid sensor, or
         the spool sensor against the valve drive (a y_V fault moves the five residuals like a y fault,
         every model uses y_V, so its own residual decides it, before the rules could switch y_C to
@@ -242,7 +259,7 @@ class Manager:
             return "y_V_offset_pos" if sym_V > 0 else "y_V_offset_neg"
         return invalid_class
 
-    def _estimate(self, detected, p_S, p_A, p_B, y_V, y, k):
+    def _estimate(self, detected: bool, p_S: float, p_A: float, p_B: float, y_V: float, y: float, k: int) -> None:
         est = self.estimator
         if detected:
             est.stop()
@@ -252,7 +269,7 @@ class Manager:
             if k % self.params.theta_refresh == 0:
                 self._refresh()
 
-    def _position_evidence(self, r, D_signed, valid):
+    def _position_evidence(self, r: list[float], D_signed: float, valid: bool) -> None:
         """A sample with the equal deflection of a position-sensor pattern: what it shows (a step is
         evidence everywhere; the direction and size of the deflection only where the model vouches)."""
         dg = self.diagnoser
@@ -261,16 +278,33 @@ class Manager:
         elif dg.jump:
             self.evidence.step = True
 
-    def _may_switch(self, fault_class, valid):
+    def _may_switch(self, fault_class: int, valid: bool) -> bool:
         """The never-harm decision of faultmanager.position for a diagnosed position-sensor class."""
         ev = self.evidence
         inv = self.invalid
         inputs_ok = not any(inv[i] for i in _SOFT_INPUTS) and not (self.spool is not None and self.symptom_V)
-        return position.may_switch(position.kind(ev.sign, ev.rho_max, ev.step), fault_class == _Y_INVALID,
-                                   self.fit.fits, valid, self.spool is not None, inputs_ok,
-                                   self._y_frozen >= self.parity.W)
+        return position.may_switch(
+            position.kind(ev.sign, ev.rho_max, ev.step),
+            fault_class == _Y_INVALID,
+            self.fit.fits,
+            valid,
+            self.spool is not None,
+            inputs_ok,
+            self._y_frozen >= self.parity.W,
+        )
 
-    def _soft_step(self, p_S, p_A, p_B, y_V, y, detected, fault_class, k, valid):
+    def _soft_step(
+        self,
+        p_S: float,
+        p_A: float,
+        p_B: float,
+        y_V: float,
+        y: float,
+        detected: bool,
+        fault_class: int,
+        k: int,
+        valid: bool,
+    ) -> int:
         """The soft sensor's sample; returns the class to report (a refused switch reports the
         position-sensor class as suspect)."""
         p_A_prev = self._p_A_prev
@@ -282,7 +316,7 @@ class Manager:
         y_model = soft.y_hat if k > 0 else y
         v = self._velocity(p_S, p_A, p_B, y_V, y_model, dp_A)
         self.v_hat = v
-        soft.step(y, v, detected)      # after a detection, eq. (13) takes no new (suspect) position
+        soft.step(y, v, detected)  # after a detection, eq. (13) takes no new (suspect) position
         refused = False
         if not soft.active and fault_class in _POSITION_SENSOR_CODES:
             if self._may_switch(fault_class, valid):
@@ -302,7 +336,7 @@ class Manager:
             return _SUSPECT[fault_class][0]
         return fault_class
 
-    def _refresh(self):
+    def _refresh(self) -> None:
         est = self.estimator
         # the commissioned fault-free chamber-A model (r_2, eq. 10) at the current temperature
         # is the estimators' prior: it holds the valve curve where the data do not excite it

@@ -21,10 +21,12 @@ raised a symptom at all (``hit``, ``hitL``: some |z| > 1). A seen direction
 without a symptom shows the fault too weakly for the table's strong entries
 (the rules relax them there).
 """
+
 from .symptoms import N_RES, memberships5
 
-Mus = tuple[list[tuple[float, float, float, float, float]] | None,
-            list[tuple[float, float, float, float, float]] | None]
+Mus = tuple[
+    list[tuple[float, float, float, float, float]] | None, list[tuple[float, float, float, float, float]] | None
+]
 
 
 class DirectionMemory:
@@ -41,7 +43,7 @@ class DirectionMemory:
         self.memL = [[0.0] * N_RES, [0.0] * N_RES]
         self.seen = [False, False]
         self.seenL = [False, False]
-        self.mus: Mus | None = None      # None: never computed (the first detected sample does)
+        self.mus: Mus | None = None  # None: never computed (the first detected sample does)
         self.hit = [False, False]
         self.musL: Mus = (None, None)
         self.hitL = [False, False]
@@ -75,8 +77,7 @@ class DirectionMemory:
                 self.mem[direction] = self.memS[direction][:]
         if changed:
             w = self.w
-            self.mus = tuple([memberships5(v, w) for v in self.mem[dd]] if self.seen[dd] else None
-                             for dd in (0, 1))  # type: ignore[assignment]
+            self.mus = tuple([memberships5(v, w) for v in self.mem[dd]] if self.seen[dd] else None for dd in (0, 1))  # type: ignore[assignment]
             self.hit = [self.seen[dd] and max(abs(v) for v in self.mem[dd]) > 1.0 for dd in (0, 1)]
             self.version += 1
         return changed
@@ -91,7 +92,6 @@ class DirectionMemory:
                 changed = True
         if changed and long_patterns:
             w = self.w
-            self.musL = tuple([memberships5(v, w) for v in self.memL[dd]] if self.seenL[dd] else None
-                              for dd in (0, 1))  # type: ignore[assignment]
+            self.musL = tuple([memberships5(v, w) for v in self.memL[dd]] if self.seenL[dd] else None for dd in (0, 1))  # type: ignore[assignment]
             self.hitL = [self.seenL[dd] and max(abs(v) for v in self.memL[dd]) > 1.0 for dd in (0, 1)]
             self.version += 1

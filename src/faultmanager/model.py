@@ -34,6 +34,7 @@ and for chamber B (``V_B = V_0B + A_B (stroke - y)``, leakage entering B):
     Vdot_B + G_AB (p_A - p_B) = -A_B ydot + kappa_B V_B pdot_B
     ydot = (-Vdot_B - G_AB (p_A - p_B) + kappa_B V_B pdot_B) / A_B
 """
+
 from collections.abc import Sequence
 from math import sqrt
 
@@ -48,8 +49,9 @@ def b_V(a: Sequence[float], y_V: float) -> float:
     return a[0] + y_V * (a[1] + y_V * (a[2] + y_V * a[3]))
 
 
-def flow_A(y_V: float, p_sup: float, p_A: float, a_pos: Sequence[float], a_neg: Sequence[float],
-           p_T: float = 0.0) -> float:
+def flow_A(
+    y_V: float, p_sup: float, p_A: float, a_pos: Sequence[float], a_neg: Sequence[float], p_T: float = 0.0
+) -> float:
     """Valve flow into chamber A, eq. (1) with eq. (2); ``p_sup`` is p_S (or p_P)."""
     if y_V > 0.0:
         return b_V(a_pos, y_V) * ssqrt(p_sup - p_A)
@@ -58,8 +60,9 @@ def flow_A(y_V: float, p_sup: float, p_A: float, a_pos: Sequence[float], a_neg: 
     return 0.0
 
 
-def flow_B(y_V: float, p_sup: float, p_B: float, a_pos: Sequence[float], a_neg: Sequence[float],
-           p_T: float = 0.0) -> float:
+def flow_B(
+    y_V: float, p_sup: float, p_B: float, a_pos: Sequence[float], a_neg: Sequence[float], p_T: float = 0.0
+) -> float:
     """Valve flow into chamber B (B->T for y_V > 0, P->B for y_V < 0)."""
     if y_V > 0.0:
         return -b_V(a_pos, y_V) * ssqrt(p_B - p_T)
@@ -68,20 +71,32 @@ def flow_B(y_V: float, p_sup: float, p_B: float, a_pos: Sequence[float], a_neg: 
     return 0.0
 
 
-def velocity_A(Vdot_A: float, p_A: float, p_B: float, pdot_A: float, y: float, G_AB: float, kappa_A: float,
-               A_A: float, V_0A: float) -> float:
+def velocity_A(
+    Vdot_A: float, p_A: float, p_B: float, pdot_A: float, y: float, G_AB: float, kappa_A: float, A_A: float, V_0A: float
+) -> float:
     """Piston velocity from the chamber A flow balance, eq. (4)."""
     return (Vdot_A - G_AB * (p_A - p_B) - kappa_A * (V_0A + A_A * y) * pdot_A) / A_A
 
 
-def velocity_B(Vdot_B: float, p_A: float, p_B: float, pdot_B: float, y: float, G_AB: float, kappa_B: float,
-               A_B: float, V_0B: float, stroke: float) -> float:
+def velocity_B(
+    Vdot_B: float,
+    p_A: float,
+    p_B: float,
+    pdot_B: float,
+    y: float,
+    G_AB: float,
+    kappa_B: float,
+    A_B: float,
+    V_0B: float,
+    stroke: float,
+) -> float:
     """Piston velocity from the chamber B flow balance (the analogue of eq. 4)."""
     return (-Vdot_B - G_AB * (p_A - p_B) + kappa_B * (V_0B + A_B * (stroke - y)) * pdot_B) / A_B
 
 
-def flow_tank_edge(y_V: float, p_A: float, p_B: float, a_pos: Sequence[float], a_neg: Sequence[float],
-                   p_T: float = 0.0) -> tuple[str, float]:
+def flow_tank_edge(
+    y_V: float, p_A: float, p_B: float, a_pos: Sequence[float], a_neg: Sequence[float], p_T: float = 0.0
+) -> tuple[str, float]:
     """The valve flow of the model of r_5, which needs no supply pressure.
 
     It uses the tank edge that is open: for ``y_V > 0`` the flow B->T
@@ -111,8 +126,9 @@ def valve_regressor(g: float, x: float) -> tuple[float, float, float, float]:
     return g, gx, gxx, gxx * x
 
 
-def regressor_A(y_V: float, p_S: float, p_A: float, p_B: float, pdot_A: float, y: float, V_0A: float, A_A: float,
-                p_T: float = 0.0) -> list[float]:
+def regressor_A(
+    y_V: float, p_S: float, p_A: float, p_B: float, pdot_A: float, y: float, V_0A: float, A_A: float, p_T: float = 0.0
+) -> list[float]:
     """Regressor psi of eq. (10) (y_V > 0) or eq. (11) (y_V < 0), with A_A ydot = psi^T theta.
 
     theta = (a_0, a_1, a_2, a_3, G_AB, kappa_A) of the branch of ``y_V``.

@@ -72,12 +72,13 @@ chamber's area; sets at several fluid temperatures from commissioning
 (servoaxis commission; its array form in servoaxis.design.parity_fit), linearly interpolated in
 T_P (clamped at the ends).
 """
+
 import json
 import os
 from collections.abc import Sequence
 from math import sqrt
 
-TYPE_CHECKING = False      # typing.TYPE_CHECKING without importing typing at run time
+TYPE_CHECKING = False  # typing.TYPE_CHECKING without importing typing at run time
 if TYPE_CHECKING:
     from typing import Any
 
@@ -101,7 +102,7 @@ def _ssqrt(x: float) -> float:
 def nominal_theta(params: "Params") -> list[list[float]]:
     """Parity parameters from nominal data (linear valve, rated flow; no commissioning)."""
     p = params
-    a1 = 32.0 / 60000.0 / sqrt(10e5) / p.y_V_max     # b_V = a1 y_V
+    a1 = 32.0 / 60000.0 / sqrt(10e5) / p.y_V_max  # b_V = a1 y_V
     kappa = 1.0 / 1.4e9
     thetas = []
     for i in range(N_RES):
@@ -153,12 +154,13 @@ def load_commissioning(path: str | os.PathLike[str]) -> "dict[str, Any]":
 class ParityBank:
     """The five windowed residuals, updated once per sample."""
 
-    def __init__(self, params: "Params", parity_set: ParitySet, T_step: float = 0.05, overlap: float = 0.0,
-                 dp_lam: float = 0.0) -> None:
+    def __init__(
+        self, params: "Params", parity_set: ParitySet, T_step: float = 0.05, overlap: float = 0.0, dp_lam: float = 0.0
+    ) -> None:
         self.p = params
         self.x0 = float(overlap)
         self.dp_lam = float(dp_lam)
-        self.lam2 = self.dp_lam * self.dp_lam         # 0: the pure square root (the paper's law)
+        self.lam2 = self.dp_lam * self.dp_lam  # 0: the pure square root (the paper's law)
         self.W = int(params.W)
         if self.W < 1:
             raise ValueError("W must be >= 1")
@@ -173,16 +175,16 @@ class ParityBank:
         tau = float(getattr(params, "tau_T", 0.0) or 0.0)
         self.a_T = params.T_0 / (tau + params.T_0)
         self.T_f: float | None = None
-        self.inc = [[0.0] * self.W for _ in range(N_RES)]   # ring of increments
+        self.inc = [[0.0] * self.W for _ in range(N_RES)]  # ring of increments
         self.sums = [0.0] * N_RES
         self.yring: list[float] = None  # type: ignore[assignment]  # y of the last W samples
         self.k = 0
         # (p_A, p_B, 1/p_abs of A, 1/p_abs of B) of the last sample
         self.prev: tuple[float, float, float, float] = None  # type: ignore[assignment]
-        self.f_prev = [0.0] * N_RES                         # flow part of the last increment
+        self.f_prev = [0.0] * N_RES  # flow part of the last increment
         self.r = [0.0] * N_RES
-        self.dring = [0.0] * self.W                         # |dyhat_2| per sample
-        self.D = 0.0                                        # distance travelled in the window
+        self.dring = [0.0] * self.W  # |dyhat_2| per sample
+        self.D = 0.0  # distance travelled in the window
         # the long window (W_long samples, 0: none): the same bounded output-error form restarting
         # from y(k - W_long). O(1) per sample: rings of the cumulative sums of the increments (and of
         # |dyhat_2|), the window sum is the difference of two of them (round-off: the W_long additions
@@ -191,7 +193,7 @@ class ParityBank:
         self.rL = [0.0] * N_RES
         self.DL = 0.0
         if self.WL:
-            self.cum = [0.0] * N_RES                        # cumulative increments since the start
+            self.cum = [0.0] * N_RES  # cumulative increments since the start
             self.cumring = [[0.0] * self.WL for _ in range(N_RES)]
             self.cumD = 0.0
             self.cumDring = [0.0] * self.WL
@@ -255,8 +257,7 @@ class ParityBank:
             d = p_S - p_A
             g1 = ((sqrt(d) if d >= 0.0 else -sqrt(-d)) if lam2 == 0.0 else d / sqrt(sqrt(d * d + lam2))) * T0
             d = p_B - p.p_T
-            g2 = g3 = g4 = ((sqrt(d) if d >= 0.0 else -sqrt(-d)) if lam2 == 0.0
-                            else d / sqrt(sqrt(d * d + lam2))) * T0
+            g2 = g3 = g4 = ((sqrt(d) if d >= 0.0 else -sqrt(-d)) if lam2 == 0.0 else d / sqrt(sqrt(d * d + lam2))) * T0
             c0 = c1 = cA
             q0 = q1 = qA
             c2 = c3 = c4 = cB
@@ -264,8 +265,7 @@ class ParityBank:
         elif y_V < 0.0:
             off = N_BRANCH
             d = p_A - p.p_T
-            g0 = g1 = g4 = ((sqrt(d) if d >= 0.0 else -sqrt(-d)) if lam2 == 0.0
-                            else d / sqrt(sqrt(d * d + lam2))) * T0
+            g0 = g1 = g4 = ((sqrt(d) if d >= 0.0 else -sqrt(-d)) if lam2 == 0.0 else d / sqrt(sqrt(d * d + lam2))) * T0
             d = p_P - p_B
             g2 = ((sqrt(d) if d >= 0.0 else -sqrt(-d)) if lam2 == 0.0 else d / sqrt(sqrt(d * d + lam2))) * T0
             d = p_S - p_B
@@ -317,13 +317,13 @@ class ParityBank:
         j = self.k % W
         self.k += 1
         yring = self.yring
-        y_old = yring[j]                 # y(k - W)
+        y_old = yring[j]  # y(k - W)
         yring[j] = y
         dy_old = y - y_old
         sums = self.sums
         inc = self.inc
         r = self.r
-        if j == W - 1:                   # no round-off accumulates in the running sum
+        if j == W - 1:  # no round-off accumulates in the running sum
             for i, dy in ((0, dy0), (1, dy1), (2, dy2), (3, dy3), (4, dy4)):
                 ring = inc[i]
                 ring[j] = dy
@@ -362,7 +362,7 @@ class ParityBank:
         WL = self.WL
         if WL:
             jL = (self.k - 1) % WL
-            yL = self.yringL[jL]             # y(k - W_long)
+            yL = self.yringL[jL]  # y(k - W_long)
             self.yringL[jL] = y
             cum = self.cum
             rL = self.rL

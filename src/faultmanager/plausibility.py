@@ -8,11 +8,12 @@ y within the stroke +- y_margin) marks its sensor invalid (class
 :data:`~faultmanager.classes.SENSORS`) and is replaced by the sensor's last
 valid value, so nothing downstream ever sees NaN.
 """
+
 from math import isfinite
 
 from .classes import INVALID_CLASS, SENSORS
 
-TYPE_CHECKING = False      # typing.TYPE_CHECKING without importing typing at run time
+TYPE_CHECKING = False  # typing.TYPE_CHECKING without importing typing at run time
 if TYPE_CHECKING:
     from .params import Params
 
@@ -25,16 +26,24 @@ class Plausibility:
     def __init__(self, p: "Params") -> None:
         pmax = p.p_max_factor * p.p_sensor_range
         yvm = p.y_V_factor * p.y_V_max
-        self.limits = ((p.p_min, pmax), (p.p_min, pmax), (p.p_min, pmax), (p.p_min, pmax),
-                       (p.T_P_min, p.T_P_max), (-yvm, yvm), (-p.y_margin, p.stroke + p.y_margin))
+        self.limits = (
+            (p.p_min, pmax),
+            (p.p_min, pmax),
+            (p.p_min, pmax),
+            (p.p_min, pmax),
+            (p.T_P_min, p.T_P_max),
+            (-yvm, yvm),
+            (-p.y_margin, p.stroke + p.y_margin),
+        )
         #: before the first valid reading: the nominal operating point
         self.last = [p.p_S_nom, p.p_S_nom, 0.5 * p.p_S_nom, 0.5 * p.p_S_nom, 313.15, 0.0, 0.5 * p.stroke]
         # the fast path of check() needs finite limits
         self.finite = all(isfinite(b) for lim in self.limits for b in lim)
         self.invalid = [False] * 7
 
-    def check(self, p_S: float, p_P: float, p_A: float, p_B: float, T_P: float, y_V: float,
-              y: float) -> tuple[tuple[float, ...], str | None]:
+    def check(
+        self, p_S: float, p_P: float, p_A: float, p_B: float, T_P: float, y_V: float, y: float
+    ) -> tuple[tuple[float, ...], str | None]:
         """(the seven values as floats, last valid ones where invalid; the class of the first
         invalid sensor or None)."""
         # Fast path: all seven convert to float and lie within their (finite) limits, which is the
@@ -53,8 +62,15 @@ class Plausibility:
             fast = False
         if fast:
             (l0, h0), (l1, h1), (l2, h2), (l3, h3), (l4, h4), (l5, h5), (l6, h6) = self.limits
-            if (l0 <= a0 <= h0 and l1 <= a1 <= h1 and l2 <= a2 <= h2 and l3 <= a3 <= h3
-                    and l4 <= a4 <= h4 and l5 <= a5 <= h5 and l6 <= a6 <= h6):
+            if (
+                l0 <= a0 <= h0
+                and l1 <= a1 <= h1
+                and l2 <= a2 <= h2
+                and l3 <= a3 <= h3
+                and l4 <= a4 <= h4
+                and l5 <= a5 <= h5
+                and l6 <= a6 <= h6
+            ):
                 values = (a0, a1, a2, a3, a4, a5, a6)
                 self.last[:] = values
                 self.invalid[:] = _ALL_VALID

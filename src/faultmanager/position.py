@@ -36,6 +36,7 @@ equal deflection, the sign of the deflection per motion direction of the model
 (extending, retracting, standstill) and the largest |rho|; :func:`kind`
 classifies it, :func:`may_switch` decides.
 """
+
 STEP, DRIFT, SCALE, GROSS = "step", "drift", "scale", "gross"
 
 #: |rho| beyond which no plausible error of the flow model explains the deflection (a catalogue
@@ -49,7 +50,7 @@ class PositionEvidence:
     """The equal deflections of the five residuals, per motion direction of the model."""
 
     def __init__(self) -> None:
-        self.sign = {1: 0, -1: 0, 0: 0}    # deflection sign seen while the model extends/retracts/rests
+        self.sign = {1: 0, -1: 0, 0: 0}  # deflection sign seen while the model extends/retracts/rests
         self.rho_max = 0.0
         self.step = False
 
@@ -90,8 +91,15 @@ def kind(sign: dict[int, int], rho_max: float, step: bool, rho_gross: float = RH
     return None
 
 
-def may_switch(evidence: str | None, invalid_y: bool, fits: bool, valid: bool, u_available: bool,
-               inputs_ok: bool, y_frozen: bool = False) -> bool:
+def may_switch(
+    evidence: str | None,
+    invalid_y: bool,
+    fits: bool,
+    valid: bool,
+    u_available: bool,
+    inputs_ok: bool,
+    y_frozen: bool = False,
+) -> bool:
     """Whether y_C may come from the soft sensor now (see the module docstring).
 
     ``invalid_y``: the reading of y is gone (non-finite or impossible): the soft sensor is the only

@@ -12,9 +12,10 @@ window's samples: class j of |y_V| / y_V_max between EDGES[j - 1] and EDGES[j]
 was in it; the regime of a window of W samples is the largest class seen
 within its last W samples: O(number of classes) per sample.
 """
+
 from collections.abc import Iterable, Sequence
 
-TYPE_CHECKING = False      # typing.TYPE_CHECKING without importing typing at run time
+TYPE_CHECKING = False  # typing.TYPE_CHECKING without importing typing at run time
 if TYPE_CHECKING:
     # not "as np": a module-level np would change how CPython compiles window_regimes' np.f() calls
     import numpy
@@ -41,7 +42,7 @@ class RegimeTracker:
         self.inv = 1.0 / float(y_V_max)
         self.edges = tuple(float(e) for e in edges)
         self.n = len(self.edges) + 1
-        self.last = [-(10 ** 9)] * self.n       # sample index at which each class was last seen
+        self.last = [-(10**9)] * self.n  # sample index at which each class was last seen
         self.k = 0
         self.regime = 0
         self.regime_long = 0
@@ -70,8 +71,9 @@ class RegimeTracker:
         return short, long
 
 
-def window_regimes(y_V: "npt.ArrayLike", W: int, y_V_max: float,
-                   edges: Sequence[float] = EDGES) -> "npt.NDArray[numpy.int_]":
+def window_regimes(
+    y_V: "npt.ArrayLike", W: int, y_V_max: float, edges: Sequence[float] = EDGES
+) -> "npt.NDArray[numpy.int_]":
     """The regime of the window ending at every sample of a recording (numpy; commissioning)."""
     import numpy as np
 
@@ -84,6 +86,6 @@ def window_regimes(y_V: "npt.ArrayLike", W: int, y_V_max: float,
         mark = np.zeros(len(a) + W + 1, dtype=int)
         np.add.at(mark, idx, 1)
         np.add.at(mark, idx + W, -1)
-        inside = np.cumsum(mark)[:len(a)] > 0
+        inside = np.cumsum(mark)[: len(a)] > 0
         out[inside] = np.maximum(out[inside], c)
     return out

@@ -24,12 +24,13 @@ The degrees (all pure functions):
 * :func:`memory_degree`: the degree from the direction memory, both directions;
 * :func:`fit`: the mean fit of a pattern, for the tie-break.
 """
+
 from collections.abc import Iterable, Sequence
 
 from .classes import INDEX, POSITION_SENSOR_CLASSES, TABLE_CLASSES
 from .symptoms import DEC, INC, NORM, NOT_DEC, NOT_INC
 
-TYPE_CHECKING = False      # typing.TYPE_CHECKING without importing typing at run time
+TYPE_CHECKING = False  # typing.TYPE_CHECKING without importing typing at run time
 if TYPE_CHECKING:
     from . import memory
     from .tables import Table
@@ -71,8 +72,7 @@ def strong(pattern: Pattern) -> Pattern:
 class Rule:
     """One class's rule compiled from its table row (``pos``/``neg`` raw patterns)."""
 
-    __slots__ = ("index", "pos", "neg", "symmetric", "is_position", "partner", "relaxed", "strong",
-                 "all_strong")
+    __slots__ = ("index", "pos", "neg", "symmetric", "is_position", "partner", "relaxed", "strong", "all_strong")
 
     def __init__(self, name: str, pos: Sequence[float | None], neg: Sequence[float | None]) -> None:
         self.index = INDEX[name]
@@ -137,8 +137,14 @@ def current_degree(rule: Rule, mus: Mus, mus_s: Mus, fused: bool, mu_eq: float) 
     return d
 
 
-def memory_degree(pos: Pattern, neg: Pattern, rl: tuple[Pattern, Pattern], st: tuple[Pattern, Pattern],
-                  mem_mus: "memory.Mus", hit: Sequence[bool]) -> float:
+def memory_degree(
+    pos: Pattern,
+    neg: Pattern,
+    rl: tuple[Pattern, Pattern],
+    st: tuple[Pattern, Pattern],
+    mem_mus: "memory.Mus",
+    hit: Sequence[bool],
+) -> float:
     """Degree of a class from a direction memory: the rule of each seen direction (strong entries
     relaxed to weak where that direction raised no symptom), and some strong entry of a direction
     with a symptom met (positive evidence: weak and '0' entries alone diagnose nothing)."""
@@ -146,13 +152,13 @@ def memory_degree(pos: Pattern, neg: Pattern, rl: tuple[Pattern, Pattern], st: t
     d = 1.0
     mm = mem_mus[0]
     if mm is not None:
-        for i, j in (pos if hit[0] else rl[0]):
+        for i, j in pos if hit[0] else rl[0]:
             m = mm[i][j]
             if m < d:
                 d = m
     mm = mem_mus[1]
     if mm is not None:
-        for i, j in (neg if hit[1] else rl[1]):
+        for i, j in neg if hit[1] else rl[1]:
             m = mm[i][j]
             if m < d:
                 d = m
@@ -171,7 +177,7 @@ def fit(pattern: Pattern, mus: Mus | None) -> tuple[float, int]:
     entries their membership, a weak entry half its 'not opposite' and half its 'same sign'
     membership, so a residual that stays normal fits a '0' better than a weak entry (a p_B
     offset leaves r_1/r_2 exactly normal where internal leakage would deflect them a little)."""
-    if mus is None:         # a direction not seen (long window): no fit
+    if mus is None:  # a direction not seen (long window): no fit
         return 0.0, 0
     s = 0.0
     for i, j in pattern:
@@ -185,8 +191,9 @@ def fit(pattern: Pattern, mus: Mus | None) -> tuple[float, int]:
     return s, len(pattern)
 
 
-def memory_fit(rule_pos: Pattern, rule_neg: Pattern, rl: tuple[Pattern, Pattern], mem_mus: "memory.Mus",
-               hit: Sequence[bool]) -> tuple[float, int]:
+def memory_fit(
+    rule_pos: Pattern, rule_neg: Pattern, rl: tuple[Pattern, Pattern], mem_mus: "memory.Mus", hit: Sequence[bool]
+) -> tuple[float, int]:
     """The fit of a class over both directions of a memory (relaxed where a direction raised no
     symptom, as in :func:`memory_degree`)."""
     a, na = fit(rule_pos if hit[0] else rl[0], mem_mus[0])

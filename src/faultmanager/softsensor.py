@@ -39,7 +39,7 @@ integrator at the end stops).
 
 
 class SoftSensor:
-    _held = False                          # class default: states pickled before the hold existed
+    _held = False  # class default: states pickled before the hold existed
 
     def __init__(self, T_0: float, d: int, stroke: float | None = None) -> None:
         self.T_0 = float(T_0)
@@ -47,9 +47,9 @@ class SoftSensor:
         if self.d < 0:
             raise ValueError("d must be >= 0")
         self.stroke = stroke
-        self.v = [0.0] * max(self.d, 1)    # ring of the last d velocity estimates
+        self.v = [0.0] * max(self.d, 1)  # ring of the last d velocity estimates
         self.vsum = 0.0
-        self.yr = [0.0] * (self.d + 1)     # ring of the last d+1 positions
+        self.yr = [0.0] * (self.d + 1)  # ring of the last d+1 positions
         self.k = 0
         self.active = False
         self.y_hat = 0.0
@@ -87,11 +87,11 @@ class SoftSensor:
         yr = self.yr
         yr[k % n] = y
         if k >= d:
-            y0 = yr[(k + 1) % n] + self.T_0 * self.vsum       # y(k - d) + T_0 sum v(k-d .. k-1)
+            y0 = yr[(k + 1) % n] + self.T_0 * self.vsum  # y(k - d) + T_0 sum v(k-d .. k-1)
         else:
-            y0 = yr[0] + self.T_0 * self.vsum                 # y(0) + T_0 sum v(0 .. k-1)
+            y0 = yr[0] + self.T_0 * self.vsum  # y(0) + T_0 sum v(0 .. k-1)
         if self._held:
-            y0 = self._y0 + self.T_0 * self._v_last           # held since a detection: y(k_det - d) + ...
+            y0 = self._y0 + self.T_0 * self._v_last  # held since a detection: y(k_det - d) + ...
         self._held = bool(hold)
         self._y0 = y0
         self.y_hat = self._clip(y0)
@@ -101,7 +101,7 @@ class SoftSensor:
                 self.vsum -= self.v[j]
             self.v[j] = v_hat
             self.vsum += v_hat
-            if j == d - 1:       # fresh sum once per turn: no round-off drift
+            if j == d - 1:  # fresh sum once per turn: no round-off drift
                 s = 0.0
                 for x in self.v:
                     s += x

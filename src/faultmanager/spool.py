@@ -19,9 +19,10 @@ The host gives u(k-1), the command that acted over the sample just ended, at
 sample k (Manager.step's ``u``): the model is propagated with it before it is
 compared with y_V(k).
 """
+
 from math import pi
 
-TYPE_CHECKING = False      # typing.TYPE_CHECKING without importing typing at run time
+TYPE_CHECKING = False  # typing.TYPE_CHECKING without importing typing at run time
 if TYPE_CHECKING:
     from .params import Params
 
@@ -33,17 +34,21 @@ def _expm2(a: list[list[float]], t: float) -> list[list[float]]:
     while norm > 0.5:
         norm *= 0.5
         n += 1
-    s = t / 2.0 ** n
+    s = t / 2.0**n
     m = [[a[0][0] * s, a[0][1] * s], [a[1][0] * s, a[1][1] * s]]
     e = [[1.0, 0.0], [0.0, 1.0]]
     term = [[1.0, 0.0], [0.0, 1.0]]
     for j in range(1, 20):
-        term = [[(term[0][0] * m[0][0] + term[0][1] * m[1][0]) / j, (term[0][0] * m[0][1] + term[0][1] * m[1][1]) / j],
-                [(term[1][0] * m[0][0] + term[1][1] * m[1][0]) / j, (term[1][0] * m[0][1] + term[1][1] * m[1][1]) / j]]
+        term = [
+            [(term[0][0] * m[0][0] + term[0][1] * m[1][0]) / j, (term[0][0] * m[0][1] + term[0][1] * m[1][1]) / j],
+            [(term[1][0] * m[0][0] + term[1][1] * m[1][0]) / j, (term[1][0] * m[0][1] + term[1][1] * m[1][1]) / j],
+        ]
         e = [[e[0][0] + term[0][0], e[0][1] + term[0][1]], [e[1][0] + term[1][0], e[1][1] + term[1][1]]]
     for _ in range(n):
-        e = [[e[0][0] * e[0][0] + e[0][1] * e[1][0], e[0][0] * e[0][1] + e[0][1] * e[1][1]],
-             [e[1][0] * e[0][0] + e[1][1] * e[1][0], e[1][0] * e[0][1] + e[1][1] * e[1][1]]]
+        e = [
+            [e[0][0] * e[0][0] + e[0][1] * e[1][0], e[0][0] * e[0][1] + e[0][1] * e[1][1]],
+            [e[1][0] * e[0][0] + e[1][1] * e[1][0], e[1][0] * e[0][1] + e[1][1] * e[1][1]],
+        ]
     return e
 
 
@@ -82,13 +87,13 @@ class SpoolResidual:
         """One sample: y_V(k) measured, u = u(k-1). Returns the symptom (-1, 0, +1) once the window
         has filled (0 before)."""
         x = self.x
-        if x is None:               # start at rest where the sensor says
+        if x is None:  # start at rest where the sensor says
             x = self.x = [y_V, 0.0]
         y0 = x[0]
         c = u if -1.0 <= u <= 1.0 else (1.0 if u > 1.0 else (-1.0 if u < -1.0 else 0.0))  # NaN -> 0
         c *= self.y_V_max
         a00, a01, a10, a11 = self._ad
-        e0 = x[0] - c               # x(k+1) = c + Ad (x(k) - (c, 0)) = Ad x(k) + Bd c
+        e0 = x[0] - c  # x(k+1) = c + Ad (x(k) - (c, 0)) = Ad x(k) + Bd c
         x[0] = c + a00 * e0 + a01 * x[1]
         x[1] = a10 * e0 + a11 * x[1]
         j = self.k % self.W
@@ -100,7 +105,7 @@ class SpoolResidual:
         self.dsum += dy - self.dring[j]
         self.ring[j] = e
         self.dring[j] = dy
-        if j == self.W - 1:         # fresh sums once per turn: no round-off drift
+        if j == self.W - 1:  # fresh sums once per turn: no round-off drift
             # plain loops, not sum(): Python 3.12's float sum() is compensated (other last bits)
             s = ds = 0.0
             for v in self.ring:

@@ -25,6 +25,7 @@ Everything here is a pure function of its arguments; the ones that fill
 lists do so in place (the diagnoser's preallocated lists, no allocation per
 sample).
 """
+
 from math import exp
 
 N_RES = 5
@@ -70,8 +71,7 @@ CHAMBER_A_RESIDUALS = (0, 1)
 CHAMBER_B_RESIDUALS = (2, 3)
 
 
-def all_stepped(r: list[float], r_prev: list[float], thr: list[float],
-                use: tuple[int, ...] = ALL_RESIDUALS) -> bool:
+def all_stepped(r: list[float], r_prev: list[float], thr: list[float], use: tuple[int, ...] = ALL_RESIDUALS) -> bool:
     """The signature of a step of y (docs/core.md, "Position sensor"): every residual of ``use``
     jumped within one sample by more than its threshold, all with the same sign and by the same
     amount within that threshold. An offset of y shows its whole size in one sample, and
@@ -131,8 +131,17 @@ def direction_of(run: int, settle: int) -> int:
     return -1
 
 
-def fuzzify(r: list[float], thr: list[float], zL: list[float] | None, one_dir: bool, w: float,
-            z: list[float], zm: list[float], mus: list[list[float]], sym: list[int]) -> tuple[bool, float, bool]:
+def fuzzify(
+    r: list[float],
+    thr: list[float],
+    zL: list[float] | None,
+    one_dir: bool,
+    w: float,
+    z: list[float],
+    zm: list[float],
+    mus: list[list[float]],
+    sym: list[int],
+) -> tuple[bool, float, bool]:
     """Fuzzify the five residuals; returns (any symptom, degree of fault_free, fused).
 
     In place: ``zm`` the short window's z_i = r_i / thr_i, ``z`` the fused deflection (the
@@ -180,8 +189,7 @@ def fuzzify(r: list[float], thr: list[float], zL: list[float] | None, one_dir: b
     return any_sym, ff, fused
 
 
-def equality_degree(r: list[float], smax: float, iw: float, rL: list[float] | None = None,
-                    smaxL: float = 1.0) -> float:
+def equality_degree(r: list[float], smax: float, iw: float, rL: list[float] | None = None, smaxL: float = 1.0) -> float:
     """Degree to which the five residuals are equal (the position sensor's signature, docs/core.md):
     1 - spread / bound fuzzified with the logistic of width 1/iw, where spread = max(r) - min(r)
     and ``smax`` its fault-free bound; with the long window, the smaller of its own degree and

@@ -13,13 +13,14 @@ table"). Three sources:
 * :func:`paper_table_undirected`: the paper's Table 1, the same row for both
   directions (reference and tests).
 """
+
 import functools
 import json
 import os
 
 from .classes import PAPER_TABLE, TABLE_CLASSES
 
-TYPE_CHECKING = False      # typing.TYPE_CHECKING without importing typing at run time
+TYPE_CHECKING = False  # typing.TYPE_CHECKING without importing typing at run time
 if TYPE_CHECKING:
     from .params import Params
 

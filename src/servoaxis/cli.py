@@ -5,6 +5,7 @@ The subcommand's module is imported only when that subcommand runs (``servoaxis
 stack). A command is ``(module, help)``: the module has ``add_arguments(parser)``
 and ``run(args)``; the simple commands are defined below in this module.
 """
+
 import argparse
 import importlib
 import sys
@@ -19,16 +20,23 @@ COMMANDS = {
     "report": (__name__ + ":report", "HTML report of a campaign results file"),
     "regression": (__name__ + ":regression", "re-run the reference scenarios and compare (or --update them)"),
     "bench": (__name__ + ":bench", "benchmarks: table on the terminal, out/bench/bench.json"),
-    "results": ("servoaxis.reports.results",
-                "markdown summary of a committed campaign (variants, envelope, never_harm) against its targets"),
-    "record": ("servoaxis.design.record",
-               "run a plant FMU in closed loop and write a recording to commission from"),
-    "commission": ("servoaxis.design.commission",
-                   "fit the FaultManager to an axis from recordings of its fault-free operation"),
-    "symptom-table": ("servoaxis.design.symptom_table",
-                      "derive the fault-symptom table by fault injection into the plant FMU"),
-    "controller-design": ("servoaxis.design.controller_design",
-                          "design the PositionController gains on the linearised plant"),
+    "results": (
+        "servoaxis.reports.results",
+        "markdown summary of a committed campaign (variants, envelope, never_harm) against its targets",
+    ),
+    "record": ("servoaxis.design.record", "run a plant FMU in closed loop and write a recording to commission from"),
+    "commission": (
+        "servoaxis.design.commission",
+        "fit the FaultManager to an axis from recordings of its fault-free operation",
+    ),
+    "symptom-table": (
+        "servoaxis.design.symptom_table",
+        "derive the fault-symptom table by fault injection into the plant FMU",
+    ),
+    "controller-design": (
+        "servoaxis.design.controller_design",
+        "design the PositionController gains on the linearised plant",
+    ),
 }
 
 
@@ -42,9 +50,12 @@ class _Simple:
 
 def _build_args(p):
     p.add_argument("--out", default="build/fmus", help="output folder (default build/fmus)")
-    p.add_argument("--commissioning", help="a commissioning file (servoaxis commission) to pack into "
-                                            "FaultManager.fmu instead of the project's; its geometry becomes the "
-                                            "geometry parameters' start values")
+    p.add_argument(
+        "--commissioning",
+        help="a commissioning file (servoaxis commission) to pack into "
+        "FaultManager.fmu instead of the project's; its geometry becomes the "
+        "geometry parameters' start values",
+    )
 
 
 def _build(args):
@@ -63,8 +74,11 @@ def _build(args):
 def _run_args(p):
     p.add_argument("scenario", help="scenario TOML (see scenarios/)")
     p.add_argument("--out", help="result file: CSV, or Parquet if it ends in .parquet (default out/<name>.csv)")
-    p.add_argument("--fault-manager", choices=["fmu", "core", "none"],
-                   help="run the FaultManager as FMU (default), as the core called directly, or not at all")
+    p.add_argument(
+        "--fault-manager",
+        choices=["fmu", "core", "none"],
+        help="run the FaultManager as FMU (default), as the core called directly, or not at all",
+    )
     p.add_argument("--stop-time", type=float, help="override the scenario's stop time [s]")
     p.add_argument("--fmu-dir", help="folder of the FMUs (default build/fmus)")
 
@@ -88,8 +102,11 @@ def _run(args):
 
 
 def _demo_args(p):
-    p.add_argument("--out", default="out/demo",
-                   help="output folder (default out/demo): paper.parquet (1 kHz), paper_100Hz.csv, figures, report")
+    p.add_argument(
+        "--out",
+        default="out/demo",
+        help="output folder (default out/demo): paper.parquet (1 kHz), paper_100Hz.csv, figures, report",
+    )
     p.add_argument("--fmu-dir", help="folder of the FMUs (default build/fmus)")
 
 
@@ -104,16 +121,25 @@ def _campaign_args(p):
     p.add_argument("--out", help="results file (default out/campaigns/<name>.csv); resumed if present")
     p.add_argument("--scheduler", help="dask.distributed scheduler address, e.g. tcp://HOST:PORT")
     p.add_argument("--workers", type=int, help="local worker processes (default: all cores)")
-    p.add_argument("--fault-manager", choices=["fmu", "core", "none"],
-                   help="override the spec's use_fault_manager (core: the core called directly, faster)")
+    p.add_argument(
+        "--fault-manager",
+        choices=["fmu", "core", "none"],
+        help="override the spec's use_fault_manager (core: the core called directly, faster)",
+    )
     p.add_argument("--fmu-dir", help="folder of the FMUs (default build/fmus)")
 
 
 def _campaign(args):
     from .campaigns import run_campaign_file
 
-    run_campaign_file(args.spec, out=args.out, scheduler=args.scheduler, workers=args.workers,
-                      fmu_dir=args.fmu_dir, use_fault_manager=args.fault_manager)
+    run_campaign_file(
+        args.spec,
+        out=args.out,
+        scheduler=args.scheduler,
+        workers=args.workers,
+        fmu_dir=args.fmu_dir,
+        use_fault_manager=args.fault_manager,
+    )
 
 
 def _report_args(p):
@@ -135,8 +161,9 @@ def _regression_args(p):
 def _regression(args):
     from .regression import main as regression_main
 
-    raise SystemExit(regression_main((["--update"] if args.update else [])
-                                     + (["--fmu-dir", args.fmu_dir] if args.fmu_dir else [])))
+    raise SystemExit(
+        regression_main((["--update"] if args.update else []) + (["--fmu-dir", args.fmu_dir] if args.fmu_dir else []))
+    )
 
 
 def _bench_args(p):
@@ -167,11 +194,14 @@ def _command(name):
 
 
 def _top_parser():
-    parser = argparse.ArgumentParser(prog="servoaxis", description=__doc__.splitlines()[0],
-                                     formatter_class=argparse.RawDescriptionHelpFormatter,
-                                     epilog="commands:\n"
-                                     + "\n".join(f"  {n:<18} {h}" for n, (_, h) in COMMANDS.items())
-                                     + "\n\n`servoaxis COMMAND --help` tells each command's options.")
+    parser = argparse.ArgumentParser(
+        prog="servoaxis",
+        description=__doc__.splitlines()[0],
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog="commands:\n"
+        + "\n".join(f"  {n:<18} {h}" for n, (_, h) in COMMANDS.items())
+        + "\n\n`servoaxis COMMAND --help` tells each command's options.",
+    )
     parser.add_argument("command", choices=list(COMMANDS), metavar="COMMAND")
     return parser
 

@@ -4,6 +4,7 @@ Every other module asks here instead of counting ``parents[N]`` from its own
 file. The root is the checkout this package was installed from (editable
 install, ``src/servoaxis/paths.py`` -> two levels up), or ``$SERVOAXIS_ROOT``.
 """
+
 import os
 from pathlib import Path
 

@@ -15,6 +15,7 @@ Update the references after an intended change of behaviour:
 
     servoaxis regression --update
 """
+
 import argparse
 from pathlib import Path
 
@@ -27,7 +28,7 @@ from .sim.master import Scenario, simulate
 SCENARIO_DIR = REGRESSION_SCENARIOS
 REFERENCE_DIR = REFERENCES
 DECIMATION = 40  # every 40th sample of T_0 = 1 ms: 25 Hz
-DY = 1e-3        # band: 0.1 % of the signal's range
+DY = 1e-3  # band: 0.1 % of the signal's range
 
 
 def scenarios():

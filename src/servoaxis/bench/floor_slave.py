@@ -12,6 +12,7 @@ round trip is what the FMI machinery costs before any fault management:
 * :class:`FloorSlave`: one input ``x``, one output ``y`` (the narrowest round
   trip: what one FMI call of each kind costs).
 """
+
 from .xmlslave import XmlSlave
 
 
@@ -40,7 +41,7 @@ class CopyInputs:
         self.bool = [False] * n_bool
 
     def step(self, *x):
-        self.real[0:len(x)] = x
+        self.real[0 : len(x)] = x
 
 
 class InterfaceFloorSlave(XmlSlave):
@@ -48,8 +49,7 @@ class InterfaceFloorSlave(XmlSlave):
 
     def _compile(self):
         outs = sorted((v for v in self._iface.variables if v.causality == "output"), key=lambda v: v.vr)
-        self.INPUT_ARGS = tuple(v.name for v in self._iface.variables
-                                if v.causality == "input" and v.type == "Real")
+        self.INPUT_ARGS = tuple(v.name for v in self._iface.variables if v.causality == "input" and v.type == "Real")
         lists = {"Real": "real", "Integer": "int", "Boolean": "bool"}
         count = dict.fromkeys(lists, 0)
         outputs = {}

@@ -10,6 +10,7 @@
 * :func:`step_times` records every single fmi2DoStep (for percentiles);
 * :func:`instances_step_us` steps N instances side by side.
 """
+
 import ctypes
 import shutil
 import statistics
@@ -67,15 +68,18 @@ def build_interface_floor(out_dir, xml_path=FAULTMANAGER_XML):
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     xml = Path(xml_path).read_text(encoding="utf-8")
-    for old, new in (('modelIdentifier="FaultManager"', 'modelIdentifier="BenchFloorFM"'),
-                     ('modelName="FaultManager"', 'modelName="BenchFloorFM"')):
+    for old, new in (
+        ('modelIdentifier="FaultManager"', 'modelIdentifier="BenchFloorFM"'),
+        ('modelName="FaultManager"', 'modelName="BenchFloorFM"'),
+    ):
         if old not in xml:
             raise ValueError(f"{xml_path}: no {old}")
         xml = xml.replace(old, new)
     path = out_dir / "BenchFloorFM.xml"
     path.write_text(xml, encoding="utf-8")
-    return pyfmu.build_python_fmu("BenchFloorFM", path, "floor_slave", "InterfaceFloorSlave", {}, out_dir,
-                                  facade_dir=FLOOR_DIR)
+    return pyfmu.build_python_fmu(
+        "BenchFloorFM", path, "floor_slave", "InterfaceFloorSlave", {}, out_dir, facade_dir=FLOOR_DIR
+    )
 
 
 class Instance:
@@ -89,10 +93,16 @@ class Instance:
         self.unzipdir = extract(str(fmu_path), tempfile.mkdtemp(prefix="bench_"))
         vr = {v.name: v.valueReference for v in md.modelVariables}
         self.ins = [vr[n] for n in inputs]
-        self.outs = {t: [v.valueReference for v in md.modelVariables if v.causality == "output" and v.type == t]
-                     for t in ("Real", "Integer", "Boolean")}
-        f = self.f = FMU2Slave(guid=md.guid, unzipDirectory=self.unzipdir,
-                               modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
+        self.outs = {
+            t: [v.valueReference for v in md.modelVariables if v.causality == "output" and v.type == t]
+            for t in ("Real", "Integer", "Boolean")
+        }
+        f = self.f = FMU2Slave(
+            guid=md.guid,
+            unzipDirectory=self.unzipdir,
+            modelIdentifier=md.coSimulation.modelIdentifier,
+            instanceName=name,
+        )
         f.instantiate()
         f.setupExperiment(startTime=0.0)
         f.enterInitializationMode()
@@ -107,6 +117,7 @@ class Instance:
             fn.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_size_t, value_type]
             fn.restype = ctypes.c_int
             return fn
+
         set_real, get_real = proto("fmi2SetReal"), proto("fmi2GetReal")
         get_int, get_bool = proto("fmi2GetInteger"), proto("fmi2GetBoolean")
         do = dll["fmi2DoStep"]
@@ -115,11 +126,20 @@ class Instance:
         vin = (ctypes.c_uint * len(self.ins))(*self.ins)
         xin = (ctypes.c_double * len(self.ins))()
         groups = []
-        for fn, t, ct in ((get_real, "Real", ctypes.c_double), (get_int, "Integer", ctypes.c_int),
-                          (get_bool, "Boolean", ctypes.c_int)):
+        for fn, t, ct in (
+            (get_real, "Real", ctypes.c_double),
+            (get_int, "Integer", ctypes.c_int),
+            (get_bool, "Boolean", ctypes.c_int),
+        ):
             if self.outs[t]:
-                groups.append((fn, (ctypes.c_uint * len(self.outs[t]))(*self.outs[t]), len(self.outs[t]),
-                               (ct * len(self.outs[t]))()))
+                groups.append(
+                    (
+                        fn,
+                        (ctypes.c_uint * len(self.outs[t]))(*self.outs[t]),
+                        len(self.outs[t]),
+                        (ct * len(self.outs[t]))(),
+                    )
+                )
         n_in = len(self.ins)
 
         def set_inputs(values):
@@ -135,12 +155,16 @@ class Instance:
             for fn, vr, n, buf in groups:
                 if fn(c, vr, n, buf) > 1:
                     raise RuntimeError("fmi2Get* failed")
+
         return set_inputs, do_step, get_outputs
 
     def fmpy(self):
         f, ins, outs = self.f, self.ins, self.outs
-        getters = [(g, outs[t]) for g, t in ((f.getReal, "Real"), (f.getInteger, "Integer"),
-                                             (f.getBoolean, "Boolean")) if outs[t]]
+        getters = [
+            (g, outs[t])
+            for g, t in ((f.getReal, "Real"), (f.getInteger, "Integer"), (f.getBoolean, "Boolean"))
+            if outs[t]
+        ]
 
         def set_inputs(values):
             f.setReal(ins, values)
@@ -148,6 +172,7 @@ class Instance:
         def get_outputs():
             for g, vr in getters:
                 g(vr)
+
         return set_inputs, f.doStep, get_outputs
 
     def free(self):
@@ -295,7 +320,7 @@ class realtime:
             return self
         try:
             libc = ctypes.CDLL(None, use_errno=True)
-            self._locked = libc.mlockall(3) == 0     # MCL_CURRENT | MCL_FUTURE
+            self._locked = libc.mlockall(3) == 0  # MCL_CURRENT | MCL_FUTURE
         except (OSError, AttributeError):
             self._locked = False
         return self
@@ -336,6 +361,7 @@ def percentiles(values):
 
     def q(p):
         return s[min(len(s) - 1, int(round(p * (len(s) - 1))))]
+
     return {"median": statistics.median(s), "p99": q(0.99), "p999": q(0.999), "max": s[-1]}
 
 
@@ -364,8 +390,10 @@ def build_old_fmu(work_dir, commit=OLD_COMMIT):
     src.mkdir(parents=True)
     archive = subprocess.run(["git", "-C", str(ROOT), "archive", commit], capture_output=True, check=True).stdout
     subprocess.run(["tar", "-x", "-C", str(src)], input=archive, check=True)
-    code = ("import sys; sys.path.insert(0, sys.argv[1]); from harness.fmubuild import pyfmu; "
-            "print(pyfmu.build_faultmanager(sys.argv[2]))")
+    code = (
+        "import sys; sys.path.insert(0, sys.argv[1]); from harness.fmubuild import pyfmu; "
+        "print(pyfmu.build_faultmanager(sys.argv[2]))"
+    )
     subprocess.run([sys.executable, "-c", code, str(src), str(out)], check=True, capture_output=True, cwd=src)
     return fmu
 
@@ -383,8 +411,20 @@ def c_host(work_dir):
     exe = work_dir / "fmu_c_host"
     src = PYRUNTIME / "fmu_c_host.c"
     if not exe.is_file() or exe.stat().st_mtime < src.stat().st_mtime:
-        subprocess.run([shutil.which("cc") or "gcc", "-std=gnu11", "-O2", f"-I{Path(fmpy.__file__).parent / 'c-code'}",
-                        str(src), "-o", str(exe), "-ldl", "-lm"], check=True)
+        subprocess.run(
+            [
+                shutil.which("cc") or "gcc",
+                "-std=gnu11",
+                "-O2",
+                f"-I{Path(fmpy.__file__).parent / 'c-code'}",
+                str(src),
+                "-o",
+                str(exe),
+                "-ldl",
+                "-lm",
+            ],
+            check=True,
+        )
     return exe
 
 
@@ -405,17 +445,20 @@ def cold_instantiate_ms(fmu_path, host, work_dir):
         for so in (d / "binaries" / "linux64").glob("*.so"):
             so.chmod(0o755)
         if host == "c":
-            r = subprocess.run(["env", "-i", str(c_host(work_dir)), str(d), "coldstart"], capture_output=True,
-                               text=True, timeout=120)
+            r = subprocess.run(
+                ["env", "-i", str(c_host(work_dir)), str(d), "coldstart"], capture_output=True, text=True, timeout=120
+            )
             line = next((x for x in r.stdout.splitlines() if x.startswith("coldstart_ms ")), None)
             if line is None:
                 raise RuntimeError(f"cold start in the C host failed: {r.stdout}{r.stderr}")
             return float(line.split()[1])
-        code = ("import sys, time\nfrom fmpy import read_model_description\nfrom fmpy.fmi2 import FMU2Slave\n"
-                "md = read_model_description(sys.argv[1] + '/modelDescription.xml')\nt0 = time.perf_counter()\n"
-                "f = FMU2Slave(guid=md.guid, unzipDirectory=sys.argv[1], modelIdentifier='FaultManager')\n"
-                "f.instantiate(); f.setupExperiment(startTime=0.0); f.enterInitializationMode(); "
-                "f.exitInitializationMode()\nprint('coldstart_ms', (time.perf_counter() - t0) * 1e3)\n")
+        code = (
+            "import sys, time\nfrom fmpy import read_model_description\nfrom fmpy.fmi2 import FMU2Slave\n"
+            "md = read_model_description(sys.argv[1] + '/modelDescription.xml')\nt0 = time.perf_counter()\n"
+            "f = FMU2Slave(guid=md.guid, unzipDirectory=sys.argv[1], modelIdentifier='FaultManager')\n"
+            "f.instantiate(); f.setupExperiment(startTime=0.0); f.enterInitializationMode(); "
+            "f.exitInitializationMode()\nprint('coldstart_ms', (time.perf_counter() - t0) * 1e3)\n"
+        )
         r = subprocess.run([sys.executable, "-c", code, str(d)], capture_output=True, text=True, timeout=120)
         line = next((x for x in r.stdout.splitlines() if x.startswith("coldstart_ms ")), None)
         if line is None:
@@ -427,6 +470,7 @@ def cold_instantiate_ms(fmu_path, host, work_dir):
 
 # ------------------------------------------------ instructions per step (deterministic)
 
+
 def _ir_child():
     """Child of :func:`instructions_per_step`: argv = kind ("core" or an FMU path), steps, sensors .npy."""
     import sys
@@ -434,7 +478,7 @@ def _ir_child():
     import numpy as np
 
     kind, steps, npy = sys.argv[1], int(sys.argv[2]), sys.argv[3]
-    rows = [tuple(float(x) for x in r) for r in np.load(npy)][:max(steps, 1)]
+    rows = [tuple(float(x) for x in r) for r in np.load(npy)][: max(steps, 1)]
     if kind == "core":
         from faultmanager import Manager, Params
 
@@ -470,13 +514,26 @@ def instructions_per_step(kind, sensors, steps=2000, work_dir=None):
     d = Path(tempfile.mkdtemp(prefix="ir_", dir=work_dir))
     try:
         npy = d / "sensors.npy"
-        np.save(npy, np.asarray(sensors)[:steps + 200])
+        np.save(npy, np.asarray(sensors)[: steps + 200])
         totals = []
         for n in (200, 200 + steps):
             out = d / f"cg.{n}"
-            subprocess.run([valgrind, "--tool=callgrind", f"--callgrind-out-file={out}", sys.executable, "-c",
-                            "from servoaxis.bench.fmu import _ir_child; _ir_child()", str(kind), str(n), str(npy)],
-                           check=True, capture_output=True, timeout=1800)
+            subprocess.run(
+                [
+                    valgrind,
+                    "--tool=callgrind",
+                    f"--callgrind-out-file={out}",
+                    sys.executable,
+                    "-c",
+                    "from servoaxis.bench.fmu import _ir_child; _ir_child()",
+                    str(kind),
+                    str(n),
+                    str(npy),
+                ],
+                check=True,
+                capture_output=True,
+                timeout=1800,
+            )
             m = re.search(rb"^summary:\s+(\d+)", out.read_bytes(), re.M)
             totals.append(int(m.group(1)))
         return (totals[1] - totals[0]) / steps

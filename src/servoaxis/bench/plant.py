@@ -8,6 +8,7 @@ same loop on PositionController.fmu (an almost empty doStep), i.e. the ctypes
 call overhead.  Reports the best of several repetitions (the machine is shared).
 Not a test: the numbers depend on the machine.
 """
+
 import argparse
 import json
 import shutil
@@ -23,8 +24,7 @@ def _slave(path):
 
     md = read_model_description(str(path))
     d = extract(str(path))
-    s = FMU2Slave(guid=md.guid, unzipDirectory=d, modelIdentifier=md.coSimulation.modelIdentifier,
-                  instanceName="bench")
+    s = FMU2Slave(guid=md.guid, unzipDirectory=d, modelIdentifier=md.coSimulation.modelIdentifier, instanceName="bench")
     s.instantiate()
     s.setupExperiment(startTime=0.0)
     s.enterInitializationMode()
@@ -69,8 +69,13 @@ def bench(fmu_dir: Path, steps: int = 20000, repeats: int = 5) -> dict:
             s.freeInstance()
         shutil.rmtree(pdir, ignore_errors=True)
         shutil.rmtree(cdir, ignore_errors=True)
-    return {"plant_step_us": (t_plant - t_base) * 1e6, "plant_step_with_call_us": t_plant * 1e6,
-            "call_overhead_us": t_base * 1e6, "steps": steps, "repeats": repeats}
+    return {
+        "plant_step_us": (t_plant - t_base) * 1e6,
+        "plant_step_with_call_us": t_plant * 1e6,
+        "call_overhead_us": t_base * 1e6,
+        "steps": steps,
+        "repeats": repeats,
+    }
 
 
 def main():
@@ -80,8 +85,10 @@ def main():
     ap.add_argument("--json")
     a = ap.parse_args()
     r = bench(Path(a.fmu_dir), a.steps)
-    print(f"HydraulicServoAxis: {r['plant_step_us']:.2f} us per 1 ms step "
-          f"({r['plant_step_with_call_us']:.2f} us incl. {r['call_overhead_us']:.2f} us ctypes call overhead)")
+    print(
+        f"HydraulicServoAxis: {r['plant_step_us']:.2f} us per 1 ms step "
+        f"({r['plant_step_with_call_us']:.2f} us incl. {r['call_overhead_us']:.2f} us ctypes call overhead)"
+    )
     if a.json:
         Path(a.json).write_text(json.dumps(r, indent=2))
 

@@ -4,6 +4,7 @@ Every figure is the median of repeated runs on this machine, and every
 comparison a ratio of figures measured in the same run. Results go to
 ``out/bench/bench.json`` and a table on the terminal.
 """
+
 import json
 import os
 import platform
@@ -27,15 +28,18 @@ def median_of(fn, repeats):
 
 def recorded_sensors(stop_time=10.0, fmu_dir=None):
     """Plant sensor signals of a fault-free closed-loop run (inputs to replay)."""
-    result = simulate(Scenario(stop_time=stop_time, trajectory=PAPER_TRAJECTORY, use_fault_manager="none",
-                               plant={"noise_seed": 1}), fmu_dir=fmu_dir, record=list(SENSORS))
+    result = simulate(
+        Scenario(stop_time=stop_time, trajectory=PAPER_TRAJECTORY, use_fault_manager="none", plant={"noise_seed": 1}),
+        fmu_dir=fmu_dir,
+        record=list(SENSORS),
+    )
     return np.column_stack([result[s] for s in SENSORS])
 
 
 def plant_step_us(fmu_dir, n=20000):
     """The plant FMU's fmi2DoStep at T_0 = 1 ms (valve held half open and reversing)."""
     plant = Slave(Path(fmu_dir) / "HydraulicServoAxis.fmu", "plant", {"noise_seed": 1})
-    (u_port, _), = plant.ports(["u"])
+    ((u_port, _),) = plant.ports(["u"])
     try:
         t0 = time.perf_counter()
         for k in range(n):
@@ -62,8 +66,9 @@ def core_step_us(sensors):
 
 def closed_loop(fmu_dir, mode="fmu", stop_time=20.0):
     """Wall time per step and real-time factor of the closed loop of three FMUs."""
-    scenario = Scenario(stop_time=stop_time, trajectory=PAPER_TRAJECTORY, use_fault_manager=mode,
-                        plant={"noise_seed": 1})
+    scenario = Scenario(
+        stop_time=stop_time, trajectory=PAPER_TRAJECTORY, use_fault_manager=mode, plant={"noise_seed": 1}
+    )
     t0 = time.perf_counter()
     result = simulate(scenario, fmu_dir=fmu_dir)
     wall = time.perf_counter() - t0
@@ -74,8 +79,11 @@ def _fm_xmlslave_classes():
     """The XmlSlave classes of the FaultManager FMUs loaded in this (Python) host."""
     import sys
 
-    return [m.XmlSlave for name, m in list(sys.modules.items())
-            if name.startswith("FaultManager_") and name.endswith("_pkg.xmlslave")]
+    return [
+        m.XmlSlave
+        for name, m in list(sys.modules.items())
+        if name.startswith("FaultManager_") and name.endswith("_pkg.xmlslave")
+    ]
 
 
 def campaign_runs_per_min(fmu_dir, workers, n_runs, stop_time, mode="fmu"):
@@ -84,14 +92,25 @@ def campaign_runs_per_min(fmu_dir, workers, n_runs, stop_time, mode="fmu"):
 
     from ..campaigns import run_campaign
 
-    spec = {"name": "bench", "seed": 0, "use_fault_manager": mode, "retries": 0,
-            "defaults": {"T_0": 1e-3, "trajectory": PAPER_TRAJECTORY},
-            "group": [{"name": "ff", "fault_free": True, "stop_time": stop_time,
-                       "temperatures_C": [40.0], "noise_seeds": list(range(1, n_runs + 1))}]}
+    spec = {
+        "name": "bench",
+        "seed": 0,
+        "use_fault_manager": mode,
+        "retries": 0,
+        "defaults": {"T_0": 1e-3, "trajectory": PAPER_TRAJECTORY},
+        "group": [
+            {
+                "name": "ff",
+                "fault_free": True,
+                "stop_time": stop_time,
+                "temperatures_C": [40.0],
+                "noise_seeds": list(range(1, n_runs + 1)),
+            }
+        ],
+    }
     with tempfile.TemporaryDirectory(prefix="bench_campaign_") as d:
         t0 = time.perf_counter()
-        run_campaign(spec, out=Path(d) / "bench.csv", workers=workers, fmu_dir=fmu_dir, progress=False,
-                     summary=False)
+        run_campaign(spec, out=Path(d) / "bench.csv", workers=workers, fmu_dir=fmu_dir, progress=False, summary=False)
         wall = time.perf_counter() - t0
     return n_runs / wall * 60.0
 
@@ -109,10 +128,15 @@ def selfcontained_vs_old(out, fm_path, sensors, rows, repeats, record, figures):
     old = bench_fmu.build_old_fmu(work / "old")
     floor = bench_fmu.build_interface_floor(out / "floor")
     ins = bench_fmu.INPUTS
-    record("sc_fmu_size_MB", fm_path.stat().st_size / 1e6, "MB",
-           "self-contained FaultManager.fmu, file size (target < 20)")
-    record("old_fmu_size_MB", old.stat().st_size / 1e6, "MB",
-           f"build-environment FaultManager.fmu ({bench_fmu.OLD_COMMIT}), file size (needs the .venv beside it)")
+    record(
+        "sc_fmu_size_MB", fm_path.stat().st_size / 1e6, "MB", "self-contained FaultManager.fmu, file size (target < 20)"
+    )
+    record(
+        "old_fmu_size_MB",
+        old.stat().st_size / 1e6,
+        "MB",
+        f"build-environment FaultManager.fmu ({bench_fmu.OLD_COMMIT}), file size (needs the .venv beside it)",
+    )
     keys = ("sc_cold_c", "old_cold_c", "sc_cold_py", "old_cold_py", "sc_rt", "old_rt", "core", "floor")
     series = {k: [] for k in keys}
     for _ in range(repeats):
@@ -125,33 +149,51 @@ def selfcontained_vs_old(out, fm_path, sensors, rows, repeats, record, figures):
         series["core"].append(core_step_us(sensors))
         series["floor"].append(bench_fmu.round_trip(floor, ins, rows, "raw"))
     m = {k: statistics.median(v) for k, v in series.items()}
-    what = {"sc_cold_c": ("ms", "self-contained FMU: fresh C host (env -i) to an initialised instance (target < 300)"),
-            "old_cold_c": ("ms", "old FMU: the same (starts the .venv's interpreter, imports numpy and scipy)"),
-            "sc_cold_py": ("ms", "self-contained FMU: instantiate + initialise in a fresh Python host (fmpy)"),
-            "old_cold_py": ("ms", "old FMU: the same"),
-            "sc_rt": ("us", "self-contained FMU round trip: set 7 + doStep + get all outputs, raw ctypes"),
-            "old_rt": ("us", "old FMU round trip, the same calls"),
-            "core": ("us", "the core's Manager.step, called directly"),
-            "floor": ("us", "floor: FaultManager's interface, inputs copied to outputs, same packaging, same calls")}
+    what = {
+        "sc_cold_c": ("ms", "self-contained FMU: fresh C host (env -i) to an initialised instance (target < 300)"),
+        "old_cold_c": ("ms", "old FMU: the same (starts the .venv's interpreter, imports numpy and scipy)"),
+        "sc_cold_py": ("ms", "self-contained FMU: instantiate + initialise in a fresh Python host (fmpy)"),
+        "old_cold_py": ("ms", "old FMU: the same"),
+        "sc_rt": ("us", "self-contained FMU round trip: set 7 + doStep + get all outputs, raw ctypes"),
+        "old_rt": ("us", "old FMU round trip, the same calls"),
+        "core": ("us", "the core's Manager.step, called directly"),
+        "floor": ("us", "floor: FaultManager's interface, inputs copied to outputs, same packaging, same calls"),
+    }
     for k, (unit, text) in what.items():
         record(f"{k}_{unit}", m[k], unit, text, series[k])
     record("sc_rt_over_old_rt", m["sc_rt"] / m["old_rt"], "x", "self-contained / old round trip (target <= 1.10)")
-    record("sc_rt_layer_over_floor", (m["sc_rt"] - m["core"]) / m["floor"], "x",
-           "(round trip - core) / floor (target <= 1.5)")
+    record(
+        "sc_rt_layer_over_floor",
+        (m["sc_rt"] - m["core"]) / m["floor"],
+        "x",
+        "(round trip - core) / floor (target <= 1.5)",
+    )
     # the same comparison in instructions (callgrind): independent of the machine's load, which
     # moves the wall-time figures above by tens of percent here (2 CPUs shared)
-    ir = {k: bench_fmu.instructions_per_step(p, sensors, work_dir=work)
-          for k, p in (("sc", fm_path), ("old", old), ("core", "core"), ("floor", floor))}
+    ir = {
+        k: bench_fmu.instructions_per_step(p, sensors, work_dir=work)
+        for k, p in (("sc", fm_path), ("old", old), ("core", "core"), ("floor", floor))
+    }
     if None not in ir.values():
-        for k, text in (("sc", "self-contained FMU round trip"), ("core", "the core's Manager.step"),
-                        ("old", "old FMU round trip (its own, older core)"), ("floor", "floor round trip")):
+        for k, text in (
+            ("sc", "self-contained FMU round trip"),
+            ("core", "the core's Manager.step"),
+            ("old", "old FMU round trip (its own, older core)"),
+            ("floor", "floor round trip"),
+        ):
             record(f"{k}_instructions_per_step", ir[k], "ins", f"{text}: instructions per step (callgrind)")
-        record("sc_layer_over_floor_instructions", (ir["sc"] - ir["core"]) / ir["floor"], "x",
-               "(round trip - core) / floor in instructions (the layer's own work; target <= 1.5)")
-    rows_ = [("FMU size [MB]", figures["sc_fmu_size_MB"]["value"], figures["old_fmu_size_MB"]["value"]),
-             ("cold instantiate, C host [ms]", m["sc_cold_c"], m["old_cold_c"]),
-             ("cold instantiate, Python host [ms]", m["sc_cold_py"], m["old_cold_py"]),
-             ("round trip per step [us]", m["sc_rt"], m["old_rt"])]
+        record(
+            "sc_layer_over_floor_instructions",
+            (ir["sc"] - ir["core"]) / ir["floor"],
+            "x",
+            "(round trip - core) / floor in instructions (the layer's own work; target <= 1.5)",
+        )
+    rows_ = [
+        ("FMU size [MB]", figures["sc_fmu_size_MB"]["value"], figures["old_fmu_size_MB"]["value"]),
+        ("cold instantiate, C host [ms]", m["sc_cold_c"], m["old_cold_c"]),
+        ("cold instantiate, Python host [ms]", m["sc_cold_py"], m["old_cold_py"]),
+        ("round trip per step [us]", m["sc_rt"], m["old_rt"]),
+    ]
     print(f"\n{'':36s} {'self-contained':>15s} {'old (' + bench_fmu.OLD_COMMIT + ')':>15s}")
     for label, a, b in rows_:
         print(f"{label:36s} {a:15.2f} {b:15.2f}")
@@ -198,37 +240,86 @@ def run_bench(out, quick=False, fmu_dir=None):
 
     med("plant_step_us", "us", "HydraulicServoAxis fmi2DoStep (1 ms)", lambda: plant_step_us(fmu_dir))
     med("core_step_us", "us", "FaultManager core, Manager.step, called directly", lambda: core_step_us(sensors))
-    med("fmu_raw_us", "us", "FaultManager.fmu set 7 + doStep + get all outputs, raw ctypes on fmpy's FMU2Slave",
-        lambda: bench_fmu.round_trip(fm_path, ins, rows, "raw"))
-    med("fmu_fmpy_us", "us", "the same through fmpy's setReal/doStep/getReal/getInteger/getBoolean",
-        lambda: bench_fmu.round_trip(fm_path, ins, rows, "fmpy"))
-    med("floor_raw_us", "us", "floor: FaultManager's modelDescription, inputs copied to outputs, same "
-        "packaging/shim, same calls, raw ctypes", lambda: bench_fmu.round_trip(floor_path, ins, rows, "raw"))
-    med("floor_fmpy_us", "us", "the floor through fmpy's convenience methods (the same call sequence as fmu_fmpy_us)",
-        lambda: bench_fmu.round_trip(floor_path, ins, rows, "fmpy"))
-    med("floor_narrow_raw_us", "us", "narrowest floor (y = x: set 1, doStep, get 1), raw ctypes",
-        lambda: bench_fmu.round_trip(narrow_path, ("x",), narrow_rows, "raw"))
-    med("floor_narrow_fmpy_us", "us", "narrowest floor through fmpy",
-        lambda: bench_fmu.round_trip(narrow_path, ("x",), narrow_rows, "fmpy"))
+    med(
+        "fmu_raw_us",
+        "us",
+        "FaultManager.fmu set 7 + doStep + get all outputs, raw ctypes on fmpy's FMU2Slave",
+        lambda: bench_fmu.round_trip(fm_path, ins, rows, "raw"),
+    )
+    med(
+        "fmu_fmpy_us",
+        "us",
+        "the same through fmpy's setReal/doStep/getReal/getInteger/getBoolean",
+        lambda: bench_fmu.round_trip(fm_path, ins, rows, "fmpy"),
+    )
+    med(
+        "floor_raw_us",
+        "us",
+        "floor: FaultManager's modelDescription, inputs copied to outputs, same packaging/shim, same calls, raw ctypes",
+        lambda: bench_fmu.round_trip(floor_path, ins, rows, "raw"),
+    )
+    med(
+        "floor_fmpy_us",
+        "us",
+        "the floor through fmpy's convenience methods (the same call sequence as fmu_fmpy_us)",
+        lambda: bench_fmu.round_trip(floor_path, ins, rows, "fmpy"),
+    )
+    med(
+        "floor_narrow_raw_us",
+        "us",
+        "narrowest floor (y = x: set 1, doStep, get 1), raw ctypes",
+        lambda: bench_fmu.round_trip(narrow_path, ("x",), narrow_rows, "raw"),
+    )
+    med(
+        "floor_narrow_fmpy_us",
+        "us",
+        "narrowest floor through fmpy",
+        lambda: bench_fmu.round_trip(narrow_path, ("x",), narrow_rows, "fmpy"),
+    )
     v = lambda k: figures[k]["value"]  # noqa: E731
-    record("fmu_over_floor_fmpy", v("fmu_fmpy_us") / v("floor_fmpy_us"), "x",
-           "FaultManager FMU / floor, same fmpy call sequence (target <= 6)")
+    record(
+        "fmu_over_floor_fmpy",
+        v("fmu_fmpy_us") / v("floor_fmpy_us"),
+        "x",
+        "FaultManager FMU / floor, same fmpy call sequence (target <= 6)",
+    )
     record("fmu_over_floor_raw", v("fmu_raw_us") / v("floor_raw_us"), "x", "FaultManager FMU / floor, raw calls")
-    record("fmu_over_floor_narrow_raw", v("fmu_raw_us") / v("floor_narrow_raw_us"), "x",
-           "FaultManager FMU / narrowest floor (y = x), raw calls")
+    record(
+        "fmu_over_floor_narrow_raw",
+        v("fmu_raw_us") / v("floor_narrow_raw_us"),
+        "x",
+        "FaultManager FMU / narrowest floor (y = x), raw calls",
+    )
     record("fmu_over_core", v("fmu_raw_us") / v("core_step_us"), "x", "FaultManager FMU raw / core called directly")
 
     stop = 10.0 if quick else 20.0
     for mode in ("none", "core", "fmu"):
         runs = [closed_loop(fmu_dir, mode, stop_time=stop) for _ in range(repeats)]
-        label = {"none": "plant + controller", "core": "plant + core + controller",
-                 "fmu": "plant + FaultManager.fmu + controller"}[mode]
-        record(f"closed_loop_{mode}_step_us", statistics.median(r[0] for r in runs), "us",
-               f"closed loop per step, {label}", [r[0] for r in runs])
-        record(f"closed_loop_{mode}_rtf", statistics.median(r[1] for r in runs), "x",
-               f"real-time factor, {label} (target >= 20 for fmu)", [r[1] for r in runs])
-    record("master_overhead_us", v("closed_loop_fmu_step_us") - v("fmu_raw_us") - v("plant_step_us"), "us",
-           "closed loop (fmu) - FaultManager FMU raw - plant doStep: controller + master")
+        label = {
+            "none": "plant + controller",
+            "core": "plant + core + controller",
+            "fmu": "plant + FaultManager.fmu + controller",
+        }[mode]
+        record(
+            f"closed_loop_{mode}_step_us",
+            statistics.median(r[0] for r in runs),
+            "us",
+            f"closed loop per step, {label}",
+            [r[0] for r in runs],
+        )
+        record(
+            f"closed_loop_{mode}_rtf",
+            statistics.median(r[1] for r in runs),
+            "x",
+            f"real-time factor, {label} (target >= 20 for fmu)",
+            [r[1] for r in runs],
+        )
+    record(
+        "master_overhead_us",
+        v("closed_loop_fmu_step_us") - v("fmu_raw_us") - v("plant_step_us"),
+        "us",
+        "closed loop (fmu) - FaultManager FMU raw - plant doStep: controller + master",
+    )
 
     # tail latency over a 10-minute simulated run (quick: 1 minute)
     # At SCHED_FIFO with memory locked where the system allows it (a test-bed host runs its 1 kHz
@@ -239,28 +330,49 @@ def run_bench(out, quick=False, fmu_dir=None):
         times = bench_fmu.step_times(fm_path, bench_fmu.INPUTS, rows, n_tail, **pause)
     pc = bench_fmu.percentiles(times)
     for k, val in pc.items():
-        record(f"tail_doStep_{k}_us", val, "us", f"FaultManager fmi2DoStep over {n_tail} steps, {k} "
-               f"({'SCHED_FIFO' if rt.active else 'default scheduling'}; targets p999 < 200, max < 1000)")
-    record("tail_doStep_over_1ms", sum(1 for x in times if x > 1000.0), "steps",
-           f"doSteps longer than 1 ms among the {n_tail}")
+        record(
+            f"tail_doStep_{k}_us",
+            val,
+            "us",
+            f"FaultManager fmi2DoStep over {n_tail} steps, {k} "
+            f"({'SCHED_FIFO' if rt.active else 'default scheduling'}; targets p999 < 200, max < 1000)",
+        )
+    record(
+        "tail_doStep_over_1ms",
+        sum(1 for x in times if x > 1000.0),
+        "steps",
+        f"doSteps longer than 1 ms among the {n_tail}",
+    )
     gap_s = 5.0 if quick else 30.0
     with bench_fmu.realtime():
         gap, gaps_over = bench_fmu.machine_gaps(gap_s, **pause)
-    record("machine_gap_max_us", gap, "us", f"longest stall of a busy loop over {gap_s:g} s, same scheduling "
-           "(the machine's own jitter floor)")
+    record(
+        "machine_gap_max_us",
+        gap,
+        "us",
+        f"longest stall of a busy loop over {gap_s:g} s, same scheduling (the machine's own jitter floor)",
+    )
     record("machine_gaps_over_1ms", gaps_over, "gaps", f"stalls > 1 ms of that loop in {gap_s:g} s")
     n_ref = 20000 if quick else 200000
     with bench_fmu.realtime():
         ref = bench_fmu.percentiles(bench_fmu.machine_work_times(n_ref, pc["median"], **pause))
-    record("machine_work_median_us", ref["median"], "us", f"a fixed pure-Python workload sized to the doStep "
-           f"median, {n_ref} times, same scheduling: median")
+    record(
+        "machine_work_median_us",
+        ref["median"],
+        "us",
+        f"a fixed pure-Python workload sized to the doStep median, {n_ref} times, same scheduling: median",
+    )
     record("machine_work_p999_us", ref["p999"], "us", "... its p99.9 (the machine's tail for a step of that length)")
     record("machine_work_max_us", ref["max"], "us", "... its max")
     minute = min(60000, n_tail // 2)
     record("first_minute_doStep_median_us", statistics.median(times[:minute]), "us", "median doStep, first minute")
     record("last_minute_doStep_median_us", statistics.median(times[-minute:]), "us", "median doStep, last minute")
-    record("last_over_first_minute", v("last_minute_doStep_median_us") / v("first_minute_doStep_median_us"), "x",
-           "growth over the run (1 = none)")
+    record(
+        "last_over_first_minute",
+        v("last_minute_doStep_median_us") / v("first_minute_doStep_median_us"),
+        "x",
+        "growth over the run (1 = none)",
+    )
     # the same with the collector left running inside the step (what the facade did before)
     n_cmp = 30000 if quick else 120000
     classes = _fm_xmlslave_classes()
@@ -275,40 +387,72 @@ def run_bench(out, quick=False, fmu_dir=None):
     pn = bench_fmu.percentiles(times[:n_cmp])
     for k in ("p999", "max"):
         record(f"tail_gc_in_step_{k}_us", pg[k], "us", f"doStep {k} over {n_cmp} steps, collector on in the step")
-        record(f"tail_gc_off_in_step_{k}_us", pn[k], "us", f"doStep {k}, first {n_cmp} steps, collector off in the step")
+        record(
+            f"tail_gc_off_in_step_{k}_us", pn[k], "us", f"doStep {k}, first {n_cmp} steps, collector off in the step"
+        )
 
     n_grow = 2000 if quick else 5000
     for n_inst in (1, 4, 16):
-        med(f"instances_{n_inst}_step_us", "us", f"FaultManager FMU raw per step and instance, {n_inst} instances",
-            lambda n_inst=n_inst: bench_fmu.instances_step_us(fm_path, bench_fmu.INPUTS, rows, n_inst, n_grow))
-    record("instances_16_over_1", v("instances_16_step_us") / v("instances_1_step_us"), "x",
-           "per-instance cost, 16 instances / 1")
+        med(
+            f"instances_{n_inst}_step_us",
+            "us",
+            f"FaultManager FMU raw per step and instance, {n_inst} instances",
+            lambda n_inst=n_inst: bench_fmu.instances_step_us(fm_path, bench_fmu.INPUTS, rows, n_inst, n_grow),
+        )
+    record(
+        "instances_16_over_1",
+        v("instances_16_step_us") / v("instances_1_step_us"),
+        "x",
+        "per-instance cost, 16 instances / 1",
+    )
 
     all_workers = os.cpu_count() or 1
     c_repeats = 1 if quick else 3
     n_runs, c_stop = (2 * all_workers, 3.0) if quick else (4 * all_workers, 5.0)
     one = [campaign_runs_per_min(fmu_dir, 1, n_runs, c_stop) for _ in range(c_repeats)]
-    record("campaign_1_worker_runs_per_min", statistics.median(one), "runs/min",
-           f"run_campaign, 1 worker, {n_runs} fault-free runs of {c_stop} s (fmu)", one)
+    record(
+        "campaign_1_worker_runs_per_min",
+        statistics.median(one),
+        "runs/min",
+        f"run_campaign, 1 worker, {n_runs} fault-free runs of {c_stop} s (fmu)",
+        one,
+    )
     many = [campaign_runs_per_min(fmu_dir, all_workers, n_runs, c_stop) for _ in range(c_repeats)]
-    record("campaign_all_workers_runs_per_min", statistics.median(many), "runs/min",
-           f"run_campaign, {all_workers} workers, same spec", many)
-    record("campaign_scaling_efficiency", v("campaign_all_workers_runs_per_min")
-           / (all_workers * v("campaign_1_worker_runs_per_min")), "x", f"throughput / ({all_workers} x one worker)")
+    record(
+        "campaign_all_workers_runs_per_min",
+        statistics.median(many),
+        "runs/min",
+        f"run_campaign, {all_workers} workers, same spec",
+        many,
+    )
+    record(
+        "campaign_scaling_efficiency",
+        v("campaign_all_workers_runs_per_min") / (all_workers * v("campaign_1_worker_runs_per_min")),
+        "x",
+        f"throughput / ({all_workers} x one worker)",
+    )
 
     load["after"] = os.getloadavg()
-    machine = {"python": platform.python_version(), "machine": platform.machine(),
-               "cpus": os.cpu_count(), "processor": platform.processor(), "loadavg": load}
-    notes = {"quick": quick, "wall_s": time.perf_counter() - t_start,
-             "tail_scheduling": ("SCHED_FIFO 50, mlockall" if rt.active else "default (SCHED_FIFO not permitted)")
-             + "; 30 ms untimed pause every 0.2 s",
-             "gc": "FaultManager.fmu: collector disabled inside each doStep (re-enabled after; nothing frozen)",
-             "old_fmu": "built from bbd1da7's sources (pythonfmu runtime) into build/bench/old"}
-    (out / "bench.json").write_text(json.dumps({"machine": machine, "repeats": repeats,
-                                                "figures": figures, "notes": notes}, indent=2))
+    machine = {
+        "python": platform.python_version(),
+        "machine": platform.machine(),
+        "cpus": os.cpu_count(),
+        "processor": platform.processor(),
+        "loadavg": load,
+    }
+    notes = {
+        "quick": quick,
+        "wall_s": time.perf_counter() - t_start,
+        "tail_scheduling": ("SCHED_FIFO 50, mlockall" if rt.active else "default (SCHED_FIFO not permitted)")
+        + "; 30 ms untimed pause every 0.2 s",
+        "gc": "FaultManager.fmu: collector disabled inside each doStep (re-enabled after; nothing frozen)",
+        "old_fmu": "built from bbd1da7's sources (pythonfmu runtime) into build/bench/old",
+    }
+    (out / "bench.json").write_text(
+        json.dumps({"machine": machine, "repeats": repeats, "figures": figures, "notes": notes}, indent=2)
+    )
     print(format_table(figures))
-    print(f"load average (1, 5, 15 min) before {load['before']}, after {load['after']}; "
-          f"{os.cpu_count()} CPUs")
+    print(f"load average (1, 5, 15 min) before {load['before']}, after {load['after']}; {os.cpu_count()} CPUs")
     print(f"written: {out / 'bench.json'}")
     return figures
 

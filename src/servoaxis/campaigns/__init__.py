@@ -65,6 +65,7 @@ Full scale: ``p_sensor_range`` (default 160e5 Pa) for p_S, p_P, p_A, p_B;
 ``stroke`` (0.3 m) for y; 1e-3 m (the spool travel) for y_V; 100 K for T_P
 (a span of 0 ... 100 degC of a typical fluid temperature transmitter).
 """
+
 from .results import COLUMNS, ResultsFile, read_results
 from .runner import run_campaign, run_campaign_file
 from .runs import execute, flatten, run_scenario, symptom_metrics
@@ -85,8 +86,32 @@ from .spec import (
 )
 from .summary import headline_text, isolation_correct, summarize, summary_markdown, write_summary
 
-__all__ = ["COLUMNS", "KIND_CODES", "KIND_NAMES", "PROCESS_CODES", "PROCESS_NAMES", "ResultsFile", "Run",
-           "SENSOR_CODES", "SENSOR_NAMES", "TABLE1_SENSORS", "execute", "expand", "fault_magnitude", "flatten",
-           "full_scale", "headline_text", "isolation_correct", "load_spec", "read_results", "run_campaign",
-           "run_campaign_file", "run_id_of", "run_scenario", "summarize", "summary_markdown", "symptom_metrics",
-           "write_summary"]
+__all__ = [
+    "COLUMNS",
+    "KIND_CODES",
+    "KIND_NAMES",
+    "PROCESS_CODES",
+    "PROCESS_NAMES",
+    "ResultsFile",
+    "Run",
+    "SENSOR_CODES",
+    "SENSOR_NAMES",
+    "TABLE1_SENSORS",
+    "execute",
+    "expand",
+    "fault_magnitude",
+    "flatten",
+    "full_scale",
+    "headline_text",
+    "isolation_correct",
+    "load_spec",
+    "read_results",
+    "run_campaign",
+    "run_campaign_file",
+    "run_id_of",
+    "run_scenario",
+    "summarize",
+    "summary_markdown",
+    "symptom_metrics",
+    "write_summary",
+]

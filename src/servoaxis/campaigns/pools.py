@@ -1,4 +1,5 @@
 """Where the runs execute: local worker processes (a dead worker costs only its run) or dask.distributed."""
+
 import multiprocessing
 import signal
 import time
@@ -20,7 +21,7 @@ def _worker_loop(conn):
         row = execute(*task)
         try:
             conn.send(row)
-        except (BrokenPipeError, OSError):   # the campaign is gone: nothing to report to
+        except (BrokenPipeError, OSError):  # the campaign is gone: nothing to report to
             return
 
 
@@ -169,9 +170,16 @@ def _run_dask(scheduler, items, on_result, ship_fmus, fmu_dir, run_function):
         def submit(key):
             attempt[key] = attempt.get(key, 0) + 1
             run_id, scenario = items[key]
-            return client.submit(execute, run_function, run_id, scenario, target,
-                                 key=f"servoaxis-run-{run_id}-{attempt[key]}-{time.time_ns()}",
-                                 pure=False, retries=0)
+            return client.submit(
+                execute,
+                run_function,
+                run_id,
+                scenario,
+                target,
+                key=f"servoaxis-run-{run_id}-{attempt[key]}-{time.time_ns()}",
+                pure=False,
+                retries=0,
+            )
 
         futures = {}
         for key in items:

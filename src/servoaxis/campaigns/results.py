@@ -1,4 +1,5 @@
 """The results file of a campaign: an append-only CSV of run rows that survives being killed."""
+
 import csv
 import os
 from pathlib import Path
@@ -6,16 +7,38 @@ from pathlib import Path
 from .spec import PARAM_COLUMNS
 
 METRIC_COLUMNS = [
-    "duration", "onset", "expected", "tracking_rms", "false_alarm_time", "false_alarms",
-    "fault_free_time", "detected", "detection_delay", "isolation_delay", "diagnosed", "switch_time",
-    "y_C_error_1s", "y_C_error_10s", "y_C_error_50s", "y_C_error_60s", "y_C_rms_10s",
-    "symptoms_detection", "symptoms_isolation", "direction_isolation",
+    "duration",
+    "onset",
+    "expected",
+    "tracking_rms",
+    "false_alarm_time",
+    "false_alarms",
+    "fault_free_time",
+    "detected",
+    "detection_delay",
+    "isolation_delay",
+    "diagnosed",
+    "switch_time",
+    "y_C_error_1s",
+    "y_C_error_10s",
+    "y_C_error_50s",
+    "y_C_error_60s",
+    "y_C_rms_10s",
+    "symptoms_detection",
+    "symptoms_isolation",
+    "direction_isolation",
 ]
 BOOK_COLUMNS = ["status", "error", "attempts", "wall_time", "host", "finished"]
 COLUMNS = PARAM_COLUMNS + METRIC_COLUMNS + BOOK_COLUMNS
 #: columns that hold strings which pandas would otherwise read as numbers
-STRING_COLUMNS = {"symptoms_detection": str, "symptoms_isolation": str, "direction_isolation": str, "error": str,
-                  "diagnosed": str, "expected": str}
+STRING_COLUMNS = {
+    "symptoms_detection": str,
+    "symptoms_isolation": str,
+    "direction_isolation": str,
+    "error": str,
+    "diagnosed": str,
+    "expected": str,
+}
 
 
 class ResultsFile:
@@ -38,7 +61,7 @@ class ResultsFile:
             self._lock.close()
             raise RuntimeError(f"another campaign is writing {self.path}") from None
         self.header = list(COLUMNS)
-        self.done = {}          # run_id -> status
+        self.done = {}  # run_id -> status
         if self.path.exists() and self.path.stat().st_size > 0:
             self._repair()
             with open(self.path, newline="") as f:

@@ -1,4 +1,5 @@
 """Run (or resume) a campaign: expand the spec, skip what the results file has, run the rest, summarise."""
+
 import json
 import os
 import signal
@@ -13,9 +14,21 @@ from .spec import expand, load_spec
 from .summary import headline_text, write_summary
 
 
-def run_campaign(spec, out=None, scheduler=None, workers=None, fmu_dir=None, run_function=None,
-                 retries=None, timeout=None, progress=True, retry_failed=False, ship_fmus=None,
-                 summary=True, limit=None):
+def run_campaign(
+    spec,
+    out=None,
+    scheduler=None,
+    workers=None,
+    fmu_dir=None,
+    run_function=None,
+    retries=None,
+    timeout=None,
+    progress=True,
+    retry_failed=False,
+    ship_fmus=None,
+    summary=True,
+    limit=None,
+):
     """Run (or resume) the campaign ``spec`` (dict or TOML path); returns the results path.
 
     ``out``: results CSV (default out/campaigns/<name>.csv), appended to and
@@ -42,8 +55,12 @@ def run_campaign(spec, out=None, scheduler=None, workers=None, fmu_dir=None, run
     todo = [r for r in runs if r.run_id not in skip]
     if limit is not None:
         todo = todo[:limit]
-    rec = _Recorder(results, {r.run_id: r for r in todo}, retries,
-                    _progress_bar(name, len(runs), len(runs) - len(todo)) if progress else None)
+    rec = _Recorder(
+        results,
+        {r.run_id: r for r in todo},
+        retries,
+        _progress_bar(name, len(runs), len(runs) - len(todo)) if progress else None,
+    )
     t0 = time.perf_counter()
     try:
         if todo and scheduler is None:
@@ -57,8 +74,10 @@ def run_campaign(spec, out=None, scheduler=None, workers=None, fmu_dir=None, run
             rec.bar.close()
     elapsed = time.perf_counter() - t0
     if progress and todo:
-        print(f"{name}: {len(todo)} runs in {elapsed:.1f} s ({len(todo) / elapsed * 60:.1f} runs/min), "
-              f"{rec.failed} failed; results: {out}")
+        print(
+            f"{name}: {len(todo)} runs in {elapsed:.1f} s ({len(todo) / elapsed * 60:.1f} runs/min), "
+            f"{rec.failed} failed; results: {out}"
+        )
     if summary:
         paths = write_summary(out)
         if progress:
@@ -116,10 +135,11 @@ def _run_local(todo, record, run_function, fmu_dir, workers, timeout):
     previous = _terminate_as_exit()
     try:
         payload = {r.run_id: (run_function, r.run_id, r.scenario, fmu_dir) for r in todo}
-        pool.run(list(payload.items()), lambda k, row, err: (k, payload[k]) if record(k, row, err) else None,
-                 timeout=timeout)
+        pool.run(
+            list(payload.items()), lambda k, row, err: (k, payload[k]) if record(k, row, err) else None, timeout=timeout
+        )
     except BaseException:
-        pool.close(kill=True)     # Ctrl-C / SIGTERM: runs in progress are lost, nothing else
+        pool.close(kill=True)  # Ctrl-C / SIGTERM: runs in progress are lost, nothing else
         raise
     else:
         pool.close()
@@ -138,12 +158,10 @@ def _import(path):
     return getattr(importlib.import_module(module), name)
 
 
-def run_campaign_file(spec, out=None, scheduler=None, workers=None, fmu_dir=None, use_fault_manager=None,
-                      **kwargs):
+def run_campaign_file(spec, out=None, scheduler=None, workers=None, fmu_dir=None, use_fault_manager=None, **kwargs):
     """The ``servoaxis campaign SPEC.toml`` entry point; ``use_fault_manager``
     overrides the spec's default ("fmu", "core" or "none")."""
     spec = load_spec(spec)
     if use_fault_manager:
         spec["use_fault_manager"] = use_fault_manager
-    return run_campaign(spec, out=out, scheduler=scheduler, workers=workers, fmu_dir=fmu_dir,
-                        **kwargs)
+    return run_campaign(spec, out=out, scheduler=scheduler, workers=workers, fmu_dir=fmu_dir, **kwargs)

@@ -1,4 +1,5 @@
 """One run of a campaign, in a worker: simulate a scenario and return its metrics as a flat row."""
+
 import hashlib
 import os
 import socket
@@ -36,8 +37,7 @@ def symptom_metrics(result, plant):
     idx = np.flatnonzero(after & (cls > 0) & (cls != 99))
     out["symptoms_isolation"] = _pattern(sym[idx[0]]) if idx.size else None
     if "y_V" in names:
-        out["direction_isolation"] = (None if not idx.size else
-                                      "pos" if result["y_V"][idx[0]] > 0 else "neg")
+        out["direction_isolation"] = None if not idx.size else "pos" if result["y_V"][idx[0]] > 0 else "neg"
     return out
 
 
@@ -51,7 +51,7 @@ def run_scenario(scenario, fmu_dir=None):
     scenario = dict(scenario)
     compare = scenario.pop("compare_without", False)
     sc = Scenario.from_dict(scenario)
-    result = simulate(sc, fmu_dir=fmu_dir, reuse=True)   # a worker's FMU instances, reset between runs
+    result = simulate(sc, fmu_dir=fmu_dir, reuse=True)  # a worker's FMU instances, reset between runs
     names = class_names() if sc.use_fault_manager != "none" else None
     m = run_metrics(result, sc.plant, names)
     m.update(symptom_metrics(result, sc.plant))

@@ -2,6 +2,7 @@
 
 See the package docstring (:mod:`servoaxis.campaigns`) for the spec format.
 """
+
 import hashlib
 import json
 import math
@@ -25,18 +26,39 @@ TABLE1_SENSORS = ("p_S", "p_P", "p_A", "p_B", "y")
 AMBIGUOUS = ({"supply_line_congestion", "internal_leakage"},)
 
 #: fixed full-scale spans of the sensors not given by plant parameters
-T_P_SPAN = 100.0      # K
-Y_V_SPAN = 1e-3       # m
+T_P_SPAN = 100.0  # K
+Y_V_SPAN = 1e-3  # m
 DEFAULT_P_RANGE = 160e5
 DEFAULT_STROKE = 0.3
 
 PARAM_COLUMNS = [
-    "run_id", "group", "label", "fault_sensor", "fault_sensor_name", "fault_kind", "fault_kind_name",
-    "fault_fs", "fault_sign", "fault_magnitude", "fault_time", "process_fault", "process_fault_name",
-    "process_fault_magnitude", "process_fault_time", "temperature_C", "T_P_start", "trajectory",
-    "noise_seed", "stop_time", "T_0", "use_fault_manager", "fault_manager", "scenario",
+    "run_id",
+    "group",
+    "label",
+    "fault_sensor",
+    "fault_sensor_name",
+    "fault_kind",
+    "fault_kind_name",
+    "fault_fs",
+    "fault_sign",
+    "fault_magnitude",
+    "fault_time",
+    "process_fault",
+    "process_fault_name",
+    "process_fault_magnitude",
+    "process_fault_time",
+    "temperature_C",
+    "T_P_start",
+    "trajectory",
+    "noise_seed",
+    "stop_time",
+    "T_0",
+    "use_fault_manager",
+    "fault_manager",
+    "scenario",
 ]
 #: metrics of servoaxis.sim.metrics.run_metrics (others are added as columns when they appear)
+
 
 def load_spec(path):
     """Read a campaign TOML; ``name`` defaults to the file stem."""
@@ -147,8 +169,7 @@ def _faults(group):
     for p in _codes(group.get("process_faults"), PROCESS_CODES, "process fault"):
         faults.append({"type": "process", "process": p})
     if not faults:
-        raise ValueError(f"group {group.get('name')!r} has no fault axis "
-                         "(fault_free, sensors or process_faults)")
+        raise ValueError(f"group {group.get('name')!r} has no fault axis (fault_free, sensors or process_faults)")
     return faults
 
 
@@ -199,8 +220,9 @@ def _sample_points(group, seed):
     faults = _faults(group)
     for _ in range(n):
         fault = faults[int(rng.integers(len(faults)))]
-        point = {key: _draw(rng, group.get(key, default), integer=(key == "noise_seeds"))
-                 for key, default in _AXES.items()}
+        point = {
+            key: _draw(rng, group.get(key, default), integer=(key == "noise_seeds")) for key, default in _AXES.items()
+        }
         yield fault, point
 
 
@@ -216,8 +238,13 @@ def _make_run(spec, group, fault, point):
     plant = _merge(defaults.get("plant"), spec.get("plant"), group.get("plant"))
     fm = _merge(defaults.get("fault_manager"), spec.get("fault_manager"), group.get("fault_manager"))
     controller = _merge(defaults.get("controller"), spec.get("controller"), group.get("controller"))
-    trajectory = _trajectory(point["trajectories"] or group.get("trajectory") or spec.get("trajectory")
-                             or defaults.get("trajectory") or {"kind": "sine"})
+    trajectory = _trajectory(
+        point["trajectories"]
+        or group.get("trajectory")
+        or spec.get("trajectory")
+        or defaults.get("trajectory")
+        or {"kind": "sine"}
+    )
     load = point["loads"] or group.get("load") or spec.get("load") or defaults.get("load")
     stop_time = float(group.get("stop_time", spec.get("stop_time", defaults.get("stop_time", 20.0))))
     T_0 = float(group.get("T_0", spec.get("T_0", defaults.get("T_0", 1e-3))))
@@ -227,11 +254,27 @@ def _make_run(spec, group, fault, point):
     temperature = float(point["temperatures_C"])
     plant["T_P_start"] = 273.15 + temperature
     plant["noise_seed"] = int(point["noise_seeds"])
-    p = {"group": group["name"], "fault_sensor": 0, "fault_kind": 0, "fault_fs": None, "fault_sign": None,
-         "fault_magnitude": None, "fault_time": None, "process_fault": 0, "process_fault_magnitude": None,
-         "process_fault_time": None}
-    for key in ("fault_sensor", "fault_kind", "fault_magnitude", "fault_time", "process_fault",
-                "process_fault_magnitude", "process_fault_time"):
+    p = {
+        "group": group["name"],
+        "fault_sensor": 0,
+        "fault_kind": 0,
+        "fault_fs": None,
+        "fault_sign": None,
+        "fault_magnitude": None,
+        "fault_time": None,
+        "process_fault": 0,
+        "process_fault_magnitude": None,
+        "process_fault_time": None,
+    }
+    for key in (
+        "fault_sensor",
+        "fault_kind",
+        "fault_magnitude",
+        "fault_time",
+        "process_fault",
+        "process_fault_magnitude",
+        "process_fault_time",
+    ):
         plant.pop(key, None)
     if fault["type"] == "sensor":
         s, k = fault["sensor"], fault["kind"]
@@ -239,38 +282,67 @@ def _make_run(spec, group, fault, point):
         fs = float(point["magnitudes_fs"]) if k not in (4, 5) else None
         sign = (1 if float(point["signs"]) >= 0 else -1) if k in (1, 2, 3) else None
         magnitude = fault_magnitude(k, fs or 0.0, sign or 1, full_scale(name, plant), drift_time)
-        plant.update(fault_sensor=s, fault_kind=k, fault_magnitude=magnitude,
-                     fault_time=float(point["fault_times"]))
-        p.update(fault_sensor=s, fault_kind=k, fault_fs=fs, fault_sign=sign, fault_magnitude=magnitude,
-                 fault_time=float(point["fault_times"]))
+        plant.update(fault_sensor=s, fault_kind=k, fault_magnitude=magnitude, fault_time=float(point["fault_times"]))
+        p.update(
+            fault_sensor=s,
+            fault_kind=k,
+            fault_fs=fs,
+            fault_sign=sign,
+            fault_magnitude=magnitude,
+            fault_time=float(point["fault_times"]),
+        )
         label = f"{name} {KIND_NAMES[k]}"
         if fs is not None:
             label += f" {'' if sign is None else '+' if sign > 0 else '-'}{fs * 100:g}%FS"
     elif fault["type"] == "process":
         pf = fault["process"]
-        plant.update(process_fault=pf, process_fault_magnitude=float(point["process_magnitudes"]),
-                     process_fault_time=float(point["fault_times"]))
-        p.update(process_fault=pf, process_fault_magnitude=float(point["process_magnitudes"]),
-                 process_fault_time=float(point["fault_times"]))
+        plant.update(
+            process_fault=pf,
+            process_fault_magnitude=float(point["process_magnitudes"]),
+            process_fault_time=float(point["fault_times"]),
+        )
+        p.update(
+            process_fault=pf,
+            process_fault_magnitude=float(point["process_magnitudes"]),
+            process_fault_time=float(point["fault_times"]),
+        )
         label = f"{PROCESS_NAMES[pf]} {float(point['process_magnitudes']):g}"
     else:
         label = "fault free"
 
-    scenario = _clean({"stop_time": stop_time, "T_0": T_0, "trajectory": trajectory, "plant": plant,
-                       "fault_manager": fm, "controller": controller, "use_fault_manager": mode})
-    if load:                      # only then: the ids of runs without a load stay what they were
+    scenario = _clean(
+        {
+            "stop_time": stop_time,
+            "T_0": T_0,
+            "trajectory": trajectory,
+            "plant": plant,
+            "fault_manager": fm,
+            "controller": controller,
+            "use_fault_manager": mode,
+        }
+    )
+    if load:  # only then: the ids of runs without a load stay what they were
         scenario["load"] = _clean(dict(load))
     if group.get("compare_without", spec.get("compare_without")):
         scenario["compare_without"] = True
     rid = run_id_of(scenario)
     scenario["name"] = rid
-    p.update(run_id=rid, label=label,
-             fault_sensor_name=SENSOR_NAMES.get(p["fault_sensor"], ""),
-             fault_kind_name=KIND_NAMES.get(p["fault_kind"], ""),
-             process_fault_name=PROCESS_NAMES.get(p["process_fault"], ""),
-             temperature_C=temperature, T_P_start=plant["T_P_start"], trajectory=canonical(trajectory),
-             noise_seed=plant["noise_seed"], stop_time=stop_time, T_0=T_0, use_fault_manager=mode,
-             fault_manager=canonical(fm), scenario=canonical(scenario))
+    p.update(
+        run_id=rid,
+        label=label,
+        fault_sensor_name=SENSOR_NAMES.get(p["fault_sensor"], ""),
+        fault_kind_name=KIND_NAMES.get(p["fault_kind"], ""),
+        process_fault_name=PROCESS_NAMES.get(p["process_fault"], ""),
+        temperature_C=temperature,
+        T_P_start=plant["T_P_start"],
+        trajectory=canonical(trajectory),
+        noise_seed=plant["noise_seed"],
+        stop_time=stop_time,
+        T_0=T_0,
+        use_fault_manager=mode,
+        fault_manager=canonical(fm),
+        scenario=canonical(scenario),
+    )
     return Run(rid, _clean({k: p[k] for k in PARAM_COLUMNS}), scenario)
 
 

@@ -1,4 +1,5 @@
 """The summary of a results file: false alarms, detection, isolation, soft sensor, the acceptance criteria."""
+
 import json
 import math
 import os
@@ -24,8 +25,13 @@ def _stats(values):
     v = np.asarray([x for x in values if _num(x) is not None], dtype=float)
     if not v.size:
         return {"n": 0, "mean": None, "median": None, "p95": None, "max": None}
-    return {"n": int(v.size), "mean": float(v.mean()), "median": float(np.median(v)),
-            "p95": float(np.percentile(v, 95)), "max": float(v.max())}
+    return {
+        "n": int(v.size),
+        "mean": float(v.mean()),
+        "median": float(np.median(v)),
+        "p95": float(np.percentile(v, 95)),
+        "max": float(v.max()),
+    }
 
 
 def _max_by_trajectory(rows, key):
@@ -60,9 +66,12 @@ def isolation_correct(expected, diagnosed, strict=False):
     if expected == diagnosed:
         return True
     if expected.endswith("_fault"):
-        sensor = expected[:-len("_fault")]
-        return (diagnosed.startswith(sensor + "_offset_") or diagnosed == sensor + "_invalid"
-                or diagnosed.startswith(sensor + "_suspect_"))
+        sensor = expected[: -len("_fault")]
+        return (
+            diagnosed.startswith(sensor + "_offset_")
+            or diagnosed == sensor + "_invalid"
+            or diagnosed.startswith(sensor + "_suspect_")
+        )
     if not strict:
         return any({expected, diagnosed} <= pair for pair in AMBIGUOUS)
     return False
@@ -72,8 +81,7 @@ def table1_fault(row):
     """Does the run inject a fault of the paper's Table 1 (an offset on its sensors, a process fault)?"""
     if int(_num(row.get("process_fault")) or 0):
         return True
-    return (int(_num(row.get("fault_kind")) or 0) == 1
-            and row.get("fault_sensor_name") in TABLE1_SENSORS)
+    return int(_num(row.get("fault_kind")) or 0) == 1 and row.get("fault_sensor_name") in TABLE1_SENSORS
 
 
 def _text(v):
@@ -91,11 +99,16 @@ def summarize(results, rate_threshold=0.95, headline_fs=0.01):
     rows = df.to_dict("records")
     ok = [r for r in rows if r.get("status") == "ok"]
     failed = [r for r in rows if r.get("status") != "ok"]
-    s = {"runs": len(rows), "ok": len(ok), "failed": len(failed),
-         "failed_runs": [{"run_id": r["run_id"], "label": _text(r.get("label")), "error": _text(r.get("error"))}
-                         for r in failed[:50]],
-         "wall_time_total_s": float(np.nansum([_num(r.get("wall_time")) or 0.0 for r in rows])),
-         "simulated_time_total_s": float(np.nansum([_num(r.get("duration")) or 0.0 for r in ok]))}
+    s = {
+        "runs": len(rows),
+        "ok": len(ok),
+        "failed": len(failed),
+        "failed_runs": [
+            {"run_id": r["run_id"], "label": _text(r.get("label")), "error": _text(r.get("error"))} for r in failed[:50]
+        ],
+        "wall_time_total_s": float(np.nansum([_num(r.get("wall_time")) or 0.0 for r in rows])),
+        "simulated_time_total_s": float(np.nansum([_num(r.get("duration")) or 0.0 for r in ok])),
+    }
     with_fm = [r for r in ok if _num(r.get("fault_free_time")) is not None]
     s["runs_with_fault_manager"] = len(with_fm)
     free = [r for r in with_fm if r.get("expected") == "fault_free"]
@@ -105,10 +118,15 @@ def summarize(results, rate_threshold=0.95, headline_fs=0.01):
     curves = _detection_vs_magnitude(faulty)
     s["detection_vs_magnitude"] = curves
     s["smallest_detectable_fs"] = {
-        sensor: {"both_signs": _smallest(pts, "rate", rate_threshold), "pos": _smallest(pts, "rate_pos", rate_threshold),
-                 "neg": _smallest(pts, "rate_neg", rate_threshold),
-                 "isolated": _smallest(pts, "isolated_rate", rate_threshold), "tested": [p["fs"] for p in pts]}
-        for sensor, pts in curves.items()}
+        sensor: {
+            "both_signs": _smallest(pts, "rate", rate_threshold),
+            "pos": _smallest(pts, "rate_pos", rate_threshold),
+            "neg": _smallest(pts, "rate_neg", rate_threshold),
+            "isolated": _smallest(pts, "isolated_rate", rate_threshold),
+            "tested": [p["fs"] for p in pts],
+        }
+        for sensor, pts in curves.items()
+    }
     s["rate_threshold"] = rate_threshold
     s["isolation"] = _isolation(faulty)
     s["soft_sensor"] = _soft_sensor(with_fm, faulty)
@@ -120,23 +138,33 @@ def _false_alarms(subset):
     hours = sum(_num(r["fault_free_time"]) or 0.0 for r in subset) / 3600.0
     count = int(sum(_num(r.get("false_alarms")) or 0 for r in subset))
     atime = sum(_num(r.get("false_alarm_time")) or 0.0 for r in subset)
-    return {"runs": len(subset), "runs_with_alarm": sum(1 for r in subset if (_num(r.get("false_alarms")) or 0) > 0),
-            "count": count, "fault_free_hours": hours, "alarm_time_s": atime,
-            "alarms_per_hour": count / hours if hours else None,
-            "alarm_time_per_hour_s": atime / hours if hours else None,
-            "runs_listed": [r["run_id"] for r in subset if (_num(r.get("false_alarms")) or 0) > 0][:20]}
+    return {
+        "runs": len(subset),
+        "runs_with_alarm": sum(1 for r in subset if (_num(r.get("false_alarms")) or 0) > 0),
+        "count": count,
+        "fault_free_hours": hours,
+        "alarm_time_s": atime,
+        "alarms_per_hour": count / hours if hours else None,
+        "alarm_time_per_hour_s": atime / hours if hours else None,
+        "runs_listed": [r["run_id"] for r in subset if (_num(r.get("false_alarms")) or 0) > 0][:20],
+    }
 
 
 def _detection_per_class(faulty):
     per_class = {}
     for r in faulty:
         per_class.setdefault(r["expected"], []).append(r)
-    return {cls: {"runs": len(rs), "detected": sum(_flag(r.get("detected")) for r in rs),
-                  "rate": sum(_flag(r.get("detected")) for r in rs) / len(rs),
-                  "isolated_correct": sum(isolation_correct(cls, r.get("diagnosed")) for r in rs),
-                  "detection_delay_s": _stats(r.get("detection_delay") for r in rs),
-                  "isolation_delay_s": _stats(r.get("isolation_delay") for r in rs)}
-            for cls, rs in sorted(per_class.items())}
+    return {
+        cls: {
+            "runs": len(rs),
+            "detected": sum(_flag(r.get("detected")) for r in rs),
+            "rate": sum(_flag(r.get("detected")) for r in rs) / len(rs),
+            "isolated_correct": sum(isolation_correct(cls, r.get("diagnosed")) for r in rs),
+            "detection_delay_s": _stats(r.get("detection_delay") for r in rs),
+            "isolation_delay_s": _stats(r.get("isolation_delay") for r in rs),
+        }
+        for cls, rs in sorted(per_class.items())
+    }
 
 
 def _rate(sub, f=lambda r: _flag(r.get("detected"))):
@@ -155,12 +183,19 @@ def _detection_vs_magnitude(faulty):
     for (sensor, fs), rs in sorted(by_mag.items()):
         pos = [r for r in rs if (_num(r.get("fault_sign")) or 1) > 0]
         neg = [r for r in rs if (_num(r.get("fault_sign")) or 1) < 0]
-        curves.setdefault(sensor, []).append({
-            "fs": fs, "runs": len(rs), "detected": sum(_flag(r.get("detected")) for r in rs),
-            "rate": _rate(rs), "rate_pos": _rate(pos), "rate_neg": _rate(neg),
-            "isolated_rate": _rate(rs, lambda r: isolation_correct(r["expected"], r.get("diagnosed"))),
-            "isolated_rate_strict": _rate(rs, lambda r: isolation_correct(r["expected"], r.get("diagnosed"), True)),
-            "detection_delay_median_s": _stats(r.get("detection_delay") for r in rs)["median"]})
+        curves.setdefault(sensor, []).append(
+            {
+                "fs": fs,
+                "runs": len(rs),
+                "detected": sum(_flag(r.get("detected")) for r in rs),
+                "rate": _rate(rs),
+                "rate_pos": _rate(pos),
+                "rate_neg": _rate(neg),
+                "isolated_rate": _rate(rs, lambda r: isolation_correct(r["expected"], r.get("diagnosed"))),
+                "isolated_rate_strict": _rate(rs, lambda r: isolation_correct(r["expected"], r.get("diagnosed"), True)),
+                "detection_delay_median_s": _stats(r.get("detection_delay") for r in rs)["median"],
+            }
+        )
     return curves
 
 
@@ -188,13 +223,20 @@ def _isolation(faulty):
     t1 = [r for r in detected if table1_fault(r)]
 
     def frac(sub, strict):
-        return sum(isolation_correct(r["expected"], r.get("diagnosed"), strict) for r in sub) / len(sub) if sub else None
+        return (
+            sum(isolation_correct(r["expected"], r.get("diagnosed"), strict) for r in sub) / len(sub) if sub else None
+        )
 
-    return {"confusion": {k: dict(sorted(v.items())) for k, v in sorted(matrix.items())},
-            "ambiguous_pairs": [sorted(p) for p in AMBIGUOUS],
-            "detected_runs": len(detected), "table1_detected_runs": len(t1),
-            "correct_rate_table1": frac(t1, False), "correct_rate_table1_strict": frac(t1, True),
-            "correct_rate_all": frac(detected, False), "correct_rate_all_strict": frac(detected, True)}
+    return {
+        "confusion": {k: dict(sorted(v.items())) for k, v in sorted(matrix.items())},
+        "ambiguous_pairs": [sorted(p) for p in AMBIGUOUS],
+        "detected_runs": len(detected),
+        "table1_detected_runs": len(t1),
+        "correct_rate_table1": frac(t1, False),
+        "correct_rate_table1_strict": frac(t1, True),
+        "correct_rate_all": frac(detected, False),
+        "correct_rate_all_strict": frac(detected, True),
+    }
 
 
 def _soft_sensor(with_fm, faulty):
@@ -205,20 +247,30 @@ def _soft_sensor(with_fm, faulty):
     keys = ("y_C_error_1s", "y_C_error_10s", "y_C_error_60s", "y_C_rms_10s")
     y_faults = [r for r in faulty if int(_num(r.get("fault_sensor")) or 0) == 7]
     rms = [_num(r.get("y_C_rms_10s")) for r in y_runs if _num(r.get("y_C_rms_10s")) is not None]
-    return {"y_fault_runs": len(y_faults), "switched": len(y_runs),
-            "spurious_switches": len(other), "spurious_switch_runs": [r["run_id"] for r in other][:20],
-            **{k + "_m": _stats(r.get(k) for r in y_runs) for k in keys},
-            "rms_10s_under_1mm": sum(v < 1e-3 for v in rms), "rms_10s_evaluated": len(rms),
-            "rms_10s_max_by_trajectory_m": _max_by_trajectory(y_runs, "y_C_rms_10s")}
+    return {
+        "y_fault_runs": len(y_faults),
+        "switched": len(y_runs),
+        "spurious_switches": len(other),
+        "spurious_switch_runs": [r["run_id"] for r in other][:20],
+        **{k + "_m": _stats(r.get(k) for r in y_runs) for k in keys},
+        "rms_10s_under_1mm": sum(v < 1e-3 for v in rms),
+        "rms_10s_evaluated": len(rms),
+        "rms_10s_max_by_trajectory_m": _max_by_trajectory(y_runs, "y_C_rms_10s"),
+    }
 
 
 def _criteria(s, curves, rate_threshold, headline_fs):
     """The acceptance criteria of the full campaign (issue 5), each with value, target, pass."""
     ffr = s["false_alarms"]["fault_free_runs"]
-    crit = [{"criterion": "zero false alarms in fault-free runs",
-             "value": ffr["count"], "target": 0,
-             "pass": (ffr["count"] == 0) if ffr["runs"] else None,
-             "note": f"{ffr['runs']} fault-free runs, {ffr['fault_free_hours']:.3g} h"}]
+    crit = [
+        {
+            "criterion": "zero false alarms in fault-free runs",
+            "value": ffr["count"],
+            "target": 0,
+            "pass": (ffr["count"] == 0) if ffr["runs"] else None,
+            "note": f"{ffr['runs']} fault-free runs, {ffr['fault_free_hours']:.3g} h",
+        }
+    ]
     worst, missing = None, []
     for sensor in TABLE1_SENSORS:
         pts = [p for p in curves.get(sensor, []) if abs(p["fs"] - headline_fs) < 1e-9]
@@ -227,24 +279,39 @@ def _criteria(s, curves, rate_threshold, headline_fs):
             continue
         if worst is None or pts[0]["rate"] < worst[1]:
             worst = (sensor, pts[0]["rate"])
-    crit.append({"criterion": f"{headline_fs * 100:g} %-of-FS offsets detected on every Table 1 sensor",
-                 "value": None if worst is None else worst[1], "target": f">= {rate_threshold:g}",
-                 "pass": None if (worst is None or missing) else worst[1] >= rate_threshold,
-                 "note": ("lowest: " + worst[0] if worst else "")
-                 + (f"; not tested: {', '.join(missing)}" if missing else "")})
+    crit.append(
+        {
+            "criterion": f"{headline_fs * 100:g} %-of-FS offsets detected on every Table 1 sensor",
+            "value": None if worst is None else worst[1],
+            "target": f">= {rate_threshold:g}",
+            "pass": None if (worst is None or missing) else worst[1] >= rate_threshold,
+            "note": ("lowest: " + worst[0] if worst else "")
+            + (f"; not tested: {', '.join(missing)}" if missing else ""),
+        }
+    )
     iso = s["isolation"]["correct_rate_table1"]
-    crit.append({"criterion": "correct isolation of detected Table 1 faults (ambiguity pair counted)",
-                 "value": iso, "target": f">= {rate_threshold:g}",
-                 "pass": None if iso is None else iso >= rate_threshold,
-                 "note": f"strict: {_fmt(s['isolation']['correct_rate_table1_strict'])}"})
+    crit.append(
+        {
+            "criterion": "correct isolation of detected Table 1 faults (ambiguity pair counted)",
+            "value": iso,
+            "target": f">= {rate_threshold:g}",
+            "pass": None if iso is None else iso >= rate_threshold,
+            "note": f"strict: {_fmt(s['isolation']['correct_rate_table1_strict'])}",
+        }
+    )
     soft = s["soft_sensor"]
     mx = soft["y_C_rms_10s_m"]["max"]
     unjudged = soft["switched"] - soft["rms_10s_evaluated"]
-    crit.append({"criterion": "soft-sensor error RMS over 10 s after the switch < 1 mm (worst run)",
-                 "value": mx, "target": "< 0.001 m", "pass": None if mx is None else mx < 1e-3,
-                 "note": f"{soft['rms_10s_under_1mm']}/{soft['rms_10s_evaluated']} runs under 1 mm"
-                         + (f"; {unjudged} switches less than 10 s before the run's end not evaluated"
-                            if unjudged > 0 else "")})
+    crit.append(
+        {
+            "criterion": "soft-sensor error RMS over 10 s after the switch < 1 mm (worst run)",
+            "value": mx,
+            "target": "< 0.001 m",
+            "pass": None if mx is None else mx < 1e-3,
+            "note": f"{soft['rms_10s_under_1mm']}/{soft['rms_10s_evaluated']} runs under 1 mm"
+            + (f"; {unjudged} switches less than 10 s before the run's end not evaluated" if unjudged > 0 else ""),
+        }
+    )
     return crit
 
 
@@ -284,67 +351,164 @@ def headline_text(s):
 
 def summary_markdown(s, title="Campaign summary"):
     """The summary as a markdown page (for docs/results/)."""
-    md = [f"# {title}", "",
-          f"{s['runs']} runs ({s['ok']} ok, {s['failed']} failed); {s['runs_with_fault_manager']} with a "
-          f"FaultManager; {s['simulated_time_total_s'] / 3600:.3g} h simulated in "
-          f"{s['wall_time_total_s'] / 3600:.3g} h of worker time.", "",
-          "## Acceptance criteria (issue 5)", ""]
-    md.append(_md_table(["criterion", "value", "target", "result", "note"],
-                        [[c["criterion"], _fmt(c["value"]), c["target"],
-                          {True: "pass", False: "**FAIL**", None: "not measured"}[c["pass"]], c["note"]]
-                         for c in s["criteria"]]))
+    md = [
+        f"# {title}",
+        "",
+        f"{s['runs']} runs ({s['ok']} ok, {s['failed']} failed); {s['runs_with_fault_manager']} with a "
+        f"FaultManager; {s['simulated_time_total_s'] / 3600:.3g} h simulated in "
+        f"{s['wall_time_total_s'] / 3600:.3g} h of worker time.",
+        "",
+        "## Acceptance criteria (issue 5)",
+        "",
+    ]
+    md.append(
+        _md_table(
+            ["criterion", "value", "target", "result", "note"],
+            [
+                [
+                    c["criterion"],
+                    _fmt(c["value"]),
+                    c["target"],
+                    {True: "pass", False: "**FAIL**", None: "not measured"}[c["pass"]],
+                    c["note"],
+                ]
+                for c in s["criteria"]
+            ],
+        )
+    )
     md += ["", "## False alarms", ""]
-    md.append(_md_table(["operation", "runs", "runs with alarm", "alarms", "hours", "alarms/h", "alarm time s/h"],
-                        [[k.replace("_", " "), v["runs"], v["runs_with_alarm"], v["count"],
-                          f"{v['fault_free_hours']:.3g}", _fmt(v["alarms_per_hour"]),
-                          _fmt(v["alarm_time_per_hour_s"])] for k, v in s["false_alarms"].items()]))
-    md += ["", "## Detection per class", "",
-           "Delays in ms (median / 95th percentile / max) from the onset."]
-    md.append(_md_table(["expected class", "runs", "detected", "rate", "isolated correctly",
-                         "detection delay", "isolation delay"],
-                        [[k, v["runs"], v["detected"], _pct(v["rate"]), v["isolated_correct"],
-                          " / ".join(_ms(v["detection_delay_s"][q]) for q in ("median", "p95", "max")),
-                          " / ".join(_ms(v["isolation_delay_s"][q]) for q in ("median", "p95", "max"))]
-                         for k, v in s["detection_per_class"].items()]))
-    md += ["", "## Detection rate against offset magnitude", "",
-           f"Smallest detectable offset: the smallest tested magnitude (fraction of full scale) detected in "
-           f">= {100 * s['rate_threshold']:g} % of runs there and at every larger tested magnitude."]
-    md.append(_md_table(["sensor", "both signs", "+", "-", "detected and isolated", "tested (% FS)"],
-                        [[k, _pct(v["both_signs"]), _pct(v["pos"]), _pct(v["neg"]), _pct(v["isolated"]),
-                          ", ".join(f"{100 * f:g}" for f in v["tested"])]
-                         for k, v in s["smallest_detectable_fs"].items()]))
+    md.append(
+        _md_table(
+            ["operation", "runs", "runs with alarm", "alarms", "hours", "alarms/h", "alarm time s/h"],
+            [
+                [
+                    k.replace("_", " "),
+                    v["runs"],
+                    v["runs_with_alarm"],
+                    v["count"],
+                    f"{v['fault_free_hours']:.3g}",
+                    _fmt(v["alarms_per_hour"]),
+                    _fmt(v["alarm_time_per_hour_s"]),
+                ]
+                for k, v in s["false_alarms"].items()
+            ],
+        )
+    )
+    md += ["", "## Detection per class", "", "Delays in ms (median / 95th percentile / max) from the onset."]
+    md.append(
+        _md_table(
+            ["expected class", "runs", "detected", "rate", "isolated correctly", "detection delay", "isolation delay"],
+            [
+                [
+                    k,
+                    v["runs"],
+                    v["detected"],
+                    _pct(v["rate"]),
+                    v["isolated_correct"],
+                    " / ".join(_ms(v["detection_delay_s"][q]) for q in ("median", "p95", "max")),
+                    " / ".join(_ms(v["isolation_delay_s"][q]) for q in ("median", "p95", "max")),
+                ]
+                for k, v in s["detection_per_class"].items()
+            ],
+        )
+    )
+    md += [
+        "",
+        "## Detection rate against offset magnitude",
+        "",
+        f"Smallest detectable offset: the smallest tested magnitude (fraction of full scale) detected in "
+        f">= {100 * s['rate_threshold']:g} % of runs there and at every larger tested magnitude.",
+    ]
+    md.append(
+        _md_table(
+            ["sensor", "both signs", "+", "-", "detected and isolated", "tested (% FS)"],
+            [
+                [
+                    k,
+                    _pct(v["both_signs"]),
+                    _pct(v["pos"]),
+                    _pct(v["neg"]),
+                    _pct(v["isolated"]),
+                    ", ".join(f"{100 * f:g}" for f in v["tested"]),
+                ]
+                for k, v in s["smallest_detectable_fs"].items()
+            ],
+        )
+    )
     for sensor, pts in s["detection_vs_magnitude"].items():
         md += ["", f"### {sensor}", ""]
-        md.append(_md_table(["% FS", "runs", "detected", "+", "-", "isolated", "isolated strict", "median delay ms"],
-                            [[f"{100 * p['fs']:g}", p["runs"], _pct(p["rate"]), _pct(p["rate_pos"]),
-                              _pct(p["rate_neg"]), _pct(p["isolated_rate"]), _pct(p["isolated_rate_strict"]),
-                              _ms(p["detection_delay_median_s"])] for p in pts]))
+        md.append(
+            _md_table(
+                ["% FS", "runs", "detected", "+", "-", "isolated", "isolated strict", "median delay ms"],
+                [
+                    [
+                        f"{100 * p['fs']:g}",
+                        p["runs"],
+                        _pct(p["rate"]),
+                        _pct(p["rate_pos"]),
+                        _pct(p["rate_neg"]),
+                        _pct(p["isolated_rate"]),
+                        _pct(p["isolated_rate_strict"]),
+                        _ms(p["detection_delay_median_s"]),
+                    ]
+                    for p in pts
+                ],
+            )
+        )
     iso = s["isolation"]
-    md += ["", "## Isolation", "",
-           f"Correct isolation of detected Table 1 faults: {_pct(iso['correct_rate_table1'])} "
-           f"(strict {_pct(iso['correct_rate_table1_strict'])}); of all detected faults: "
-           f"{_pct(iso['correct_rate_all'])} (strict {_pct(iso['correct_rate_all_strict'])}). "
-           "The paper's Table 1 gives supply_line_congestion and internal_leakage the same symptoms; "
-           "the lenient figure counts either for the other. Other fault kinds than offsets count as "
-           "correct when an offset class or the <sensor>_invalid class of the same sensor is diagnosed.", ""]
+    md += [
+        "",
+        "## Isolation",
+        "",
+        f"Correct isolation of detected Table 1 faults: {_pct(iso['correct_rate_table1'])} "
+        f"(strict {_pct(iso['correct_rate_table1_strict'])}); of all detected faults: "
+        f"{_pct(iso['correct_rate_all'])} (strict {_pct(iso['correct_rate_all_strict'])}). "
+        "The paper's Table 1 gives supply_line_congestion and internal_leakage the same symptoms; "
+        "the lenient figure counts either for the other. Other fault kinds than offsets count as "
+        "correct when an offset class or the <sensor>_invalid class of the same sensor is diagnosed.",
+        "",
+    ]
     diag = sorted({d for row in iso["confusion"].values() for d in row})
-    md.append(_md_table(["expected \\ diagnosed"] + diag,
-                        [[e] + [row.get(d, "") for d in diag] for e, row in iso["confusion"].items()]))
+    md.append(
+        _md_table(
+            ["expected \\ diagnosed"] + diag,
+            [[e] + [row.get(d, "") for d in diag] for e, row in iso["confusion"].items()],
+        )
+    )
     ss = s["soft_sensor"]
-    md += ["", "## Soft sensor after the switch", "",
-           f"{ss['switched']} switches in {ss['y_fault_runs']} runs with a position-sensor fault; "
-           f"{ss['spurious_switches']} switches in runs without one. |y_C - y_true| in mm:", ""]
-    md.append(_md_table(["figure", "runs", "mean", "median", "95th pct", "max"],
-                        [[k, ss[k + "_m"]["n"]] + [_mm(ss[k + "_m"][q]) for q in ("mean", "median", "p95", "max")]
-                         for k in ("y_C_error_1s", "y_C_error_10s", "y_C_error_60s", "y_C_rms_10s")]))
+    md += [
+        "",
+        "## Soft sensor after the switch",
+        "",
+        f"{ss['switched']} switches in {ss['y_fault_runs']} runs with a position-sensor fault; "
+        f"{ss['spurious_switches']} switches in runs without one. |y_C - y_true| in mm:",
+        "",
+    ]
+    md.append(
+        _md_table(
+            ["figure", "runs", "mean", "median", "95th pct", "max"],
+            [
+                [k, ss[k + "_m"]["n"]] + [_mm(ss[k + "_m"][q]) for q in ("mean", "median", "p95", "max")]
+                for k in ("y_C_error_1s", "y_C_error_10s", "y_C_error_60s", "y_C_rms_10s")
+            ],
+        )
+    )
     by_traj = ss.get("rms_10s_max_by_trajectory_m") or {}
     if by_traj:
-        md += ["", "Worst RMS over the 10 s after the switch, per trajectory: "
-               + ", ".join(f"{k} {_mm(v)} mm" for k, v in by_traj.items()) + "."]
+        md += [
+            "",
+            "Worst RMS over the 10 s after the switch, per trajectory: "
+            + ", ".join(f"{k} {_mm(v)} mm" for k, v in by_traj.items())
+            + ".",
+        ]
     if s["failed_runs"]:
         md += ["", "## Failed runs", ""]
-        md.append(_md_table(["run_id", "run", "error"],
-                            [[r["run_id"], r["label"], str(r["error"]).replace("|", "/")] for r in s["failed_runs"]]))
+        md.append(
+            _md_table(
+                ["run_id", "run", "error"],
+                [[r["run_id"], r["label"], str(r["error"]).replace("|", "/")] for r in s["failed_runs"]],
+            )
+        )
     return "\n".join(md) + "\n"
 
 

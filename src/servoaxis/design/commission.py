@@ -28,6 +28,7 @@ The result is written atomically (a reader never sees a half-finished file),
 with an HTML report beside it on request. The axis's geometry comes from a
 small TOML file (:data:`GEOMETRY_KEYS`) taken from its data sheet.
 """
+
 import argparse
 import datetime
 import json
@@ -51,10 +52,10 @@ from .recording import RecordingError
 
 #: keys of a geometry file [m, m3, Pa] and what they set
 GEOMETRY_KEYS = ("d_piston", "d_rod", "stroke", "V_0A", "V_0B", "p_sensor_range", "y_V_max")
-CHUNK = 3.0                  # [s] fit/validation chunks (pattern FIT_PATTERN): every segment of a
-                             # recording gives both parts, and a chunk holds several long windows
+CHUNK = 3.0  # [s] fit/validation chunks (pattern FIT_PATTERN): every segment of a
+# recording gives both parts, and a chunk holds several long windows
 FIT_PATTERN = (True, True, False)
-GROUP_TOLERANCE = 8.0        # [K] recordings whose mean T_P lie closer form one parameter set
+GROUP_TOLERANCE = 8.0  # [K] recordings whose mean T_P lie closer form one parameter set
 #: [Pa] windows with a chamber pressure below this stay out of the fit and the thresholds: the air then
 #: dominates the compressibility and an overrunning load cavitates the chamber (no flow balance holds);
 #: the envelope's p_chamber_min keeps operation there outside the commissioned region
@@ -76,8 +77,10 @@ def load_geometry(path=None) -> dict:
         data = tomllib.load(f)
     unknown = sorted(set(data) - set(GEOMETRY_KEYS))
     if unknown:
-        raise RecordingError(f"{path}: unknown key(s) {', '.join(unknown)}; a geometry file has "
-                             f"{', '.join(GEOMETRY_KEYS)} (SI units: m, m3, Pa)")
+        raise RecordingError(
+            f"{path}: unknown key(s) {', '.join(unknown)}; a geometry file has "
+            f"{', '.join(GEOMETRY_KEYS)} (SI units: m, m3, Pa)"
+        )
     for k, v in data.items():
         if not (isinstance(v, (int, float)) and v > 0):
             raise RecordingError(f"{path}: {k} = {v!r} must be a positive number (SI units)")
@@ -218,25 +221,37 @@ def commission(recordings, geometry=None, out=None, report=None, margin=None, ve
     _say(verbose, f"spool overlap x0 = {x0 * 1e6:.2f} um, edge transition dp_lam = {dp_lam / 1e5:.2f} bar")
     sets_T, sets_theta, fit_rms = [], [], []
     for g in groups:
-        theta, rms = parity_fit.fit_theta([parity_fit.windowed(r, params, x0, fit_masks[id(r)], dp_lam=dp_lam)
-                                           for r in g])
+        theta, rms = parity_fit.fit_theta(
+            [parity_fit.windowed(r, params, x0, fit_masks[id(r)], dp_lam=dp_lam) for r in g]
+        )
         T_fit = float(np.mean(np.concatenate([r["T_P"][fit_masks[id(r)]] for r in g])))
         sets_T.append(T_fit)
         sets_theta.append(theta)
         fit_rms.append(rms)
-        _say(verbose, f"set at {T_fit - 273.15:.1f} degC ({len(g)} recording(s)): fit rms [um] "
-             + " ".join(f"{1e6 * v:.1f}" for v in rms))
+        _say(
+            verbose,
+            f"set at {T_fit - 273.15:.1f} degC ({len(g)} recording(s)): fit rms [um] "
+            + " ".join(f"{1e6 * v:.1f}" for v in rms),
+        )
     core = {id(r): residuals_core(r, sets_T, sets_theta, params, x0, dp_lam) for r in recs}
     val = _validation(recs, masks, core, params, margin)
     data = {
-        "format": FORMAT, "version": VERSION,
+        "format": FORMAT,
+        "version": VERSION,
         "created": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
         "geometry": geometry_of(params),
-        "T_0": params.T_0, "W": int(params.W), "W_long": int(params.W_long),
-        "temperatures": sets_T, "y_V_overlap": x0, "dp_lam": dp_lam, "theta": sets_theta,
+        "T_0": params.T_0,
+        "W": int(params.W),
+        "W_long": int(params.W_long),
+        "temperatures": sets_T,
+        "y_V_overlap": x0,
+        "dp_lam": dp_lam,
+        "theta": sets_theta,
         "theta_layout": "per temperature, per residual r_1..r_5: [a0, a1, a2, a3, G, kappa, air] of y_V > 0, "
-                        "then the same of y_V < 0 (divided by the chamber area; valve and G columns carry T_0)",
-        "fit_rms": fit_rms, "margin": margin, **val["thresholds"],
+        "then the same of y_V < 0 (divided by the chamber area; valve and G columns carry T_0)",
+        "fit_rms": fit_rms,
+        "margin": margin,
+        **val["thresholds"],
         "envelope": _envelope(recs, fit_masks, core, params),
         **_spool(recs, masks, params, margin),
         "detectable_fs": _detectable(recs, val, sets_T, sets_theta, params, (x0, dp_lam)),
@@ -292,9 +307,14 @@ def _validation(recs, masks, core, params, margin):
         parts["DL"].append(DL[vl])
         parts["reg"].append(window_regimes(rec["y_V"], params.W, params.y_V_max)[vs])
         parts["regL"].append(window_regimes(rec["y_V"], params.W_long, params.y_V_max)[vl])
-        per_rec.append({"source": Path(rec.source).name, "max_abs_r": np.max(np.abs(r[vs]), axis=0).tolist(),
-                        "rms_r": np.sqrt(np.mean(r[vs] ** 2, axis=0)).tolist(),
-                        "cache": (r, D, rL, DL, vs, vl)})
+        per_rec.append(
+            {
+                "source": Path(rec.source).name,
+                "max_abs_r": np.max(np.abs(r[vs]), axis=0).tolist(),
+                "rms_r": np.sqrt(np.mean(r[vs] ** 2, axis=0)).tolist(),
+                "cache": (r, D, rL, DL, vs, vl),
+            }
+        )
     cat = {k: np.concatenate(v) for k, v in parts.items()}
     n_reg = len(REGIME_EDGES) + 1
     c0, c1, spread = regime_lines(cat["r"], cat["D"], cat["reg"], margin, n_reg)
@@ -310,14 +330,18 @@ def _validation(recs, masks, core, params, margin):
     thresholds = {
         "regime_edges": list(REGIME_EDGES),
         "regime_samples": np.bincount(cat["reg"], minlength=n_reg).tolist(),
-        "thresholds": c0, "threshold_slopes": c1,
+        "thresholds": c0,
+        "threshold_slopes": c1,
         "threshold_rule": "per regime j of the window (its largest opening class, regime_edges of y_V_max): "
-                          "thr_i = thresholds[j][i] + threshold_slopes[j][i] * D, D = travel of the r_2 model in "
-                          "the window [m]; margin times the least line above the fault-free |r_i| of the "
-                          "held-out samples of that regime",
-        "spread_threshold": [s[0] for s in spread], "spread_slope": [s[1] for s in spread],
-        "long_thresholds": L0, "long_threshold_slopes": L1,
-        "long_spread_threshold": [s[0] for s in spreadL], "long_spread_slope": [s[1] for s in spreadL],
+        "thr_i = thresholds[j][i] + threshold_slopes[j][i] * D, D = travel of the r_2 model in "
+        "the window [m]; margin times the least line above the fault-free |r_i| of the "
+        "held-out samples of that regime",
+        "spread_threshold": [s[0] for s in spread],
+        "spread_slope": [s[1] for s in spread],
+        "long_thresholds": L0,
+        "long_threshold_slopes": L1,
+        "long_spread_threshold": [s[0] for s in spreadL],
+        "long_spread_slope": [s[1] for s in spreadL],
         "fault_free_max_abs_r": np.max(np.abs(r), axis=0).tolist(),
         "long_fault_free_max_abs_r": np.max(np.abs(rL), axis=0).tolist(),
     }
@@ -337,8 +361,16 @@ def _envelope(recs, fit_masks, core, params):
             acc = acc + a * (T[k] - acc) if k else T[0]
             T_f[k] = acc
         keep = fit_masks[id(rec)]
-        samples += list(zip(rec["p_S"][keep].tolist(), rec["p_A"][keep].tolist(), rec["p_B"][keep].tolist(),
-                            T_f[keep].tolist(), rec["y_V"][keep].tolist(), core[id(rec)][1][keep].tolist()))
+        samples += list(
+            zip(
+                rec["p_S"][keep].tolist(),
+                rec["p_A"][keep].tolist(),
+                rec["p_B"][keep].tolist(),
+                T_f[keep].tolist(),
+                rec["y_V"][keep].tolist(),
+                core[id(rec)][1][keep].tolist(),
+            )
+        )
     return record_envelope(samples, params.A_A, params.A_B, params.y_V_max, params.y_V_min)
 
 
@@ -350,10 +382,17 @@ def _spool(recs, masks, params, margin):
 
     f_V, zeta_V, y_V_max = fit_drive(recs, masks, params)
     c0, c1 = residual_thresholds(recs, masks, params, f_V, zeta_V, y_V_max, margin)
-    return {"spool": {"f_V": f_V, "zeta_V": zeta_V, "y_V_max": y_V_max, "y_V_threshold": c0,
-                      "y_V_threshold_slope": c1,
-                      "rule": "y_V'' = w_V^2 (y_V_max sat(u) - y_V) - 2 zeta_V w_V y_V' fitted to the recorded "
-                              "y_V (fitting part); thresholds: margin times the least line above the held-out |r_V|"}}
+    return {
+        "spool": {
+            "f_V": f_V,
+            "zeta_V": zeta_V,
+            "y_V_max": y_V_max,
+            "y_V_threshold": c0,
+            "y_V_threshold_slope": c1,
+            "rule": "y_V'' = w_V^2 (y_V_max sat(u) - y_V) - 2 zeta_V w_V y_V' fitted to the recorded "
+            "y_V (fitting part); thresholds: margin times the least line above the held-out |r_V|",
+        }
+    }
 
 
 def _detectable(recs, val, sets_T, sets_theta, params, law):
@@ -371,8 +410,11 @@ def add_arguments(ap):
     """The options of ``servoaxis commission``."""
     ap.add_argument("recordings", nargs="+", metavar="REC", help="recordings (CSV or Parquet) of fault-free operation")
     ap.add_argument("--out", required=True, help="the commissioning file to write (AXIS.json)")
-    ap.add_argument("--geometry", help="TOML with d_piston, d_rod, stroke, V_0A, V_0B, p_sensor_range [SI] "
-                                       "(missing keys keep the FaultManager's defaults)")
+    ap.add_argument(
+        "--geometry",
+        help="TOML with d_piston, d_rod, stroke, V_0A, V_0B, p_sensor_range [SI] "
+        "(missing keys keep the FaultManager's defaults)",
+    )
     ap.add_argument("--report", help="write an HTML commissioning report here")
     ap.add_argument("--margin", type=float, help="threshold margin on the held-out residuals (default 1.5)")
     ap.add_argument("--quiet", action="store_true")

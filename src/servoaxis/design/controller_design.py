@@ -29,6 +29,7 @@ that could drift from it):
 and the margins (description) into ``fmus/PositionController/modelDescription.xml``.
 tests/test_controller.py checks that the XML holds what ``design()`` computes.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -45,8 +46,7 @@ from ..paths import FMU_DIR, model_description
 PLANT_FMU = FMU_DIR / "HydraulicServoAxis.fmu"
 CONTROLLER_XML = model_description("PositionController")
 
-STATE_NAMES = ["p_S_true", "alpha_pump", "p_A_true", "p_B_true", "y_true", "v_true",
-               "y_V_true", "v_V", "T_P_true"]
+STATE_NAMES = ["p_S_true", "alpha_pump", "p_A_true", "p_B_true", "y_true", "v_true", "y_V_true", "v_V", "T_P_true"]
 Y_INDEX = 4
 
 T_0 = 1e-3
@@ -74,13 +74,13 @@ class OperatingPoint:
     x0: np.ndarray
     A: np.ndarray
     B: np.ndarray
-    K_v: float = 0.0          # static velocity gain dv/du [m/s]
-    w_h: float = 0.0          # hydraulic natural frequency [rad/s]
-    zeta_h: float = 0.0       # its damping ratio
-    gm1: float = 0.0          # gain margin of G(z) alone (K_p = 1)
+    K_v: float = 0.0  # static velocity gain dv/du [m/s]
+    w_h: float = 0.0  # hydraulic natural frequency [rad/s]
+    zeta_h: float = 0.0  # its damping ratio
+    gm1: float = 0.0  # gain margin of G(z) alone (K_p = 1)
     gm_dB: float = 0.0
     pm_deg: float = 0.0
-    w_c: float = 0.0          # crossover frequency [rad/s]
+    w_c: float = 0.0  # crossover frequency [rad/s]
     bandwidth_Hz: float = 0.0
     gm_delay_dB: float = 0.0  # margins with one extra sample of delay
     pm_delay_deg: float = 0.0
@@ -93,30 +93,38 @@ class Design:
     K_ff_ret: float
     u_overlap: float
     e_overlap: float
-    gm_dB: float              # worst case over the operating points
+    gm_dB: float  # worst case over the operating points
     pm_deg: float
-    bandwidth_Hz: float       # closed-loop -3 dB bandwidth at the worst point
+    bandwidth_Hz: float  # closed-loop -3 dB bandwidth at the worst point
     gm_delay_dB: float = 0.0  # worst case with one extra sample of delay
     pm_delay_deg: float = 0.0
     points: list = field(default_factory=list)
 
     def xml_values(self) -> dict:
-        return {"K_p": self.K_p, "K_ff_ext": self.K_ff_ext, "K_ff_ret": self.K_ff_ret,
-                "u_overlap": self.u_overlap, "e_overlap": self.e_overlap}
+        return {
+            "K_p": self.K_p,
+            "K_ff_ext": self.K_ff_ext,
+            "K_ff_ret": self.K_ff_ret,
+            "u_overlap": self.u_overlap,
+            "e_overlap": self.e_overlap,
+        }
 
     def summary(self) -> str:
-        return (f"P controller with velocity feed-forward, designed with python-control on the "
-                f"plant linearised at mid-stroke (sampled at T_0 = 1 ms, ZOH): "
-                f"K_p = {self.K_p:g} 1/m, K_ff_ext = {self.K_ff_ext:g} s/m, "
-                f"K_ff_ret = {self.K_ff_ret:g} s/m, overlap compensation {self.u_overlap:g}; "
-                f"worst-case gain margin {self.gm_dB:.1f} dB, phase margin {self.pm_deg:.1f} deg, "
-                f"closed-loop bandwidth {self.bandwidth_Hz:.1f} Hz; with one extra sample of delay "
-                f"{self.gm_delay_dB:.1f} dB, {self.pm_delay_deg:.1f} deg")
+        return (
+            f"P controller with velocity feed-forward, designed with python-control on the "
+            f"plant linearised at mid-stroke (sampled at T_0 = 1 ms, ZOH): "
+            f"K_p = {self.K_p:g} 1/m, K_ff_ext = {self.K_ff_ext:g} s/m, "
+            f"K_ff_ret = {self.K_ff_ret:g} s/m, overlap compensation {self.u_overlap:g}; "
+            f"worst-case gain margin {self.gm_dB:.1f} dB, phase margin {self.pm_deg:.1f} deg, "
+            f"closed-loop bandwidth {self.bandwidth_Hz:.1f} Hz; with one extra sample of delay "
+            f"{self.gm_delay_dB:.1f} dB, {self.pm_delay_deg:.1f} deg"
+        )
 
 
 # ---------------------------------------------------------------------------
 # FMU access
 # ---------------------------------------------------------------------------
+
 
 class _Plant:
     def __init__(self, fmu: Path):
@@ -143,8 +151,12 @@ class _Plant:
         """Run the CS FMU with constant u0; return the final state vector."""
         from fmpy.fmi2 import FMU2Slave
 
-        s = FMU2Slave(guid=self.md.guid, unzipDirectory=self.unzip,
-                      modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName="design")
+        s = FMU2Slave(
+            guid=self.md.guid,
+            unzipDirectory=self.unzip,
+            modelIdentifier=self.md.coSimulation.modelIdentifier,
+            instanceName="design",
+        )
         s.instantiate()
         s.setupExperiment(startTime=0.0)
         self._params(s, {"ripple": 0.0, "y_start": y_start, **start_values})
@@ -167,8 +179,12 @@ class _Plant:
 
         from fmpy.fmi2 import FMU2Model
 
-        m = FMU2Model(guid=self.md.guid, unzipDirectory=self.unzip,
-                      modelIdentifier=self.md.modelExchange.modelIdentifier, instanceName="lin")
+        m = FMU2Model(
+            guid=self.md.guid,
+            unzipDirectory=self.unzip,
+            modelIdentifier=self.md.modelExchange.modelIdentifier,
+            instanceName="lin",
+        )
         m.instantiate()
         m.setupExperiment(startTime=0.0)
         self._params(m, {"ripple": 0.0, **start_values})
@@ -204,6 +220,7 @@ class _Plant:
 # ---------------------------------------------------------------------------
 # analysis
 # ---------------------------------------------------------------------------
+
 
 def _loop(A, B, extra_delay: int = 0):
     """Discrete plant u -> y: ZOH at T_0 (the command computed from y(t_k) acts
@@ -243,7 +260,9 @@ def _hydraulic_mode(A):
         if e.imag <= 1.0:
             continue
         vec = vecs[:, k]
-        part = abs(vec[Y_INDEX + 1]) / (np.linalg.norm(vec / np.array([1e6, 1, 1e6, 1e6, 0.1, 0.1, 1e-3, 0.1, 300])) + 1e-30)
+        part = abs(vec[Y_INDEX + 1]) / (
+            np.linalg.norm(vec / np.array([1e6, 1, 1e6, 1e6, 0.1, 0.1, 1e-3, 0.1, 300])) + 1e-30
+        )
         if part > score:
             best, score = e, part
     if best is None and osc:
@@ -297,7 +316,7 @@ def design(plant_fmu: Path = PLANT_FMU, gm_target_dB: float = GM_TARGET_DB, star
         points = []
         for u0 in U_OPERATING:
             x0 = plant.run_constant(u0, 0.1, y_mid, **sv)
-            x0[Y_INDEX] = y_mid       # evaluate the linearisation exactly at mid-stroke
+            x0[Y_INDEX] = y_mid  # evaluate the linearisation exactly at mid-stroke
             A, B = plant.jacobian(x0, u0, **sv)
             op = OperatingPoint(u0=u0, x0=x0, A=A, B=B)
             L = _loop(A, B)
@@ -350,6 +369,7 @@ def design(plant_fmu: Path = PLANT_FMU, gm_target_dB: float = GM_TARGET_DB, star
 # the modelDescription
 # ---------------------------------------------------------------------------
 
+
 def read_xml_values(path: Path = CONTROLLER_XML) -> dict:
     from xml.etree import ElementTree as ET
 
@@ -369,29 +389,41 @@ def write_xml(d: Design, path: Path = CONTROLLER_XML) -> None:
         text, n = pattern.subn(lambda m, v=value: m.group(1) + repr(float(v)) + m.group(2), text)
         if n != 1:
             raise ValueError(f"start value of {name} not found in {path}")
-    text, n = re.subn(r'(<fmiModelDescription[^>]*?description=")[^"]*(")',
-                      lambda m: m.group(1) + d.summary() + m.group(2), text, count=1, flags=re.S)
+    text, n = re.subn(
+        r'(<fmiModelDescription[^>]*?description=")[^"]*(")',
+        lambda m: m.group(1) + d.summary() + m.group(2),
+        text,
+        count=1,
+        flags=re.S,
+    )
     if n != 1:
         raise ValueError("description attribute not found")
     path.write_text(text, encoding="utf-8")
 
 
 def report(d: Design) -> str:
-    lines = [d.summary(), "", "operating points at mid-stroke (linearised FMU, K_p applied):",
-             f"{'u0':>6} {'K_v [m/s]':>10} {'f_h [Hz]':>9} {'zeta_h':>7} {'GM [dB]':>8} {'PM [deg]':>9} "
-             f"{'f_c [Hz]':>9} {'BW [Hz]':>8} {'GM+1 [dB]':>10} {'PM+1 [deg]':>11}"]
+    lines = [
+        d.summary(),
+        "",
+        "operating points at mid-stroke (linearised FMU, K_p applied):",
+        f"{'u0':>6} {'K_v [m/s]':>10} {'f_h [Hz]':>9} {'zeta_h':>7} {'GM [dB]':>8} {'PM [deg]':>9} "
+        f"{'f_c [Hz]':>9} {'BW [Hz]':>8} {'GM+1 [dB]':>10} {'PM+1 [deg]':>11}",
+    ]
     for op in d.points:
-        lines.append(f"{op.u0:6.2f} {op.K_v:10.4f} {op.w_h / 2 / math.pi:9.1f} {op.zeta_h:7.3f} "
-                     f"{op.gm_dB:8.1f} {op.pm_deg:9.1f} {op.w_c / 2 / math.pi:9.2f} {op.bandwidth_Hz:8.1f} "
-                     f"{op.gm_delay_dB:10.1f} {op.pm_delay_deg:11.1f}")
+        lines.append(
+            f"{op.u0:6.2f} {op.K_v:10.4f} {op.w_h / 2 / math.pi:9.1f} {op.zeta_h:7.3f} "
+            f"{op.gm_dB:8.1f} {op.pm_deg:9.1f} {op.w_c / 2 / math.pi:9.2f} {op.bandwidth_Hz:8.1f} "
+            f"{op.gm_delay_dB:10.1f} {op.pm_delay_deg:11.1f}"
+        )
     return "\n".join(lines)
 
 
 def add_arguments(ap):
     """The options of ``servoaxis controller-design``."""
     ap.add_argument("--plant", default=str(PLANT_FMU), help="plant FMU (default build/fmus/HydraulicServoAxis.fmu)")
-    ap.add_argument("--write", action="store_true",
-                    help="write gains and margins into fmus/PositionController/modelDescription.xml")
+    ap.add_argument(
+        "--write", action="store_true", help="write gains and margins into fmus/PositionController/modelDescription.xml"
+    )
 
 
 def main(argv=None):

@@ -10,6 +10,7 @@ scale detected in at least :data:`RATE` of the chunks (and every larger one).
 An offset of y is a step at the chunk's start (it shows in all five residuals
 for one window).
 """
+
 import numpy as np
 
 from faultmanager.parity import ParitySet
@@ -51,7 +52,7 @@ def _detected(chunk, params, law, theta, thr, sensor, delta):
     if sensor == "y":
         W = params.W
         r, D = _windowed(sig, params, law, theta, W)
-        seg = slice(skip, skip + W)          # a step at sample ``skip`` shows in the short window for W samples
+        seg = slice(skip, skip + W)  # a step at sample ``skip`` shows in the short window for W samples
         t = _threshold(thr["c0"], thr["c1"], D, window_regimes(sig["y_V"], W, params.y_V_max))[seg]
         return bool(np.any(np.abs(r[seg] + delta) > t))
     sig[sensor] = sig[sensor] + delta
@@ -66,14 +67,18 @@ def _detected(chunk, params, law, theta, thr, sensor, delta):
 def smallest_offsets(recs, val, sets_T, sets_theta, params, law, fractions):
     """{sensor: {"pos": fs or None, "neg": fs or None, "chunks": n}} (see the module docstring);
     ``law``: (overlap, transition pressure dp_lam) of the valve edges."""
-    thr = {"c0": val["thresholds"]["thresholds"], "c1": val["thresholds"]["threshold_slopes"],
-           "L0": val["thresholds"]["long_thresholds"], "L1": val["thresholds"]["long_threshold_slopes"]}
+    thr = {
+        "c0": val["thresholds"]["thresholds"],
+        "c1": val["thresholds"]["threshold_slopes"],
+        "L0": val["thresholds"]["long_thresholds"],
+        "L1": val["thresholds"]["long_threshold_slopes"],
+    }
     chunks = []
     for rec, (_r, _D, _rL, _DL, vs, _vl) in zip(recs, val["cache"]):
         mask = np.zeros(len(rec.time), dtype=bool)
         mask[:] = vs
         for a, b in _chunks(mask, 2 * params.W_long + params.W):
-            c = {k: rec[k][max(0, a - params.W):b] for k in ("p_S", "p_P", "p_A", "p_B", "y_V", "y", "T_P")}
+            c = {k: rec[k][max(0, a - params.W) : b] for k in ("p_S", "p_P", "p_A", "p_B", "y_V", "y", "T_P")}
             chunks.append((c, _theta(sets_T, sets_theta, float(np.mean(c["T_P"])))))
     out = {}
     for sensor in (*PRESSURES, "y"):
@@ -87,6 +92,7 @@ def smallest_offsets(recs, val, sets_T, sets_theta, params, law, fractions):
 def _smallest(chunks, params, law, thr, sensor, scale, fractions):
     """Bisection over the sorted fractions for the first detected in >= RATE of the chunks
     (detection grows with the offset, so the first passing one is the smallest)."""
+
     def passes(f):
         hits = sum(_detected(c, params, law, th, thr, sensor, f * scale) for c, th in chunks)
         return hits >= RATE * len(chunks)

@@ -14,6 +14,7 @@ same operations as the core's columns; tests/test_core_parity.py pins them
 against the hot path), :func:`fit_theta` the least-squares parameter set of
 several runs, :func:`fit_overlap` the overlap x0 that fits best.
 """
+
 import numpy as np
 
 from faultmanager.parity import N_BRANCH, N_RES, N_THETA, P_ATM
@@ -57,6 +58,7 @@ def regressors(y_V, p_S, p_P, p_A, p_B, y, params, x0=0.0, dp_lam=0.0):
     pos, neg = y_V > 0.0, y_V < 0.0
     ym = p.y_V_max - x0
     x = np.where(y_V > 0.0, np.clip(y_V - x0, 0.0, ym), np.clip(y_V + x0, -ym, 0.0))
+
     # the valve edge's flow factor g of each residual (chamber, edge and supply sensor per branch)
     def f(dp):
         return edge_factor(dp, dp_lam)
@@ -69,14 +71,14 @@ def regressors(y_V, p_S, p_P, p_A, p_B, y, params, x0=0.0, dp_lam=0.0):
     g[:, 2] = np.where(pos, gT_pos, np.where(neg, f(p_P - p_B) * T0, 0.0))
     g[:, 3] = np.where(pos, gT_pos, np.where(neg, f(p_S - p_B) * T0, 0.0))
     g[:, 4] = np.where(pos, gT_pos, np.where(neg, gT_neg, 0.0))
-    chamber_A = np.zeros((N, N_RES), dtype=bool)       # which chamber's compressibility each residual uses
+    chamber_A = np.zeros((N, N_RES), dtype=bool)  # which chamber's compressibility each residual uses
     chamber_A[:, 0] = chamber_A[:, 1] = True
     chamber_A[:, 4] = neg
     c = np.where(chamber_A, cA[:, None], cB[:, None])
     q = np.where(chamber_A, qA[:, None], qB[:, None])
     off = np.where(neg, N_BRANCH, 0)
-    E = np.zeros((N, N_RES, N_THETA))     # flow columns at their branch offset
-    C = np.zeros((N, N_RES, N_THETA))     # compressibility columns
+    E = np.zeros((N, N_RES, N_THETA))  # flow columns at their branch offset
+    C = np.zeros((N, N_RES, N_THETA))  # compressibility columns
     rows = np.arange(N)
     powers = np.stack([np.ones(N), x, x * x, x * x * x], axis=1)
     for i in range(N_RES):
@@ -213,7 +215,8 @@ def envelope_line(absr, D, bins=400):
     A_ub = -np.column_stack([np.ones(len(pts)), pts[:, 0]])
     b_ub = -pts[:, 1]
     sc = max(pts[:, 1].max(), 1e-12)
-    res = linprog([1.0, float(np.mean(D))], A_ub=A_ub / sc, b_ub=b_ub / sc, bounds=[(0, None), (0, None)],
-                  method="highs")
+    res = linprog(
+        [1.0, float(np.mean(D))], A_ub=A_ub / sc, b_ub=b_ub / sc, bounds=[(0, None), (0, None)], method="highs"
+    )
     c0, c1 = res.x
     return float(c0), float(c1)

@@ -10,6 +10,7 @@ the stroke, constant-speed moves at several speeds both ways, motion and
 standstill under load steps, and fast moves; 90 s per start temperature.
 The recording holds ``time``, the seven sensors, ``u`` and ``F_load``.
 """
+
 import argparse
 from pathlib import Path
 
@@ -34,37 +35,81 @@ def commissioning_program(stroke=0.3, seed=0, load=0.0):
     for v in (0.003, 0.012):
         amp = min(0.1 * stroke, 2.5 * v)
         move = 2.0 * amp / v
-        speeds.append({"kind": "trapezoid", "offset": mid, "amplitude": amp, "speed": v, "dwell": 0.5,
-                       "start": 0.0, "duration": 2.0 * (move + 0.5)})
-    traj = [{"kind": "multisine", "offset": mid, "amplitude": 0.3 * stroke,
-             "frequencies": [0.13, 0.31, 0.57, 1.1], "seed": seed, "duration": 18.0},
-            *speeds,
-            {"kind": "steps", "levels": [mid + f * stroke for f in (0.1, -0.1, 0.2, -0.2, 0.05, -0.15)],
-             "period": 1.2, "duration": 7.2},
-            {"kind": "multisine", "offset": mid, "amplitude": 0.2 * stroke,
-             "frequencies": [0.2, 0.45, 0.9, 1.7], "seed": seed + 100, "duration": 16.0},
-            {"kind": "constant", "offset": mid, "duration": 8.0},
-            {"kind": "multisine", "offset": mid, "amplitude": 0.15 * stroke,
-             "frequencies": [0.5, 1.1, 1.7, 2.3], "seed": seed + 200, "duration": 8.0},
-            {"kind": "sine", "offset": mid, "amplitude": 0.2 * stroke, "frequency": 1.0, "duration": 6.0},
-            {"kind": "sine", "offset": mid, "amplitude": 0.05 * stroke, "frequency": 3.0, "duration": 6.0}]
+        speeds.append(
+            {
+                "kind": "trapezoid",
+                "offset": mid,
+                "amplitude": amp,
+                "speed": v,
+                "dwell": 0.5,
+                "start": 0.0,
+                "duration": 2.0 * (move + 0.5),
+            }
+        )
+    traj = [
+        {
+            "kind": "multisine",
+            "offset": mid,
+            "amplitude": 0.3 * stroke,
+            "frequencies": [0.13, 0.31, 0.57, 1.1],
+            "seed": seed,
+            "duration": 18.0,
+        },
+        *speeds,
+        {
+            "kind": "steps",
+            "levels": [mid + f * stroke for f in (0.1, -0.1, 0.2, -0.2, 0.05, -0.15)],
+            "period": 1.2,
+            "duration": 7.2,
+        },
+        {
+            "kind": "multisine",
+            "offset": mid,
+            "amplitude": 0.2 * stroke,
+            "frequencies": [0.2, 0.45, 0.9, 1.7],
+            "seed": seed + 100,
+            "duration": 16.0,
+        },
+        {"kind": "constant", "offset": mid, "duration": 8.0},
+        {
+            "kind": "multisine",
+            "offset": mid,
+            "amplitude": 0.15 * stroke,
+            "frequencies": [0.5, 1.1, 1.7, 2.3],
+            "seed": seed + 200,
+            "duration": 8.0,
+        },
+        {"kind": "sine", "offset": mid, "amplitude": 0.2 * stroke, "frequency": 1.0, "duration": 6.0},
+        {"kind": "sine", "offset": mid, "amplitude": 0.05 * stroke, "frequency": 3.0, "duration": 6.0},
+    ]
     t_before = 18.0 + sum(s["duration"] for s in speeds) + 7.2
-    loads = [{"kind": "constant", "force": 0.0, "duration": t_before},
-             {"kind": "steps", "levels": [0.0, load, -load, 0.5 * load, -0.5 * load], "period": 1.6,
-              "start": 0.0, "duration": 16.0},
-             {"kind": "steps", "levels": [0.0, load, -load, 0.0], "period": 2.0, "start": 0.0, "duration": 8.0},
-             {"kind": "constant", "force": 0.0, "duration": 20.0}]
+    loads = [
+        {"kind": "constant", "force": 0.0, "duration": t_before},
+        {
+            "kind": "steps",
+            "levels": [0.0, load, -load, 0.5 * load, -0.5 * load],
+            "period": 1.6,
+            "start": 0.0,
+            "duration": 16.0,
+        },
+        {"kind": "steps", "levels": [0.0, load, -load, 0.0], "period": 2.0, "start": 0.0, "duration": 8.0},
+        {"kind": "constant", "force": 0.0, "duration": 20.0},
+    ]
     duration = sum(s["duration"] for s in traj)
-    return ({"kind": "sequence", "segments": traj, "blend": 1.0},
-            {"kind": "sequence", "segments": loads} if load else None, duration)
+    return (
+        {"kind": "sequence", "segments": traj, "blend": 1.0},
+        {"kind": "sequence", "segments": loads} if load else None,
+        duration,
+    )
 
 
 def _start_values(plant_fmu):
     from fmpy import read_model_description
 
     md = read_model_description(str(plant_fmu))
-    return {v.name: v.start for v in md.modelVariables if v.start is not None}, \
-        {v.name for v in md.modelVariables if v.causality == "input"}
+    return {v.name: v.start for v in md.modelVariables if v.start is not None}, {
+        v.name for v in md.modelVariables if v.causality == "input"
+    }
 
 
 def _float(params, starts, name):
@@ -72,8 +117,18 @@ def _float(params, starts, name):
     return None if v is None else float(v)
 
 
-def record(plant_fmu, out, trajectory=None, stop_time=None, T_start=None, params=None, controller=None,
-           seed=0, load_fraction=LOAD_FRACTION, design_controller=False):
+def record(
+    plant_fmu,
+    out,
+    trajectory=None,
+    stop_time=None,
+    T_start=None,
+    params=None,
+    controller=None,
+    seed=0,
+    load_fraction=LOAD_FRACTION,
+    design_controller=False,
+):
     """Run the closed loop and write the recording ``out`` (CSV or Parquet); returns its path."""
     from ..sim.master import Scenario, simulate
 
@@ -99,8 +154,15 @@ def record(plant_fmu, out, trajectory=None, stop_time=None, T_start=None, params
         from .controller_design import design
 
         ctrl = {**design(plant_fmu, start_values=params).xml_values(), **ctrl}
-    sc = Scenario(name=Path(out).stem, stop_time=float(stop_time or 60.0), trajectory=trajectory,
-                  plant=params, controller=ctrl, use_fault_manager="none", load=load)
+    sc = Scenario(
+        name=Path(out).stem,
+        stop_time=float(stop_time or 60.0),
+        trajectory=trajectory,
+        plant=params,
+        controller=ctrl,
+        use_fault_manager="none",
+        load=load,
+    )
     result = simulate(sc, fmu_dir=FMU_DIR, plant_fmu=plant_fmu)
     return recording.write(out, result)
 
@@ -121,27 +183,53 @@ def _pairs(items, what):
 
 def add_arguments(ap):
     """The options of ``servoaxis record``."""
-    ap.add_argument("plant", help="the plant FMU (Co-Simulation; inputs u [, F_load], outputs p_S p_P p_A p_B T_P y_V y)")
+    ap.add_argument(
+        "plant", help="the plant FMU (Co-Simulation; inputs u [, F_load], outputs p_S p_P p_A p_B T_P y_V y)"
+    )
     ap.add_argument("--out", required=True, help="the recording to write (.csv or .parquet)")
-    ap.add_argument("--trajectory", default="commissioning",
-                    help="'commissioning' (the standard program, default) or a trajectory kind: "
-                         "sine, triangle, steps, multisine, trapezoid, ramp, constant")
+    ap.add_argument(
+        "--trajectory",
+        default="commissioning",
+        help="'commissioning' (the standard program, default) or a trajectory kind: "
+        "sine, triangle, steps, multisine, trapezoid, ramp, constant",
+    )
     ap.add_argument("--stop-time", type=float, help="seconds to record (default: the program's length, else 60)")
     ap.add_argument("--T-start", type=float, help="fluid temperature at the start [K] (plant parameter T_P_start)")
     ap.add_argument("--param", action="append", metavar="NAME=VALUE", help="a plant parameter (repeatable)")
-    ap.add_argument("--controller-param", action="append", metavar="NAME=VALUE",
-                    help="a PositionController parameter (repeatable), e.g. K_p=100")
-    ap.add_argument("--design-controller", action="store_true",
-                    help="design the controller's gains for this plant first (needs the project's plant "
-                         "interface with Model Exchange)")
+    ap.add_argument(
+        "--controller-param",
+        action="append",
+        metavar="NAME=VALUE",
+        help="a PositionController parameter (repeatable), e.g. K_p=100",
+    )
+    ap.add_argument(
+        "--design-controller",
+        action="store_true",
+        help="design the controller's gains for this plant first (needs the project's plant "
+        "interface with Model Exchange)",
+    )
     ap.add_argument("--seed", type=int, default=0, help="seed of the program's multisines and of the noise")
-    ap.add_argument("--load-fraction", type=float, default=LOAD_FRACTION,
-                    help="load steps of the program as a fraction of p_S A_A (needs F_load; 0: none)")
+    ap.add_argument(
+        "--load-fraction",
+        type=float,
+        default=LOAD_FRACTION,
+        help="load steps of the program as a fraction of p_S A_A (needs F_load; 0: none)",
+    )
 
 
 def run(a):
-    path = record(a.plant, a.out, a.trajectory, a.stop_time, a.T_start, _pairs(a.param, "param"),
-                  _pairs(a.controller_param, "controller-param"), a.seed, a.load_fraction, a.design_controller)
+    path = record(
+        a.plant,
+        a.out,
+        a.trajectory,
+        a.stop_time,
+        a.T_start,
+        _pairs(a.param, "param"),
+        _pairs(a.controller_param, "controller-param"),
+        a.seed,
+        a.load_fraction,
+        a.design_controller,
+    )
     rec = recording.read(path)
     print(f"{path}: {rec.duration:.1f} s, T_P {rec['T_P'].min() - 273.15:.1f} .. {rec['T_P'].max() - 273.15:.1f} degC")
 

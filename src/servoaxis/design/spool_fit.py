@@ -11,6 +11,7 @@ for given (f_V, zeta_V) the whole recorded response is one ``lfilter`` call and
 the gain y_V_max the least-squares scale of it; (f_V, zeta_V) minimise the
 error over the fitting part (Nelder-Mead from the data-sheet values).
 """
+
 import numpy as np
 
 from faultmanager.spool import SpoolResidual, discretise
@@ -49,8 +50,12 @@ def fit_drive(recs, masks, params):
         cost = sum(float(np.sum((yv[m] - ymax * g[m]) ** 2)) for (u, yv, m), g in zip(data, resp))
         return ymax, cost
 
-    res = minimize(lambda x: scale_and_cost(abs(x[0]), abs(x[1]))[1], [params.f_V, params.zeta_V],
-                   method="Nelder-Mead", options={"xatol": 1e-3, "fatol": 1e-14, "maxiter": 200})
+    res = minimize(
+        lambda x: scale_and_cost(abs(x[0]), abs(x[1]))[1],
+        [params.f_V, params.zeta_V],
+        method="Nelder-Mead",
+        options={"xatol": 1e-3, "fatol": 1e-14, "maxiter": 200},
+    )
     f, z = abs(float(res.x[0])), abs(float(res.x[1]))
     return f, z, scale_and_cost(f, z)[0]
 

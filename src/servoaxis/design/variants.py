@@ -18,6 +18,7 @@ lock), and every run of that variant uses its commissioning file and
 controller gains. The variant's own runs use other trajectories and noise
 seeds than its recordings.
 """
+
 import fcntl
 import hashlib
 import json
@@ -28,8 +29,18 @@ from pathlib import Path
 from ..paths import OUT
 
 #: plant parameters that make a variant (the rest of a scenario's plant dict is the run's own)
-RUN_KEYS = {"fault_sensor", "fault_kind", "fault_magnitude", "fault_time", "process_fault",
-            "process_fault_magnitude", "process_fault_time", "noise_seed", "T_P_start", "y_start"}
+RUN_KEYS = {
+    "fault_sensor",
+    "fault_kind",
+    "fault_magnitude",
+    "fault_time",
+    "process_fault",
+    "process_fault_magnitude",
+    "process_fault_time",
+    "noise_seed",
+    "T_P_start",
+    "y_start",
+}
 TEMPERATURES_C = (20.0, 40.0, 60.0)
 ROOT = OUT / "variants"
 
@@ -45,8 +56,7 @@ def key_of(variant):
 
 def geometry_of(variant):
     """The geometry a user would take from the data sheets (the plant's defaults where not varied)."""
-    g = {"d_piston": 0.050, "d_rod": 0.032, "stroke": 0.300, "V_0A": 1.0e-4, "V_0B": 1.2e-4,
-         "p_sensor_range": 160e5}
+    g = {"d_piston": 0.050, "d_rod": 0.032, "stroke": 0.300, "V_0A": 1.0e-4, "V_0B": 1.2e-4, "p_sensor_range": 160e5}
     g.update({k: float(v) for k, v in variant.items() if k in g})
     return g
 
@@ -82,14 +92,31 @@ def _commission(variant, folder, fmu_dir):
     plant_fmu = fmu_dir / "HydraulicServoAxis.fmu"
     ctrl = design(plant_fmu, start_values=variant).xml_values()
     t_design = time.perf_counter() - t0
-    recs = [record(plant_fmu, folder / f"rec_{int(T)}C.csv", T_start=273.15 + T, params=dict(variant),
-                   controller=ctrl, seed=int(T)) for T in TEMPERATURES_C]
+    recs = [
+        record(
+            plant_fmu,
+            folder / f"rec_{int(T)}C.csv",
+            T_start=273.15 + T,
+            params=dict(variant),
+            controller=ctrl,
+            seed=int(T),
+        )
+        for T in TEMPERATURES_C
+    ]
     t_record = time.perf_counter() - t0 - t_design
     data = commission(recs, geometry_of(variant), folder / "axis.json", folder / "axis.html", verbose=False)
-    info = {"variant": variant, "controller": ctrl, "geometry": geometry_of(variant),
-            "recorded_s": sum(r["seconds"] for r in data["recordings"]),
-            "seconds": {"design": round(t_design, 1), "record": round(t_record, 1),
-                        "commission": data["seconds"], "total": round(time.perf_counter() - t0, 1)}}
+    info = {
+        "variant": variant,
+        "controller": ctrl,
+        "geometry": geometry_of(variant),
+        "recorded_s": sum(r["seconds"] for r in data["recordings"]),
+        "seconds": {
+            "design": round(t_design, 1),
+            "record": round(t_record, 1),
+            "commission": data["seconds"],
+            "total": round(time.perf_counter() - t0, 1),
+        },
+    }
     tmp = folder / "variant.json.tmp"
     tmp.write_text(json.dumps(info, indent=1))
     tmp.replace(folder / "variant.json")
@@ -105,8 +132,19 @@ def run(scenario, fmu_dir=None):
     path, ctrl, info = commissioned(variant, fmu_dir)
     p = params_from_file(path)
     fm = dict(scenario.get("fault_manager") or {})
-    fm.update({"commissioning_file": str(path), "A_A": p.A_A, "A_B": p.A_B, "V_0A": p.V_0A, "V_0B": p.V_0B,
-               "stroke": p.stroke, "p_sensor_range": p.p_sensor_range, "y_V_max": p.y_V_max, "p_S_nom": p.p_S_nom})
+    fm.update(
+        {
+            "commissioning_file": str(path),
+            "A_A": p.A_A,
+            "A_B": p.A_B,
+            "V_0A": p.V_0A,
+            "V_0B": p.V_0B,
+            "stroke": p.stroke,
+            "p_sensor_range": p.p_sensor_range,
+            "y_V_max": p.y_V_max,
+            "p_S_nom": p.p_S_nom,
+        }
+    )
     sc = dict(scenario, fault_manager=fm, controller={**ctrl, **(scenario.get("controller") or {})})
     m = run_scenario(sc, fmu_dir)
     m["variant"] = key_of(variant)

@@ -1,4 +1,5 @@
 """Builds the project's FMUs; one module per kind of FMU."""
+
 from pathlib import Path
 
 

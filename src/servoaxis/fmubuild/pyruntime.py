@@ -17,6 +17,7 @@ shared):
 No path of the build machine is left in any of it (:func:`scrub`): compiled modules carry
 ``<stdlib>/...`` as file names, binaries have their build paths overwritten.
 """
+
 import functools
 import hashlib
 import importlib.util
@@ -34,13 +35,55 @@ from pathlib import Path
 
 #: modules always included beyond the traced set: what error paths, warnings and a fresh
 #: interpreter's start may import (all small, pure Python)
-ALWAYS = ("encodings", "codecs", "io", "abc", "site", "os", "stat", "posixpath", "genericpath",
-          "_collections_abc", "_sitebuiltins", "warnings", "linecache", "tokenize", "token", "traceback",
-          "weakref", "_weakrefset", "copyreg", "types", "functools", "collections", "keyword", "operator",
-          "reprlib", "heapq", "contextlib", "enum", "re", "struct", "_compat_pickle", "pickle", "copy")
+ALWAYS = (
+    "encodings",
+    "codecs",
+    "io",
+    "abc",
+    "site",
+    "os",
+    "stat",
+    "posixpath",
+    "genericpath",
+    "_collections_abc",
+    "_sitebuiltins",
+    "warnings",
+    "linecache",
+    "tokenize",
+    "token",
+    "traceback",
+    "weakref",
+    "_weakrefset",
+    "copyreg",
+    "types",
+    "functools",
+    "collections",
+    "keyword",
+    "operator",
+    "reprlib",
+    "heapq",
+    "contextlib",
+    "enum",
+    "re",
+    "struct",
+    "_compat_pickle",
+    "pickle",
+    "copy",
+)
 #: never shipped: build paths inside (sysconfig data) or not wanted at run time
-EXCLUDE_PREFIXES = ("_sysconfigdata", "sysconfig", "test", "idlelib", "tkinter", "ensurepip", "lib2to3",
-                    "pydoc_data", "distutils", "venv", "turtledemo")
+EXCLUDE_PREFIXES = (
+    "_sysconfigdata",
+    "sysconfig",
+    "test",
+    "idlelib",
+    "tkinter",
+    "ensurepip",
+    "lib2to3",
+    "pydoc_data",
+    "distutils",
+    "venv",
+    "turtledemo",
+)
 #: substrings of build paths that must not appear in the FMU
 BUILD_PATHS = (b"/work", b"/root", b".venv", b"pyenv")
 
@@ -50,8 +93,10 @@ def libpython_path():
     soname = sysconfig.get_config_var("INSTSONAME") or sysconfig.get_config_var("LDLIBRARY")
     lib = Path(libdir) / soname
     if not lib.is_file() or not sysconfig.get_config_var("Py_ENABLE_SHARED"):
-        raise RuntimeError(f"this Python ({sys.executable}) has no shared libpython ({lib}); "
-                           f"build the FMUs with a Python configured with --enable-shared")
+        raise RuntimeError(
+            f"this Python ({sys.executable}) has no shared libpython ({lib}); "
+            f"build the FMUs with a Python configured with --enable-shared"
+        )
     return lib
 
 
@@ -77,7 +122,7 @@ def _strip():
     return exe
 
 
-_TRACE = r'''
+_TRACE = r"""
 import importlib, json, sys
 resources, package, facade, steps = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4])
 sys.path.insert(0, resources)
@@ -100,15 +145,19 @@ for name, m in list(sys.modules.items()):
     f = getattr(m, "__file__", None)
     out[name] = f
 print(json.dumps(out))
-'''
+"""
 
 
 def traced_modules(resources, package, facade, steps=3000):
     """{module name: file or None} that the facade and core import in a fresh isolated interpreter
     (the build's own, ``-I -S`` as the FMU starts it), exercising initialisation, steps, an error,
     state get/set and reset."""
-    r = subprocess.run([sys.executable, "-I", "-S", "-c", _TRACE, str(resources), package, facade, str(steps)],
-                       capture_output=True, text=True, env={"PATH": os.environ.get("PATH", "")})
+    r = subprocess.run(
+        [sys.executable, "-I", "-S", "-c", _TRACE, str(resources), package, facade, str(steps)],
+        capture_output=True,
+        text=True,
+        env={"PATH": os.environ.get("PATH", "")},
+    )
     if r.returncode != 0:
         raise RuntimeError(f"tracing the imports of {package}.{facade} failed:\n{r.stderr}")
     return json.loads(r.stdout.strip().splitlines()[-1])
@@ -152,9 +201,9 @@ def _pyc(source_path, arcname):
     compiled with the file name ``<stdlib>/<arcname>``."""
     code = compile(source_path.read_bytes(), f"<stdlib>/{arcname}", "exec", dont_inherit=True, optimize=0)
     data = bytearray(importlib.util.MAGIC_NUMBER)
-    data += (0).to_bytes(4, "little")      # flags: timestamp-based
-    data += (0).to_bytes(4, "little")      # mtime
-    data += (0).to_bytes(4, "little")      # source size
+    data += (0).to_bytes(4, "little")  # flags: timestamp-based
+    data += (0).to_bytes(4, "little")  # mtime
+    data += (0).to_bytes(4, "little")  # source size
     data += marshal.dumps(code)
     return bytes(data)
 
@@ -221,8 +270,12 @@ def bundle(modules):
     key = (sys.version, str(libpython_path()), libpython_path().stat().st_mtime_ns)
     items, soname, ver = _bundle_cached(key, json.dumps(modules, sort_keys=True))
     files = dict(items)
-    cfg = {"python": ver, "libpython": f"python/{soname}", "stdlib": f"python/python{ver.replace('.', '')}.zip",
-           "dynload": "python/lib-dynload"}
+    cfg = {
+        "python": ver,
+        "libpython": f"python/{soname}",
+        "stdlib": f"python/python{ver.replace('.', '')}.zip",
+        "dynload": "python/lib-dynload",
+    }
     return files, cfg
 
 

@@ -13,6 +13,7 @@ Written so that the importers at hand simulate it as it is meant, the spool resi
   ParameterBindings, so the binding below (kept for SSP 1.0 masters that apply it) could not
   switch the spool residual on. The controller's u feeds the FaultManager's input u.
 """
+
 import re
 import sys
 import tempfile
@@ -29,31 +30,42 @@ SSV_NS = "http://ssp-standard.org/SSP1/SystemStructureParameterValues"
 
 #: (element name, FMU, [(connector, kind, type)])
 CLOSED_LOOP = [
-    ("plant", "HydraulicServoAxis.fmu",
-     [("u", "input", "Real")]
-     + [(n, "output", "Real") for n in (*SENSORS, "y_true")]),
-    ("faultmanager", "FaultManager.fmu",
-     [(n, "input", "Real") for n in (*SENSORS, "u")]
-     + [("u_available", "parameter", "Boolean")]
-     + [("y_C", "output", "Real"), ("y_hat", "output", "Real"), ("soft_sensor_active", "output", "Boolean"),
-        ("fault_detected", "output", "Boolean"), ("fault_class", "output", "Integer"), ("r_V", "output", "Real"),
-        ("symptom_V", "output", "Integer")]),
-    ("controller", "PositionController.fmu",
-     [("y_C", "input", "Real"), ("u", "output", "Real")]),
+    (
+        "plant",
+        "HydraulicServoAxis.fmu",
+        [("u", "input", "Real")] + [(n, "output", "Real") for n in (*SENSORS, "y_true")],
+    ),
+    (
+        "faultmanager",
+        "FaultManager.fmu",
+        [(n, "input", "Real") for n in (*SENSORS, "u")]
+        + [("u_available", "parameter", "Boolean")]
+        + [
+            ("y_C", "output", "Real"),
+            ("y_hat", "output", "Real"),
+            ("soft_sensor_active", "output", "Boolean"),
+            ("fault_detected", "output", "Boolean"),
+            ("fault_class", "output", "Integer"),
+            ("r_V", "output", "Real"),
+            ("symptom_V", "output", "Integer"),
+        ],
+    ),
+    ("controller", "PositionController.fmu", [("y_C", "input", "Real"), ("u", "output", "Real")]),
 ]
 #: parameter values bound to an element: {element: [(name, type, value)]}. The FaultManager gets the
 #: valve command (its spool residual); its FMU in the SSP has this as its start value too (ecospy
 #: and fmpy's simulate_ssp do not apply bindings)
 PARAMETERS = {"faultmanager": [("u_available", "Boolean", "true")]}
-CONNECTIONS = (
-    [(("plant", n), ("faultmanager", n)) for n in SENSORS]
-    + [(("faultmanager", "y_C"), ("controller", "y_C")), (("controller", "u"), ("plant", "u")),
-       (("controller", "u"), ("faultmanager", "u"))]
-)
+CONNECTIONS = [(("plant", n), ("faultmanager", n)) for n in SENSORS] + [
+    (("faultmanager", "y_C"), ("controller", "y_C")),
+    (("controller", "u"), ("plant", "u")),
+    (("controller", "u"), ("faultmanager", "u")),
+]
 
 
 def closed_loop_ssd(stop_time=20.0):
     """SystemStructure.ssd (SSP 1.0) of plant, FaultManager and controller."""
+
     def connectors(items, indent):
         pad = " " * indent
         lines = [f"{pad}<ssd:Connectors>"]
@@ -62,23 +74,36 @@ def closed_loop_ssd(stop_time=20.0):
         lines.append(f"{pad}</ssd:Connectors>")
         return lines
 
-    L = ['<?xml version="1.0" encoding="UTF-8"?>',
-         f'<ssd:SystemStructureDescription xmlns:ssd="{SSD_NS}" xmlns:ssc="{SSC_NS}" xmlns:ssv="{SSV_NS}" version="1.0" '
-         f'name="ClosedLoop" generationTool="servoaxis servoaxis/fmubuild/pyfmu.py">',
-         '  <ssd:System name="ClosedLoop" description="Position-controlled hydraulic servo axis with fault-tolerant '
-         'position sensing: plant -> FaultManager (y_C) -> PositionController -> plant">']
+    L = [
+        '<?xml version="1.0" encoding="UTF-8"?>',
+        f'<ssd:SystemStructureDescription xmlns:ssd="{SSD_NS}" xmlns:ssc="{SSC_NS}" xmlns:ssv="{SSV_NS}" version="1.0" '
+        f'name="ClosedLoop" generationTool="servoaxis servoaxis/fmubuild/pyfmu.py">',
+        '  <ssd:System name="ClosedLoop" description="Position-controlled hydraulic servo axis with fault-tolerant '
+        'position sensing: plant -> FaultManager (y_C) -> PositionController -> plant">',
+    ]
     L.append("    <ssd:Elements>")
     for name, fmu, items in CLOSED_LOOP:
         L.append(f'      <ssd:Component name="{name}" type="application/x-fmu-sharedlibrary" source="resources/{fmu}">')
         L += connectors(items, 8)
         if name in PARAMETERS:
-            L += ["        <ssd:ParameterBindings>", "          <ssd:ParameterBinding>",
-                  "            <ssd:ParameterValues>",
-                  f'              <ssv:ParameterSet version="1.0" name="{name}">', "                <ssv:Parameters>"]
+            L += [
+                "        <ssd:ParameterBindings>",
+                "          <ssd:ParameterBinding>",
+                "            <ssd:ParameterValues>",
+                f'              <ssv:ParameterSet version="1.0" name="{name}">',
+                "                <ssv:Parameters>",
+            ]
             for pname, ptype, value in PARAMETERS[name]:
-                L.append(f'                  <ssv:Parameter name="{pname}"><ssv:{ptype} value="{value}"/></ssv:Parameter>')
-            L += ["                </ssv:Parameters>", "              </ssv:ParameterSet>", "            </ssd:ParameterValues>",
-                  "          </ssd:ParameterBinding>", "        </ssd:ParameterBindings>"]
+                L.append(
+                    f'                  <ssv:Parameter name="{pname}"><ssv:{ptype} value="{value}"/></ssv:Parameter>'
+                )
+            L += [
+                "                </ssv:Parameters>",
+                "              </ssv:ParameterSet>",
+                "            </ssd:ParameterValues>",
+                "          </ssd:ParameterBinding>",
+                "        </ssd:ParameterBindings>",
+            ]
         L.append("      </ssd:Component>")
     L.append("    </ssd:Elements>")
     L.append("    <ssd:Connections>")
@@ -104,7 +129,7 @@ def faultmanager_xml_u_available(xml_text):
     pat = re.compile(r'(<ScalarVariable name="u_available"[^>]*>\s*<Boolean start=")false(")')
     new, n = pat.subn(r"\1true\2", xml_text)
     if n != 1:
-        raise ValueError("no u_available with start=\"false\" in the FaultManager's modelDescription")
+        raise ValueError('no u_available with start="false" in the FaultManager\'s modelDescription')
     return new
 
 
@@ -113,10 +138,18 @@ def build_faultmanager_u_available(out_dir):
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     xml = out_dir / "FaultManager.xml"
-    xml.write_text(faultmanager_xml_u_available(model_description("FaultManager").read_text(encoding="utf-8")),
-                   encoding="utf-8")
-    return build_python_fmu("FaultManager", xml, "faultmanager_slave", "FaultManagerSlave",
-                            {"faultmanager": CORE_DIR}, out_dir, facade_dir=model_description("FaultManager").parent)
+    xml.write_text(
+        faultmanager_xml_u_available(model_description("FaultManager").read_text(encoding="utf-8")), encoding="utf-8"
+    )
+    return build_python_fmu(
+        "FaultManager",
+        xml,
+        "faultmanager_slave",
+        "FaultManagerSlave",
+        {"faultmanager": CORE_DIR},
+        out_dir,
+        facade_dir=model_description("FaultManager").parent,
+    )
 
 
 def build_ssp(out):

@@ -8,6 +8,7 @@ core, ``fmu_src/faultmanager/data/*.json``, when present) and against the
 symptom patterns observed in the campaign at the moment of isolation. Every
 number comes from the results file; figures are written beside the page.
 """
+
 import html
 import json
 from pathlib import Path
@@ -31,9 +32,25 @@ def _symbol(v):
         return None
     if isinstance(v, str):
         v = v.strip().lower()
-        return {"+": 1, "+1": 1, "1": 1, "increased": 1, "inc": 1, "-": -1, "-1": -1, "decreased": -1,
-                "dec": -1, "reduced": -1, "0": 0, "normal": 0, "o": 0, "?": None, "x": None,
-                "none": None, "null": None}.get(v)
+        return {
+            "+": 1,
+            "+1": 1,
+            "1": 1,
+            "increased": 1,
+            "inc": 1,
+            "-": -1,
+            "-1": -1,
+            "decreased": -1,
+            "dec": -1,
+            "reduced": -1,
+            "0": 0,
+            "normal": 0,
+            "o": 0,
+            "?": None,
+            "x": None,
+            "none": None,
+            "null": None,
+        }.get(v)
     try:
         return int(round(float(v)))
     except (TypeError, ValueError):
@@ -149,7 +166,9 @@ def observed_table(df):
         pattern = counts.index[0]
         out.setdefault(cls, {})[direction] = {
             "pattern": tuple({"+": 1, "-": -1}.get(ch, 0) for ch in pattern),
-            "share": float(counts.iloc[0] / len(sub)), "n": int(len(sub))}
+            "share": float(counts.iloc[0] / len(sub)),
+            "n": int(len(sub)),
+        }
     return out
 
 
@@ -188,9 +207,13 @@ def symptom_table_html(derived, derived_source, observed):
             for direction in ("pos", "neg"):
                 d = entry[direction] if entry else None
                 same = paper is not None and d == paper
-                row.append(_cell(_pattern_text(d) if d else ("no rule" if paper else "-"),
-                                 None if same or d is None else "diff",
-                                 None if same or d is None else "differs from the paper"))
+                row.append(
+                    _cell(
+                        _pattern_text(d) if d else ("no rule" if paper else "-"),
+                        None if same or d is None else "diff",
+                        None if same or d is None else "differs from the paper",
+                    )
+                )
         if observed:
             obs = observed.get(cls, {})
             for direction in ("pos", "neg", "any"):
@@ -200,26 +223,37 @@ def symptom_table_html(derived, derived_source, observed):
                     continue
                 reference = entry[direction if direction != "any" else "pos"] if entry else paper
                 ok = _matches(o["pattern"], reference) or (
-                    direction == "any" and entry is not None and _matches(o["pattern"], entry["neg"]))
-                row.append(_cell(f"{_pattern_text(o['pattern'])} ({100 * o['share']:.0f} % of {o['n']})",
-                                 None if ok else "diff",
-                                 None if ok else "differs from the table in use"))
+                    direction == "any" and entry is not None and _matches(o["pattern"], entry["neg"])
+                )
+                row.append(
+                    _cell(
+                        f"{_pattern_text(o['pattern'])} ({100 * o['share']:.0f} % of {o['n']})",
+                        None if ok else "diff",
+                        None if ok else "differs from the table in use",
+                    )
+                )
         rows.append(row)
-    note = ("Symptoms of r_1 ... r_5: + increased, - decreased, 0 normal, ? no evidence (the rule ignores "
-            "that residual). The paper's rows for supply_line_congestion and internal_leakage are identical, "
-            "so the two cannot be told apart. ")
+    note = (
+        "Symptoms of r_1 ... r_5: + increased, - decreased, 0 normal, ? no evidence (the rule ignores "
+        "that residual). The paper's rows for supply_line_congestion and internal_leakage are identical, "
+        "so the two cannot be told apart. "
+    )
     if derived:
         src = derived_source
         if isinstance(src, Path) and src.is_relative_to(ROOT):
             src = src.relative_to(ROOT)
-        note += (f"'In use': the table of the FaultManager's rules, per valve direction, from {src}; "
-                 "cells that differ from the paper are marked. ")
+        note += (
+            f"'In use': the table of the FaultManager's rules, per valve direction, from {src}; "
+            "cells that differ from the paper are marked. "
+        )
     else:
         note += "No fault-symptom table of the FaultManager found. "
     if observed:
-        note += ("'Observed': the most frequent symptom pattern at the moment of isolation over the "
-                 "campaign's runs of that injected fault, by the sign of y_V then (share of those runs), "
-                 "marked where it differs from the table in use.")
+        note += (
+            "'Observed': the most frequent symptom pattern at the moment of isolation over the "
+            "campaign's runs of that injected fault, by the sign of y_V then (share of those runs), "
+            "marked where it differs from the table in use."
+        )
     return f"<p>{html.escape(note)}</p>\n" + _raw_table(header, rows)
 
 
@@ -258,8 +292,15 @@ def _plot_confusion(conf, path):
     for i in range(len(exp)):
         for j in range(len(diag)):
             if m[i, j]:
-                ax.text(j, i, f"{int(m[i, j])}", ha="center", va="center",
-                        color="white" if frac[i, j] > 0.6 else "black", fontsize=8)
+                ax.text(
+                    j,
+                    i,
+                    f"{int(m[i, j])}",
+                    ha="center",
+                    va="center",
+                    color="white" if frac[i, j] > 0.6 else "black",
+                    fontsize=8,
+                )
     ax.set_xticks(range(len(diag)), diag, rotation=60, ha="right", fontsize=8)
     ax.set_yticks(range(len(exp)), exp, fontsize=8)
     ax.set_xlabel("diagnosed class")
@@ -297,8 +338,7 @@ def _plot_curve(sensor, points, threshold, path):
     ax.set_ylim(-0.03, 1.03)
     ax.set_xlabel("offset magnitude [% of full scale]")
     ax.set_ylabel("rate")
-    ax.set_title(f"Offset on {sensor}: detection rate against magnitude "
-                 f"({sum(p['runs'] for p in points)} runs)")
+    ax.set_title(f"Offset on {sensor}: detection rate against magnitude ({sum(p['runs'] for p in points)} runs)")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=7, loc="lower right")
     fig.tight_layout()
@@ -323,26 +363,42 @@ def write_campaign_report(results, out=None, derived_dir=None):
     figdir.mkdir(parents=True, exist_ok=True)
     df = campaign.read_results(results)
     s = campaign.summarize(df)
-    style = ("<style>td.ok{background:#cfe8cf}td.amb{background:#e8e3b0}td.bad{background:#f3c4c4}"
-             "td.diff{background:#f3c4c4}td.pass{color:#060}td.fail{color:#a00;font-weight:bold}</style>")
-    body = [style,
-            f"<p>Results file <code>{html.escape(str(results))}</code>: {s['runs']} runs "
-            f"({s['ok']} ok, {s['failed']} failed), {s['runs_with_fault_manager']} with a FaultManager; "
-            f"{s['simulated_time_total_s'] / 3600:.3g} h simulated in {s['wall_time_total_s'] / 3600:.3g} h "
-            "of worker time.</p>"]
+    style = (
+        "<style>td.ok{background:#cfe8cf}td.amb{background:#e8e3b0}td.bad{background:#f3c4c4}"
+        "td.diff{background:#f3c4c4}td.pass{color:#060}td.fail{color:#a00;font-weight:bold}</style>"
+    )
+    body = [
+        style,
+        f"<p>Results file <code>{html.escape(str(results))}</code>: {s['runs']} runs "
+        f"({s['ok']} ok, {s['failed']} failed), {s['runs_with_fault_manager']} with a FaultManager; "
+        f"{s['simulated_time_total_s'] / 3600:.3g} h simulated in {s['wall_time_total_s'] / 3600:.3g} h "
+        "of worker time.</p>",
+    ]
 
     # acceptance criteria
     rows = []
     for c in s["criteria"]:
         verdict = {True: ("pass", "pass"), False: ("FAIL", "fail"), None: ("not measured", None)}[c["pass"]]
-        rows.append([_cell(c["criterion"], "l"), _cell(campaign_summary._fmt(c["value"])), _cell(c["target"]),
-                     _cell(verdict[0], verdict[1]), _cell(c["note"])])
-    body += ["<h2>Acceptance criteria (issue 5)</h2>",
-             _raw_table(["criterion", "value", "target", "result", "note"], rows)]
+        rows.append(
+            [
+                _cell(c["criterion"], "l"),
+                _cell(campaign_summary._fmt(c["value"])),
+                _cell(c["target"]),
+                _cell(verdict[0], verdict[1]),
+                _cell(c["note"]),
+            ]
+        )
+    body += [
+        "<h2>Acceptance criteria (issue 5)</h2>",
+        _raw_table(["criterion", "value", "target", "result", "note"], rows),
+    ]
     short = [c["criterion"] for c in s["criteria"] if c["pass"] is False]
     if short:
-        body.append("<p><b>Short of the target:</b> " + html.escape("; ".join(short))
-                    + ". See the notes of the campaign (docs/results/) for why.</p>")
+        body.append(
+            "<p><b>Short of the target:</b> "
+            + html.escape("; ".join(short))
+            + ". See the notes of the campaign (docs/results/) for why.</p>"
+        )
 
     # summary table
     fa = s["false_alarms"]
@@ -353,50 +409,98 @@ def write_campaign_report(results, out=None, derived_dir=None):
         ["fault-free runs", fa["fault_free_runs"]["runs"]],
         ["false alarms in fault-free runs", fa["fault_free_runs"]["count"]],
         ["false alarms per hour (fault-free runs)", campaign_summary._fmt(fa["fault_free_runs"]["alarms_per_hour"])],
-        ["alarm time per hour of fault-free operation (fault-free runs) [s/h]",
-         campaign_summary._fmt(fa["fault_free_runs"]["alarm_time_per_hour_s"])],
+        [
+            "alarm time per hour of fault-free operation (fault-free runs) [s/h]",
+            campaign_summary._fmt(fa["fault_free_runs"]["alarm_time_per_hour_s"]),
+        ],
         ["false alarms before onset, all runs", fa["all_runs_before_onset"]["count"]],
-        ["alarm time per hour before onset, all runs [s/h]",
-         campaign_summary._fmt(fa["all_runs_before_onset"]["alarm_time_per_hour_s"])],
+        [
+            "alarm time per hour before onset, all runs [s/h]",
+            campaign_summary._fmt(fa["all_runs_before_onset"]["alarm_time_per_hour_s"]),
+        ],
         ["detected faulty runs", iso["detected_runs"]],
-        ["correct isolation, Table 1 faults (ambiguity pair counted / strict)",
-         f"{campaign_summary._pct(iso['correct_rate_table1'])} / {campaign_summary._pct(iso['correct_rate_table1_strict'])}"],
-        ["correct isolation, all detected faults (lenient / strict)",
-         f"{campaign_summary._pct(iso['correct_rate_all'])} / {campaign_summary._pct(iso['correct_rate_all_strict'])}"],
+        [
+            "correct isolation, Table 1 faults (ambiguity pair counted / strict)",
+            f"{campaign_summary._pct(iso['correct_rate_table1'])} / "
+            f"{campaign_summary._pct(iso['correct_rate_table1_strict'])}",
+        ],
+        [
+            "correct isolation, all detected faults (lenient / strict)",
+            f"{campaign_summary._pct(iso['correct_rate_all'])} / "
+            f"{campaign_summary._pct(iso['correct_rate_all_strict'])}",
+        ],
         ["soft-sensor switches (position-sensor faults / other runs)", f"{ss['switched']} / {ss['spurious_switches']}"],
     ]
     for k in ("y_C_error_1s", "y_C_error_10s", "y_C_error_60s", "y_C_rms_10s"):
         st = ss[k + "_m"]
-        summary_rows.append([f"|y_C - y_true| {k[4:]} after the switch: median / max [mm]",
-                             f"{campaign_summary._mm(st['median'])} / {campaign_summary._mm(st['max'])} ({st['n']} runs)"])
+        summary_rows.append(
+            [
+                f"|y_C - y_true| {k[4:]} after the switch: median / max [mm]",
+                f"{campaign_summary._mm(st['median'])} / {campaign_summary._mm(st['max'])} ({st['n']} runs)",
+            ]
+        )
     body += ["<h2>Summary</h2>", table(summary_rows, ["figure", "value"])]
 
     # detection per class
-    rows = [[k, v["runs"], v["detected"], campaign_summary._pct(v["rate"]), v["isolated_correct"],
-             _fmt_ms(v["detection_delay_s"]["median"]), _fmt_ms(v["detection_delay_s"]["p95"]),
-             _fmt_ms(v["isolation_delay_s"]["median"])]
-            for k, v in s["detection_per_class"].items()]
-    body += ["<h2>Detection per class</h2>",
-             table(rows, ["expected class", "runs", "detected", "rate", "isolated correctly",
-                          "detection delay median", "p95", "isolation delay median"])]
+    rows = [
+        [
+            k,
+            v["runs"],
+            v["detected"],
+            campaign_summary._pct(v["rate"]),
+            v["isolated_correct"],
+            _fmt_ms(v["detection_delay_s"]["median"]),
+            _fmt_ms(v["detection_delay_s"]["p95"]),
+            _fmt_ms(v["isolation_delay_s"]["median"]),
+        ]
+        for k, v in s["detection_per_class"].items()
+    ]
+    body += [
+        "<h2>Detection per class</h2>",
+        table(
+            rows,
+            [
+                "expected class",
+                "runs",
+                "detected",
+                "rate",
+                "isolated correctly",
+                "detection delay median",
+                "p95",
+                "isolation delay median",
+            ],
+        ),
+    ]
 
     # curves
     body.append("<h2>Detection rate against offset magnitude</h2>")
-    rows = [[k, campaign_summary._pct(v["both_signs"]), campaign_summary._pct(v["pos"]), campaign_summary._pct(v["neg"]),
-             campaign_summary._pct(v["isolated"])] for k, v in s["smallest_detectable_fs"].items()]
-    body.append(f"<p>Smallest detectable offset (fraction of full scale): the smallest tested magnitude "
-                f"detected in at least {100 * s['rate_threshold']:g} % of the runs there and at every larger "
-                "tested magnitude.</p>")
+    rows = [
+        [
+            k,
+            campaign_summary._pct(v["both_signs"]),
+            campaign_summary._pct(v["pos"]),
+            campaign_summary._pct(v["neg"]),
+            campaign_summary._pct(v["isolated"]),
+        ]
+        for k, v in s["smallest_detectable_fs"].items()
+    ]
+    body.append(
+        f"<p>Smallest detectable offset (fraction of full scale): the smallest tested magnitude "
+        f"detected in at least {100 * s['rate_threshold']:g} % of the runs there and at every larger "
+        "tested magnitude.</p>"
+    )
     body.append(table(rows, ["sensor", "both signs", "+ offsets", "- offsets", "detected and isolated"]))
     for sensor, pts in s["detection_vs_magnitude"].items():
         png = _plot_curve(sensor, pts, s["rate_threshold"], figdir / f"detection_{sensor}.png")
         body.append(figure(png, f"Detection rate of offsets on {sensor}", out.parent))
 
     # confusion matrix
-    body += ["<h2>Isolation confusion matrix</h2>",
-             "<p>Rows: the injected fault's expected class; columns: the class diagnosed first after the "
-             "onset ('fault_free' = not detected). Green: correct; yellow: the ambiguity partner of Table 1 "
-             "(supply_line_congestion / internal_leakage); red: wrong.</p>"]
+    body += [
+        "<h2>Isolation confusion matrix</h2>",
+        "<p>Rows: the injected fault's expected class; columns: the class diagnosed first after the "
+        "onset ('fault_free' = not detected). Green: correct; yellow: the ambiguity partner of Table 1 "
+        "(supply_line_congestion / internal_leakage); red: wrong.</p>",
+    ]
     if iso["confusion"]:
         body.append(confusion_html(iso["confusion"]))
         png = _plot_confusion(iso["confusion"], figdir / "confusion.png")
@@ -404,12 +508,15 @@ def write_campaign_report(results, out=None, derived_dir=None):
 
     # fault-symptom table
     derived, source = derived_table(derived_dir)
-    body += ["<h2>Fault-symptom table against the paper's Table 1</h2>",
-             symptom_table_html(derived, source, observed_table(df))]
+    body += [
+        "<h2>Fault-symptom table against the paper's Table 1</h2>",
+        symptom_table_html(derived, source, observed_table(df)),
+    ]
 
     if s["failed_runs"]:
-        body += ["<h2>Failed runs</h2>",
-                 table([[r["run_id"], r["label"], r["error"]] for r in s["failed_runs"]],
-                       ["run_id", "run", "error"])]
+        body += [
+            "<h2>Failed runs</h2>",
+            table([[r["run_id"], r["label"], r["error"]] for r in s["failed_runs"]], ["run_id", "run", "error"]),
+        ]
     out.write_text(page(f"servoaxis campaign: {results.stem}", "\n".join(body)))
     return out

@@ -8,6 +8,7 @@ at a tenth of the rate (100 Hz) as ``paper_100Hz.csv`` to look at, the
 run's figures of merit as ``metrics.json``, the paper's three figures as PNG
 and a one-page HTML report with the key numbers.
 """
+
 import json
 from pathlib import Path
 
@@ -53,16 +54,26 @@ def run_demo(out, fmu_dir=None, scenario_path=PAPER):
         from ..sim import plant_truth
 
         figures["Fig. 7: valve flow characteristic"] = plots.valve_characteristic(
-            result, out / "fig7_valve_characteristic.png", true_curve=plant_truth.valve_curve())
+            result, out / "fig7_valve_characteristic.png", true_curve=plant_truth.valve_curve()
+        )
         figures["Fig. 8: residuals and diagnosis"] = plots.residuals(
-            result, out / "fig8_residuals.png", thresholds=Params().thresholds_for_plot(),
-            class_names=names, window=(scenario.plant["fault_time"] - 1.0, scenario.plant["fault_time"] + 1.0))
-    figures["Fig. 9: consolidated position"] = plots.consolidated_position(result, out / "fig9_consolidated.png") \
-        if with_fm else plots.tracking(result, out / "tracking.png")
+            result,
+            out / "fig8_residuals.png",
+            thresholds=Params().thresholds_for_plot(),
+            class_names=names,
+            window=(scenario.plant["fault_time"] - 1.0, scenario.plant["fault_time"] + 1.0),
+        )
+    figures["Fig. 9: consolidated position"] = (
+        plots.consolidated_position(result, out / "fig9_consolidated.png")
+        if with_fm
+        else plots.tracking(result, out / "tracking.png")
+    )
     html = report.write_demo_report(out / "report.html", scenario, m, figures)
 
-    print(f"{scenario.name}: {scenario.trajectory['kind']} trajectory, "
-          f"{scenario.stop_time:g} s, FaultManager {'FMU' if with_fm else 'absent (plant + controller only)'}")
+    print(
+        f"{scenario.name}: {scenario.trajectory['kind']} trajectory, "
+        f"{scenario.stop_time:g} s, FaultManager {'FMU' if with_fm else 'absent (plant + controller only)'}"
+    )
     print(metrics.format_metrics(m))
     print(f"written: {full} ({1e-3 / scenario.T_0:g} kHz), {csv} (every {CSV_EVERY}th sample), {html}")
     return m

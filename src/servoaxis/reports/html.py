@@ -3,6 +3,7 @@
 Every number on a page is computed from the result it describes; figures are
 embedded as PNG files beside the page.
 """
+
 import html
 import os
 from pathlib import Path
@@ -21,8 +22,10 @@ pre { background: #f6f6f6; padding: 0.6em; }
 
 
 def page(title, body):
-    return (f"<!DOCTYPE html>\n<html><head><meta charset='utf-8'><title>{html.escape(title)}</title>"
-            f"<style>{_STYLE}</style></head><body><h1>{html.escape(title)}</h1>\n{body}\n</body></html>\n")
+    return (
+        f"<!DOCTYPE html>\n<html><head><meta charset='utf-8'><title>{html.escape(title)}</title>"
+        f"<style>{_STYLE}</style></head><body><h1>{html.escape(title)}</h1>\n{body}\n</body></html>\n"
+    )
 
 
 def table(rows, header=None):
@@ -48,9 +51,13 @@ def write_demo_report(path, scenario, metrics, figures):
     """One page: the scenario, the key numbers, the paper's figures."""
     path = Path(path)
     rows = [line.split(None, 1) for line in format_metrics(metrics).splitlines()]
-    body = [f"<p>Scenario <b>{html.escape(scenario.name)}</b>: {scenario.stop_time:g} s closed loop, "
-            f"trajectory {html.escape(str(scenario.trajectory))}, plant {html.escape(str(scenario.plant))}.</p>",
-            "<h2>Key numbers</h2>", table(rows, ["figure", "value"]), "<h2>Figures</h2>"]
+    body = [
+        f"<p>Scenario <b>{html.escape(scenario.name)}</b>: {scenario.stop_time:g} s closed loop, "
+        f"trajectory {html.escape(str(scenario.trajectory))}, plant {html.escape(str(scenario.plant))}.</p>",
+        "<h2>Key numbers</h2>",
+        table(rows, ["figure", "value"]),
+        "<h2>Figures</h2>",
+    ]
     body += [figure(p, caption, path.parent) for caption, p in figures.items()]
     path.write_text(page("servoaxis: the paper's experiment", "\n".join(body)))
     return path

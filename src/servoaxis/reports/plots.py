@@ -3,6 +3,7 @@
 Each function takes a result (structured array as from harness.master.simulate)
 and a path, draws with matplotlib (Agg, no display) and returns the path.
 """
+
 from pathlib import Path
 
 import matplotlib
@@ -36,15 +37,16 @@ def valve_characteristic(result, path, true_curve=None, times=(0.5, 1.0, 2.0, 5.
         k = min(np.searchsorted(t, when), len(t) - 1)
         for branch, y in (("pos", y_pos), ("neg", y_neg)):
             theta = [result[f"theta_{branch}_{i}"][k] for i in range(4)]
-            b = sum(c * y ** i for i, c in enumerate(theta))
+            b = sum(c * y**i for i, c in enumerate(theta))
             ax_curve.plot(y * 1e3, b, color=color, label=f"t = {t[k]:g} s" if branch == "pos" else None)
     if true_curve is not None:
         for y in (y_pos, y_neg):
             ax_curve.plot(y * 1e3, true_curve(y), "k--", lw=1.5, label="plant edge (true)" if y is y_pos else None)
     effective = _effective_coefficient(result)
     if effective is not None:
-        ax_curve.plot(effective[0] * 1e3, effective[1], ".", color="C3", ms=2.5, alpha=0.6,
-                      label="plant, effective Q_A/√Δp")
+        ax_curve.plot(
+            effective[0] * 1e3, effective[1], ".", color="C3", ms=2.5, alpha=0.6, label="plant, effective Q_A/√Δp"
+        )
     ax_curve.set_xlabel("y_V [mm]")
     ax_curve.set_ylabel("b_V [m³/(s·√Pa)]")
     ax_curve.set_title("estimated valve flow characteristic")
@@ -54,7 +56,7 @@ def valve_characteristic(result, path, true_curve=None, times=(0.5, 1.0, 2.0, 5.
     # time shows the convergence of each branch.
     for branch, sign, style in (("pos", 1.0, "-"), ("neg", -1.0, "--")):
         yv = 0.3 * y_V_max * sign
-        b = sum(result[f"theta_{branch}_{i}"] * yv ** i for i in range(4))
+        b = sum(result[f"theta_{branch}_{i}"] * yv**i for i in range(4))
         ax_time.plot(t, b, style, label=f"estimate, y_V = {yv * 1e3:+.2f} mm")
         if true_curve is not None:
             ax_time.axhline(float(true_curve(np.array([yv]))[0]), color="k", ls=style, lw=0.8)
@@ -117,8 +119,7 @@ def residuals(result, path, thresholds=None, class_names=None, window=None):
 def consolidated_position(result, path):
     """Fig. 9: y_C against the true position and the faulty sensor reading."""
     t = result["time"]
-    fig, (ax, ax_err) = plt.subplots(2, 1, figsize=(10, 6), sharex=True,
-                                     gridspec_kw={"height_ratios": [2, 1]})
+    fig, (ax, ax_err) = plt.subplots(2, 1, figsize=(10, 6), sharex=True, gridspec_kw={"height_ratios": [2, 1]})
     ax.plot(t, result["y"] * 1e3, color="0.6", lw=0.8, label="y (sensor)")
     ax.plot(t, result["y_true"] * 1e3, "k", lw=1.0, label="y_true")
     ax.plot(t, result["y_C"] * 1e3, "C0--", lw=1.0, label="y_C (consolidated)")
@@ -141,8 +142,7 @@ def consolidated_position(result, path):
 def tracking(result, path):
     """Position loop only: y_ref, y_true and the tracking error."""
     t = result["time"]
-    fig, (ax, ax_err) = plt.subplots(2, 1, figsize=(10, 6), sharex=True,
-                                     gridspec_kw={"height_ratios": [2, 1]})
+    fig, (ax, ax_err) = plt.subplots(2, 1, figsize=(10, 6), sharex=True, gridspec_kw={"height_ratios": [2, 1]})
     ax.plot(t, result["y_ref"] * 1e3, "k--", lw=1.0, label="y_ref")
     ax.plot(t, result["y_true"] * 1e3, "C0", lw=1.0, label="y_true")
     ax.set_ylabel("position [mm]")

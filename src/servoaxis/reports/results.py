@@ -8,6 +8,7 @@
 
 Every figure is computed from the results file; nothing is typed in.
 """
+
 import math
 
 import numpy as np
@@ -60,13 +61,26 @@ def variants_md(df):
         y2 = g[g["group"].str.endswith("_y_2cm")]
         off = g[g["group"].str.endswith("_offsets_1pct")]
         det = float(np.mean(off["detected"] > 0.5)) if len(off) else None
-        iso = float(np.mean([isolation_correct(e, d) for e, d in zip(off["expected"], off["diagnosed"])])) if len(off) else None
+        iso = (
+            float(np.mean([isolation_correct(e, d) for e, d in zip(off["expected"], off["diagnosed"])]))
+            if len(off)
+            else None
+        )
         delay = float(np.nanmax(y2["detection_delay"])) if len(y2) else None
         rms = float(np.nanmax(y2["y_C_rms_10s"])) if len(y2) and y2["y_C_rms_10s"].notna().any() else None
         sw_ff = len(_switched(g[g["expected"] == "fault_free"]))
-        row = {"variant": key, "group": str(g["group"].iloc[0]).split("_")[0],
-               "commission_s": float(np.nanmax(_col(g, "commission_seconds"))), "alarms": alarms, "hours": hours,
-               "switches_ff": sw_ff, "y_delay": delay, "y_rms": rms, "det": det, "iso": iso}
+        row = {
+            "variant": key,
+            "group": str(g["group"].iloc[0]).split("_")[0],
+            "commission_s": float(np.nanmax(_col(g, "commission_seconds"))),
+            "alarms": alarms,
+            "hours": hours,
+            "switches_ff": sw_ff,
+            "y_delay": delay,
+            "y_rms": rms,
+            "det": det,
+            "iso": iso,
+        }
         rows.append(row)
         for k in ("commission_s", "alarms", "switches_ff", "y_delay", "y_rms"):
             if row[k] is not None and (k not in worst or row[k] > worst[k][0]):
@@ -74,14 +88,20 @@ def variants_md(df):
         for k in ("det", "iso"):
             if row[k] is not None and (k not in worst or row[k] < worst[k][0]):
                 worst[k] = (row[k], row["group"])
-    lines = ["| variant | commissioning | false alarms (fault-free) | switches (fault-free) | +2 cm y: detection delay (max) "
-             "| y_C RMS over 10 s (max) | 1 % offsets detected | isolated |", "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    lines = [
+        "| variant | commissioning | false alarms (fault-free) | switches (fault-free) "
+        "| +2 cm y: detection delay (max) "
+        "| y_C RMS over 10 s (max) | 1 % offsets detected | isolated |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- |",
+    ]
     for r in rows:
-        lines.append(f"| {r['group']} ({r['variant']}) | {r['commission_s']:.0f} s | {r['alarms']} in {r['hours'] * 60:.1f} min "
-                     f"| {r['switches_ff']} | {_ms(r['y_delay'])} | {_mm(r['y_rms'])} | {_f(r['det'], '{:.0%}')} | {_f(r['iso'], '{:.0%}')} |")
+        lines.append(
+            f"| {r['group']} ({r['variant']}) | {r['commission_s']:.0f} s | {r['alarms']} in {r['hours'] * 60:.1f} min "
+            f"| {r['switches_ff']} | {_ms(r['y_delay'])} | {_mm(r['y_rms'])} "
+            f"| {_f(r['det'], '{:.0%}')} | {_f(r['iso'], '{:.0%}')} |"
+        )
     lines.append("")
-    lines.append("Worst case of each: " + "; ".join(
-        f"{k} {_f(v[0])} ({v[1]})" for k, v in worst.items()))
+    lines.append("Worst case of each: " + "; ".join(f"{k} {_f(v[0])} ({v[1]})" for k, v in worst.items()))
     return "\n".join(lines)
 
 
@@ -93,17 +113,45 @@ def envelope_md(df):
         ff = g[g["expected"] == "fault_free"]
         faulty = g[g["expected"] != "fault_free"]
         diag = faulty["diagnosed"].value_counts().to_dict() if len(faulty) else {}
-        rows.append([name, len(g), f"{np.nansum(_col(g, 'fault_free_time')) / 60:.1f} min",
-                     int(np.nansum(_col(ff, "false_alarms"))), len(_switched(ff)),
-                     f"{np.nansum(_col(g, 'model_not_valid_time')) / max(np.nansum(_col(g, 'duration')), 1e-9):.1%}",
-                     ("-" if not len(faulty) else f"{np.mean(faulty['detected'] > 0.5):.0%} / {_ms(np.nanmax(faulty['detection_delay']))}"),
-                     ", ".join(f"{k} {v}" for k, v in diag.items()) or "-"])
+        rows.append(
+            [
+                name,
+                len(g),
+                f"{np.nansum(_col(g, 'fault_free_time')) / 60:.1f} min",
+                int(np.nansum(_col(ff, "false_alarms"))),
+                len(_switched(ff)),
+                f"{np.nansum(_col(g, 'model_not_valid_time')) / max(np.nansum(_col(g, 'duration')), 1e-9):.1%}",
+                (
+                    "-"
+                    if not len(faulty)
+                    else f"{np.mean(faulty['detected'] > 0.5):.0%} / {_ms(np.nanmax(faulty['detection_delay']))}"
+                ),
+                ", ".join(f"{k} {v}" for k, v in diag.items()) or "-",
+            ]
+        )
     alarms, hours = _alarm_hours(df)
-    head = (f"Fault-free operation: {hours:.2f} h, {alarms} false alarm(s), "
-            f"{len(_switched(df[df['expected'] == 'fault_free']))} switch(es); "
-            f"classes shown in fault-free runs other than 0/98: {_other_classes(df)}.")
-    return head + "\n\n" + _table(["group", "runs", "fault-free time", "false alarms", "switches", "model not valid",
-                                   "y offsets detected / max delay", "diagnosed"], rows)
+    head = (
+        f"Fault-free operation: {hours:.2f} h, {alarms} false alarm(s), "
+        f"{len(_switched(df[df['expected'] == 'fault_free']))} switch(es); "
+        f"classes shown in fault-free runs other than 0/98: {_other_classes(df)}."
+    )
+    return (
+        head
+        + "\n\n"
+        + _table(
+            [
+                "group",
+                "runs",
+                "fault-free time",
+                "false alarms",
+                "switches",
+                "model not valid",
+                "y offsets detected / max delay",
+                "diagnosed",
+            ],
+            rows,
+        )
+    )
 
 
 def _other_classes(df):
@@ -118,13 +166,23 @@ def never_harm_md(df):
     rows = []
     for name, g in df.groupby("group", sort=False):
         ratio = _col(g, "tracking_rms_all") / _col(g, "tracking_rms_all_without")
-        rows.append([name, len(g), len(_switched(g)), f"{np.nanmax(ratio):.4f}",
-                     ", ".join(f"{k} {v}" for k, v in g["diagnosed"].value_counts().to_dict().items())
-                     if "diagnosed" in g and g["diagnosed"].notna().any() else "-"])
+        rows.append(
+            [
+                name,
+                len(g),
+                len(_switched(g)),
+                f"{np.nanmax(ratio):.4f}",
+                ", ".join(f"{k} {v}" for k, v in g["diagnosed"].value_counts().to_dict().items())
+                if "diagnosed" in g and g["diagnosed"].notna().any()
+                else "-",
+            ]
+        )
     sw = len(_switched(df))
     ratio = _col(df, "tracking_rms_all") / _col(df, "tracking_rms_all_without")
-    head = (f"{len(df)} runs, {sw} switch(es) to the soft sensor; control error RMS with the FaultManager / without it: "
-            f"max {np.nanmax(ratio):.4f}.")
+    head = (
+        f"{len(df)} runs, {sw} switch(es) to the soft sensor; control error RMS with the FaultManager / without it: "
+        f"max {np.nanmax(ratio):.4f}."
+    )
     return head + "\n\n" + _table(["group", "runs", "switches", "control error ratio (max)", "classes reported"], rows)
 
 

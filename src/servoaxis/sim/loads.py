@@ -5,6 +5,7 @@ arguments, like its ``trajectory``; None (the default) leaves F_load at 0.
 The chamber pressures carry the load: with the piston at rest,
 p_A A_A - p_B A_B = F_load (friction apart).
 """
+
 import numpy as np
 
 

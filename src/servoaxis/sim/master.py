@@ -22,6 +22,7 @@ The per-step calls go straight to the FMU's C functions with preallocated
 ctypes buffers: fmpy's convenience methods build new arrays on every call,
 which would cost more than the plant's physics.
 """
+
 import atexit
 import ctypes
 import functools
@@ -68,7 +69,7 @@ class _Port:
         self._get = slave._functions[getter]
         self._set = slave._functions[setter]
         self._c = slave.component
-        self._slave = None   # the Slave, set by Slave.ports (for raw calls)
+        self._slave = None  # the Slave, set by Slave.ports (for raw calls)
 
     def get(self):
         status = self._get(self._c, self.vr, self.n, self.values)
@@ -99,15 +100,18 @@ class Slave:
         self.model_description = md
         self.variables = {v.name: v for v in md.modelVariables}
         self.name = instance_name or md.coSimulation.modelIdentifier
-        self.fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir,
-                             modelIdentifier=md.coSimulation.modelIdentifier,
-                             instanceName=self.name)
+        self.fmu = FMU2Slave(
+            guid=md.guid,
+            unzipDirectory=unzipdir,
+            modelIdentifier=md.coSimulation.modelIdentifier,
+            instanceName=self.name,
+        )
         self.fmu.instantiate(loggingOn=logging_on)
         self._do_step = self.fmu._functions["fmi2DoStep"]
         self._component = self.fmu.component
         try:
             self._initialise(parameters)
-        except BaseException:   # a refused parameter: no instance left behind
+        except BaseException:  # a refused parameter: no instance left behind
             self.fmu.freeInstance()
             raise
 
@@ -184,7 +188,7 @@ class _Instances:
 
     def __init__(self):
         self._idle = {}
-        atexit.register(self.clear)     # free them while the interpreter (and ctypes) still runs
+        atexit.register(self.clear)  # free them while the interpreter (and ctypes) still runs
 
     def acquire(self, path, name, parameters):
         path = Path(path).resolve()
@@ -236,7 +240,7 @@ def _raw_call(slave, function, names):
     f.restype = ctypes.c_int
     vrs = (ctypes.c_uint * len(names))(*[slave.variables[n].valueReference for n in names])
     call = functools.partial(f, slave._component, ctypes.addressof(vrs), len(names))
-    call.keep = vrs     # the value references must outlive the call
+    call.keep = vrs  # the value references must outlive the call
     return call
 
 
@@ -245,8 +249,10 @@ def _check(status, slave, t):
     the bitwise OR of one sample's return codes: 0/1 (ok/warning) OR'ed stay <= 1, anything
     else (discard 2, error 3, fatal 4, pending 5) makes it > 1."""
     if status > 1:
-        raise RuntimeError(f"{slave.name}: an FMI call at t = {t} failed (status {status}; "
-                           f"run with logging on to see the FMU's message)")
+        raise RuntimeError(
+            f"{slave.name}: an FMI call at t = {t} failed (status {status}; "
+            f"run with logging on to see the FMU's message)"
+        )
 
 
 def _raw_set(slave, names):
@@ -273,7 +279,7 @@ class _Reader:
         for port, idx in slave.ports(self.names):
             dtype = np.float64 if port.values._type_ is ctypes.c_double else np.int32
             view = np.frombuffer(port.values, dtype=dtype)
-            self._slices.append((port, self.buffer[idx[0]:idx[-1] + 1], view))
+            self._slices.append((port, self.buffer[idx[0] : idx[-1] + 1], view))
 
     def raw_reads(self, first_column):
         """[(get(address), byte offset)]: each Real group read straight into a row of float64
@@ -294,8 +300,13 @@ class _Reader:
             if port.values._type_ is not ctypes.c_double:
                 col = first_column + self.names.index(port.names[0])
                 getter = _TYPES[port._slave.variables[port.names[0]].type][1]
-                out.append((_raw_call(port._slave, getter, port.names), np.zeros((n_rows, port.n), np.int32),
-                            slice(col, col + port.n)))
+                out.append(
+                    (
+                        _raw_call(port._slave, getter, port.names),
+                        np.zeros((n_rows, port.n), np.int32),
+                        slice(col, col + port.n),
+                    )
+                )
         return out
 
     def read(self):
@@ -339,8 +350,8 @@ class Scenario:
     plant: dict = None
     fault_manager: dict = None
     controller: dict = None
-    use_fault_manager: str = "fmu"   # "fmu", "core" or "none"
-    load: dict = None                # F_load(t) profile (servoaxis.sim.loads); None: no load
+    use_fault_manager: str = "fmu"  # "fmu", "core" or "none"
+    load: dict = None  # F_load(t) profile (servoaxis.sim.loads); None: no load
 
     @classmethod
     def from_dict(cls, data):
@@ -388,7 +399,7 @@ class _FmuFaultManager(_FaultManagerPart):
     def __init__(self, fmu_dir, scenario, T_0, open_fmu):
         fm_params = dict(scenario.fault_manager or {})
         fm_params.setdefault("T_0", T_0)
-        fm_params.setdefault("u_available", True)    # the loop hands it u(k-1), see the module docstring
+        fm_params.setdefault("u_available", True)  # the loop hands it u(k-1), see the module docstring
         self.slave = open_fmu(fmu_dir / "FaultManager.fmu", "fault_manager", fm_params)
         self.inputs = self.slave.ports(list(SENSORS))
         self.reader = _Reader(self.slave, self.slave.outputs())
@@ -411,7 +422,7 @@ class _FmuFaultManager(_FaultManagerPart):
         self.yc_off = (fm_col + self.names.index("y_C")) * f8
         self.do_step = self.slave.raw_do_step()
         self.set_u = _raw_set(self.slave, ["u"])
-        self.u_zero = (ctypes.c_double * 1)()   # u(-1): the valve starts closed
+        self.u_zero = (ctypes.c_double * 1)()  # u(-1): the valve starts closed
         self.u_off = 2 * f8
         self.row_bytes = data.strides[0]
         self.data = data
@@ -515,8 +526,11 @@ def _loop(data, times, T_0, plant, plant_reads, plant_ints, fm, controller, set_
         if not isfinite(data[k, 2]):
             data[k, 2] = 0.0
         if k < last:
-            st = plant_set_u(row + u_off) | plant_step(tk, T_0, 1) if set_load is None else \
-                plant_set_u(row + u_off) | set_load(row + load_off) | plant_step(tk, T_0, 1)
+            st = (
+                plant_set_u(row + u_off) | plant_step(tk, T_0, 1)
+                if set_load is None
+                else plant_set_u(row + u_off) | set_load(row + load_off) | plant_step(tk, T_0, 1)
+            )
             if st > 1:
                 _check(st, plant, tk)
 
@@ -528,9 +542,16 @@ class _ControllerCalls(tuple):
 
 
 def _controller_calls(controller, plant):
-    calls = _ControllerCalls((_raw_set(controller, ["y_ref"]), _raw_set(controller, ["y_C"]),
-                              controller.raw_do_step(), _raw_get(controller, ["u"]),
-                              _raw_set(plant, ["u"]), plant.raw_do_step()))
+    calls = _ControllerCalls(
+        (
+            _raw_set(controller, ["y_ref"]),
+            _raw_set(controller, ["y_C"]),
+            controller.raw_do_step(),
+            _raw_get(controller, ["u"]),
+            _raw_set(plant, ["u"]),
+            plant.raw_do_step(),
+        )
+    )
     calls.slave = controller
     return calls
 
@@ -576,23 +597,33 @@ def simulate(scenario, fmu_dir=None, record=None, plant_fmu=None, reuse=False):
         controller = open_fmu(fmu_dir / "PositionController.fmu", "controller", scenario.controller)
         plant_out = _Reader(plant, plant.outputs())
         plant_col = 3
-        fm = _fault_manager(scenario.use_fault_manager, fmu_dir, scenario, T_0,
-                            (plant_col + plant_out.names.index("y")) * 8, open_fmu)
+        fm = _fault_manager(
+            scenario.use_fault_manager, fmu_dir, scenario, T_0, (plant_col + plant_out.names.index("y")) * 8, open_fmu
+        )
         force = loads.make(scenario.load, t)
         names = ["time", "y_ref", "u"] + plant_out.names + fm.names + ([] if force is None else ["F_load"])
         data = np.empty((n, len(names)))
         data[:, 0] = t
         data[:, 1] = y_ref
-        if force is not None:     # the last column; the plant holds F_load(t_k) over the step like u
+        if force is not None:  # the last column; the plant holds F_load(t_k) over the step like u
             data[:, -1] = force
         sensor_index = [plant_out.names.index(s) for s in SENSORS]
         if fm.names:
             fm.bind(data, plant_col, sensor_index, len(plant_out.names), T_0)
         plant_int_reads = plant_out.raw_int_reads(plant_col, n)
         plant_ints = [(get, a.ctypes.data, a.strides[0]) for get, a, _ in plant_int_reads]
-        _loop(data, t.tolist(), T_0, plant, plant_out.raw_reads(plant_col), plant_ints, fm,
-              _controller_calls(controller, plant), None if force is None else _raw_set(plant, ["F_load"]),
-              (len(names) - 1) * data.itemsize)
+        _loop(
+            data,
+            t.tolist(),
+            T_0,
+            plant,
+            plant_out.raw_reads(plant_col),
+            plant_ints,
+            fm,
+            _controller_calls(controller, plant),
+            None if force is None else _raw_set(plant, ["F_load"]),
+            (len(names) - 1) * data.itemsize,
+        )
         # the Integer/Boolean outputs were read into int32 rows: into their float64 columns once
         for _get, values, cols in plant_int_reads + getattr(fm, "int_reads", []):
             data[:, cols] = values

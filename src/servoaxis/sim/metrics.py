@@ -5,6 +5,7 @@ detection delay = first fault_detected after the onset minus the onset;
 a false alarm is fault_detected while no fault has been injected; isolation
 is the class diagnosed first after the onset. All times in seconds.
 """
+
 import math
 
 import numpy as np
@@ -65,7 +66,7 @@ def run_metrics(result, plant=None, class_names=None):
         window = settle & end
         if window.any():
             err = result["y_true"][window] - result["y_ref"][window]
-            m["tracking_rms"] = float(np.sqrt(np.mean(err ** 2)))
+            m["tracking_rms"] = float(np.sqrt(np.mean(err**2)))
         # the control error of the whole run and after the onset (never harm: against the same run
         # without a FaultManager)
         err = result["y_true"] - result["y_ref"]
@@ -79,8 +80,10 @@ def run_metrics(result, plant=None, class_names=None):
     detected = result["fault_detected"] > 0.5
     before = t < (t_fault if t_fault is not None else math.inf)
     m["false_alarm_time"] = float(np.count_nonzero(detected & before) * _dt(t))
-    m["false_alarms"] = int(np.count_nonzero(np.diff(detected[before].astype(int)) == 1)
-                            + (1 if before.any() and detected[before][0] else 0))
+    m["false_alarms"] = int(
+        np.count_nonzero(np.diff(detected[before].astype(int)) == 1)
+        + (1 if before.any() and detected[before][0] else 0)
+    )
     m["fault_free_time"] = float(np.count_nonzero(before) * _dt(t))
 
     if t_fault is not None:
@@ -88,7 +91,7 @@ def run_metrics(result, plant=None, class_names=None):
         m["detected"] = t_det is not None
         m["detection_delay"] = None if t_det is None else t_det - t_fault
         cls = result["fault_class"]
-        diagnosed = (cls > 0) & (cls != 99) & (cls != 98)     # 98: model not valid (no diagnosis)
+        diagnosed = (cls > 0) & (cls != 99) & (cls != 98)  # 98: model not valid (no diagnosis)
         t_iso = first_time(t, diagnosed, after=t_fault)
         m["isolation_delay"] = None if t_iso is None else t_iso - t_fault
         if t_iso is not None:

@@ -3,6 +3,7 @@
 The formulas live once, in fmus/HydraulicServoAxis/valve_curve.py
 (beside model.c, which they mirror); this module only loads that file.
 """
+
 import importlib.util
 from functools import lru_cache
 

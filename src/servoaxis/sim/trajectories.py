@@ -5,6 +5,7 @@ A trajectory is described by a plain dict (from a scenario's TOML) and built
 with :func:`make`; ``kind`` picks the function, the other keys are its
 arguments.
 """
+
 import functools
 
 import numpy as np
@@ -64,9 +65,9 @@ def trapezoid(t, offset=0.15, amplitude=0.08, speed=0.05, dwell=1.0, start=0.5):
     seconds, move back to offset - amplitude, hold, and so on (the first move after ``start`` s,
     from offset). Constant-speed moves with dwells: the operation of a press or a handling axis."""
     t = np.asarray(t, dtype=float)
-    ramp = 2.0 * amplitude / speed              # one move from one end to the other
+    ramp = 2.0 * amplitude / speed  # one move from one end to the other
     period = 2.0 * (ramp + dwell)
-    tau = np.mod(np.maximum(t - start, 0.0) + 0.5 * ramp, period)   # phase: the cycle starts mid-move
+    tau = np.mod(np.maximum(t - start, 0.0) + 0.5 * ramp, period)  # phase: the cycle starts mid-move
     up = np.clip(tau / ramp, 0.0, 1.0)
     down = np.clip((tau - ramp - dwell) / ramp, 0.0, 1.0)
     y = offset - amplitude + 2.0 * amplitude * (up - down)
@@ -103,7 +104,7 @@ def sequence(t, segments=(), blend=0.0):
             w = np.clip(local / blend, 0.0, 1.0)
             y = (1.0 - w) * last + w * y
         out[sel] = y
-        if blend > 0.0:       # where this segment ends: the start of the next one's blend
+        if blend > 0.0:  # where this segment ends: the start of the next one's blend
             # its value just before `duration` (the left limit): at `duration` itself a steps segment
             # of whole periods is already on its next cycle's first level
             end = float(make(dict(seg), np.array([duration * (1.0 - 1e-12)]))[0])
