@@ -4,7 +4,8 @@
 
 * ``variants``   campaigns/variants.toml: plant variants commissioned from their own recordings;
 * ``envelope``   campaigns/envelope.toml: quiet over the operating envelope, y offsets in every state;
-* ``never_harm`` campaigns/never_harm.toml: mismatched plants and spool-sensor faults, never worse.
+* ``never_harm`` campaigns/never_harm.toml: mismatched plants and spool-sensor faults, never worse;
+* ``issue13_table`` campaigns/issue13_table.toml: the operations of issue 13's table, rerun.
 
 Every figure is computed from the results file; nothing is typed in.
 """
@@ -186,7 +187,47 @@ def never_harm_md(df):
     return head + "\n\n" + _table(["group", "runs", "switches", "control error ratio (max)", "classes reported"], rows)
 
 
-KINDS = {"variants": variants_md, "envelope": envelope_md, "never_harm": never_harm_md}
+def issue13_table_md(df):
+    """The operations of issue 13's table, one row per group: alarms, reported classes, switches, the
+    time without a model, and the control error against the same run without a FaultManager."""
+    df = _ok(df)
+    rows = []
+    for name, g in df.groupby("group", sort=False):
+        ff = g[g["expected"] == "fault_free"]
+        ratio = _col(g, "tracking_rms_all") / _col(g, "tracking_rms_all_without")
+        classes = g["diagnosed"].dropna().value_counts().to_dict() if "diagnosed" in g else {}
+        rows.append(
+            [
+                name,
+                len(g),
+                int(np.nansum(_col(ff, "false_alarms"))),
+                ", ".join(f"{k} {v}" for k, v in classes.items()) or "none",
+                len(_switched(g)),
+                _f(np.nanmax(_col(g, "model_not_valid_time")), "{:.1f} s"),
+                f"{_mm(np.nanmax(_col(g, 'tracking_rms_all')))} / "
+                f"{_mm(np.nanmax(_col(g, 'tracking_rms_all_without')))}",
+                _f(np.nanmax(ratio), "{:.4f}"),
+            ]
+        )
+    header = [
+        "operation",
+        "runs",
+        "false alarms",
+        "classes reported",
+        "switches",
+        "model_not_valid (max)",
+        "control error RMS with / without (max)",
+        "ratio (max)",
+    ]
+    return _table(header, rows)
+
+
+KINDS = {
+    "variants": variants_md,
+    "envelope": envelope_md,
+    "never_harm": never_harm_md,
+    "issue13_table": issue13_table_md,
+}
 
 
 def add_arguments(ap):
