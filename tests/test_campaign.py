@@ -661,6 +661,9 @@ def test_cli_campaign_and_report(tmp_path, capsys):
     main(["report", str(tmp_path / "cli.csv")])
     assert (tmp_path / "cli.html").exists()
     assert "cli.html" in capsys.readouterr().out
+    assert not any("compare_without" in r["scenario"] for r in rows(tmp_path / "cli.csv"))
+    main(["campaign", str(spec), "--out", str(tmp_path / "cmp.csv"), "--workers", "1", "--compare-without"])
+    assert all(json.loads(r["scenario"]).get("compare_without") is True for r in rows(tmp_path / "cmp.csv"))
 
 
 def test_sigterm_stops_the_workers(tmp_path):

@@ -127,6 +127,11 @@ def _campaign_args(p):
         help="override the spec's use_fault_manager (core: the core called directly, faster)",
     )
     p.add_argument("--fmu-dir", help="folder of the FMUs (default build/fmus)")
+    p.add_argument(
+        "--compare-without",
+        action="store_true",
+        help="run every run also without a FaultManager (the control error beside: never harm)",
+    )
 
 
 def _campaign(args):
@@ -139,6 +144,7 @@ def _campaign(args):
         workers=args.workers,
         fmu_dir=args.fmu_dir,
         use_fault_manager=args.fault_manager,
+        compare_without=args.compare_without,
     )
 
 

@@ -158,10 +158,15 @@ def _import(path):
     return getattr(importlib.import_module(module), name)
 
 
-def run_campaign_file(spec, out=None, scheduler=None, workers=None, fmu_dir=None, use_fault_manager=None, **kwargs):
+def run_campaign_file(
+    spec, out=None, scheduler=None, workers=None, fmu_dir=None, use_fault_manager=None, compare_without=False, **kwargs
+):
     """The ``servoaxis campaign SPEC.toml`` entry point; ``use_fault_manager``
-    overrides the spec's default ("fmu", "core" or "none")."""
+    overrides the spec's default ("fmu", "core" or "none"); ``compare_without`` adds to every run
+    the same run without a FaultManager (as the spec key of that name)."""
     spec = load_spec(spec)
     if use_fault_manager:
         spec["use_fault_manager"] = use_fault_manager
+    if compare_without:
+        spec["compare_without"] = True
     return run_campaign(spec, out=out, scheduler=scheduler, workers=workers, fmu_dir=fmu_dir, **kwargs)
