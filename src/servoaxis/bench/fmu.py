@@ -6,7 +6,7 @@
 * :func:`round_trip` times set inputs + doStep + get outputs per step, either
   through fmpy's convenience methods (``api="fmpy"``) or with raw ctypes calls
   on fmpy's loaded FMU2Slave (``api="raw"``: own prototypes, preallocated
-  buffers; what harness/master.py does);
+  buffers; what servoaxis.sim.master does);
 * :func:`step_times` records every single fmi2DoStep (for percentiles);
 * :func:`instances_step_us` steps N instances side by side.
 """

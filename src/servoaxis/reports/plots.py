@@ -1,6 +1,6 @@
 """The paper's three figures (Figs. 7, 8, 9) from a recorded closed-loop result.
 
-Each function takes a result (structured array as from harness.master.simulate)
+Each function takes a result (structured array as from servoaxis.sim.master.simulate)
 and a path, draws with matplotlib (Agg, no display) and returns the path.
 """
 
