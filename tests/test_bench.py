@@ -131,3 +131,15 @@ def test_a_second_extraction_runs_the_same_after_the_first_was_deleted(rows):
 
     first = run()
     assert first == run()
+
+
+@pytest.mark.parametrize("mode", list(bench.CORE_MODES))
+def test_each_core_mode_replay_reaches_its_mode(mode):
+    """The replay of each operating mode spends samples in it (core_mode_us refuses fewer than
+    1000), and a mode's replay does not count the samples of another."""
+    rows = bench.core_mode_replay(mode, 7.5)
+    med, first, last = bench.core_mode_us(rows, mode, minute=500)
+    assert med > 0 and first > 0 and last > 0
+    if mode != "healthy":
+        with pytest.raises(RuntimeError, match="only 0 samples"):
+            bench.core_mode_us(bench.core_mode_replay("healthy", 1.5), mode)

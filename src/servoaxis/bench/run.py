@@ -64,6 +64,59 @@ def core_step_us(sensors):
     return (time.perf_counter() - t0) / len(rows) * 1e6
 
 
+#: the core's operating modes (issue 15): the plant fault each replay carries from 5 s on (the model
+#: has fitted the axis by then: model_valid, which a switch needs)
+CORE_MODES = {
+    "healthy": {},
+    # a 1 %-of-FS offset on p_A: detected and diagnosed, y_C stays y (the detected path)
+    "detected": {"fault_sensor": 3, "fault_kind": 1, "fault_magnitude": 0.01 * 160e5, "fault_time": 5.0},
+    # the paper's +2 cm on y: detected in its sample and switched (the soft sensor's path)
+    "switched": {"fault_sensor": 7, "fault_kind": 1, "fault_magnitude": 0.02, "fault_time": 5.0},
+}
+
+
+def core_mode_replay(mode, stop_time, fmu_dir=None):
+    """Sensor rows (and u of the previous sample) of a closed-loop run with the fault of ``mode``."""
+    plant = {"noise_seed": 3, **CORE_MODES[mode]}
+    result = simulate(
+        Scenario(stop_time=stop_time, trajectory=PAPER_TRAJECTORY, use_fault_manager="none", plant=plant),
+        fmu_dir=fmu_dir,
+        record=[*SENSORS, "u"],
+    )
+    u_prev = np.concatenate([[0.0], result["u"][:-1]])
+    return [tuple(float(x) for x in row) for row in np.column_stack([*(result[s] for s in SENSORS), u_prev])]
+
+
+def core_mode_us(rows, mode, minute=60000):
+    """(median us per sample in ``mode``, median of the first and of the last minute in it) of
+    Manager.step replaying ``rows``; only the samples in the mode count (healthy: no detection;
+    detected: detected, not switched; switched: after the switch)."""
+    from faultmanager import Manager, Params
+
+    m = Manager(Params(u_available=True))
+    step, clock = m.step, time.perf_counter
+    times = []
+    for row in rows:
+        t0 = clock()
+        step(*row)
+        t1 = clock()
+        now = "switched" if m.soft_sensor_active else ("detected" if m.fault_detected else "healthy")
+        if now == mode:
+            times.append(t1 - t0)
+    if len(times) < 1000:
+        raise RuntimeError(f"core_mode_us: only {len(times)} samples in mode {mode}")
+    first, last = times[:minute], times[-minute:]
+    return statistics.median(times) * 1e6, statistics.median(first) * 1e6, statistics.median(last) * 1e6
+
+
+def campaign_overhead(fmu_dir, n_small=4, n_large=12, stop_time=1.0):
+    """(worker start-up s, seconds per run) of a 1-worker campaign of ``stop_time`` runs: the
+    intercept and slope of its wall time over ``n_small`` and ``n_large`` runs."""
+    walls = [n / campaign_runs_per_min(fmu_dir, 1, n, stop_time) * 60.0 for n in (n_small, n_large)]
+    per_run = (walls[1] - walls[0]) / (n_large - n_small)
+    return walls[0] - n_small * per_run, per_run
+
+
 def closed_loop(fmu_dir, mode="fmu", stop_time=20.0):
     """Wall time per step and real-time factor of the closed loop of three FMUs."""
     scenario = Scenario(
@@ -406,6 +459,9 @@ def run_bench(out, quick=False, fmu_dir=None):
         "per-instance cost, 16 instances / 1",
     )
 
+    core_modes(record, figures, 60.0 if quick else 600.0, fmu_dir)
+    campaign_figures(record, figures, fmu_dir, quick)
+
     all_workers = os.cpu_count() or 1
     c_repeats = 1 if quick else 3
     n_runs, c_stop = (2 * all_workers, 3.0) if quick else (4 * all_workers, 5.0)
@@ -455,6 +511,60 @@ def run_bench(out, quick=False, fmu_dir=None):
     print(f"load average (1, 5, 15 min) before {load['before']}, after {load['after']}; {os.cpu_count()} CPUs")
     print(f"written: {out / 'bench.json'}")
     return figures
+
+
+def core_modes(record, figures, stop_time, fmu_dir):
+    """The core per operating mode over a ``stop_time`` replay, and its growth (last / first minute)."""
+    for mode in CORE_MODES:
+        rows = core_mode_replay(mode, stop_time, fmu_dir)
+        med, first, last = core_mode_us(rows, mode)
+        record(f"core_{mode}_us", med, "us", f"Manager.step while {mode} ({stop_time:g} s replay, u connected)")
+        record(f"core_{mode}_growth", last / first, "x", f"{mode}: median of the last minute / the first")
+    record(
+        "core_detected_over_healthy",
+        figures["core_detected_us"]["value"] / figures["core_healthy_us"]["value"],
+        "x",
+        "core after a detection / before it (target <= 1.1)",
+    )
+    record(
+        "core_switched_over_healthy",
+        figures["core_switched_us"]["value"] / figures["core_healthy_us"]["value"],
+        "x",
+        "core after the switch / before any detection",
+    )
+
+
+def campaign_figures(record, figures, fmu_dir, quick):
+    """Campaigns of 1-s runs (issue 15's spec: 8 runs) on 1 and on every worker, and what a worker
+    costs to start and a run costs beyond its simulation."""
+    all_workers = os.cpu_count() or 1
+    n = 8
+    for workers in sorted({1, all_workers}):
+        runs = [campaign_runs_per_min(fmu_dir, workers, n, 1.0) for _ in range(1 if quick else 3)]
+        record(
+            f"campaign_1s_{workers}_workers_runs_per_min",
+            statistics.median(runs),
+            "runs/min",
+            f"run_campaign, {workers} worker(s), {n} fault-free runs of 1 s (fmu)",
+            runs,
+        )
+    record(
+        "campaign_1s_scaling",
+        figures[f"campaign_1s_{all_workers}_workers_runs_per_min"]["value"]
+        / figures["campaign_1s_1_workers_runs_per_min"]["value"],
+        "x",
+        f"{all_workers} workers / 1 worker, 1-s runs (target >= 1.7 on 2)",
+    )
+    start, per_run = campaign_overhead(fmu_dir)
+    sim, _ = closed_loop(fmu_dir, "fmu", stop_time=1.0)
+    record("campaign_worker_start_s", start, "s", "1-worker campaign: wall time at 0 runs (fit over 4 and 12 runs)")
+    record("campaign_per_run_s", per_run, "s", "1-worker campaign: wall time per 1-s run (same fit)")
+    record(
+        "campaign_per_run_overhead_s",
+        per_run - sim * 1e-6 * 1000,
+        "s",
+        "per run beyond its closed-loop simulation (metrics, CSV, IPC, instance reset)",
+    )
 
 
 def format_table(figures):
