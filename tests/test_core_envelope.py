@@ -64,3 +64,14 @@ def test_regime_tracker_equals_the_windowed_maximum():
     assert (got[:, 0] == window_regimes(yv, 50, 1e-3)).all() and (got[:, 1] == window_regimes(yv, 400, 1e-3)).all()
     assert [opening_class(a) for a in (0.0, 0.1, 0.2, 0.35, 0.95)] == [0, 1, 1, 2, 3]
     assert RegimeTracker(50, 400, 1e-3, edges=()).update(1e-3) == (0, 0)  # one regime
+
+
+def test_no_colder_than_recorded_and_only_the_margin_warmer(env):
+    """Recorded 40.00-41.99 degC: valid from T_COLD_MARGIN (0.1 K: a start at the coldest) below the
+    coldest sample up to T_MARGIN (2 K) above the warmest (cold oil: the parity sets do not
+    extrapolate there)."""
+    at = dict(p_S=80e5, p_A=32e5, p_B=55e5, y_V=0.0, D=0.0)
+    assert env.inside(T_f=313.15 - 0.09, **at)
+    assert not env.inside(T_f=313.15 - 0.11, **at)
+    assert env.inside(T_f=313.15 + 1.99 + 1.95, **at)
+    assert not env.inside(T_f=313.15 + 1.99 + 2.05, **at)

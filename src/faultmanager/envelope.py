@@ -25,8 +25,9 @@ by ``servoaxis commission``) holds, for the region covered:
   no flow balance holds (the commissioning leaves such windows out of the fit).
 
 A sample is *inside* when each of its features lies within its range widened
-by the margins of :func:`widen` (all but the lowest chamber pressure, which is
-the fit's own exclusion limit). With the spool near null (|y_V| <= y_V_min) no
+by the margins of :func:`widen`; but the lowest chamber pressure (the fit's own
+exclusion limit) and the temperature: at most ``T_COLD_MARGIN`` below the coldest
+recorded (a start at it), at most ``T_MARGIN`` above the warmest. With the spool near null (|y_V| <= y_V_min) no
 edge carries modelled flow and only the temperature and load pressure count.
 The residuals integrate over their windows, so the model vouches for a residual
 only when every sample of its window was inside: :class:`Validity` holds
@@ -58,6 +59,11 @@ N_BINS = len(OPENING_EDGES) + 1
 REL_MARGIN = 0.1
 P_MARGIN = 2e5  # [Pa]
 T_MARGIN = 2.0  # [K]
+#: below the coldest recorded temperature only a start at that temperature (T_P's noise, 0.07 K, is
+#: 0.01 K after the 1-s low-pass), no extrapolation: commissioned from 20 degC, the parity sets reached
+#: 1.05 x a threshold at 19.5 degC (1-Hz sine over 0.27 of the stroke), 1.08-1.42 x at 16-18 degC
+#: on 2-Hz motion, <= 0.93 x at 20 degC
+T_COLD_MARGIN = 0.1  # [K]
 #: the farthest the piston can move unmodelled in one sample, as a multiple of the fastest the model
 #: travelled in a commissioning window (D_max / W): a chamber below the fit's pressures lets a load
 #: move it without flow (0.6 m/s seen in the envelope campaign where 0.56 m/s was recorded)
@@ -96,7 +102,12 @@ class Envelope:
 
     def __init__(self, data: "EnvelopeData", A_A: float, A_B: float, y_V_max: float, y_V_min: float) -> None:
         # [lo, hi] lists: mypy takes a starred list of unknown length to fill every parameter
-        self.T = widen(*data["T_P"], T_MARGIN)  # type: ignore[call-arg]
+        # the temperature: hardly below the coldest recorded (cold oil's viscosity rises steeply, and
+        # the parity sets do not extrapolate there: T_COLD_MARGIN), and only T_MARGIN above the
+        # warmest (<= 0.96 x a threshold at 63 degC, commissioned to 60 degC: 2 K keeps a margin the
+        # +4 K of the span's share would not)
+        T_lo, T_hi = data["T_P"]
+        self.T = (float(T_lo) - T_COLD_MARGIN, float(T_hi) + T_MARGIN)
         self.p_L = widen(*data["p_L"], P_MARGIN)  # type: ignore[call-arg]
         # not widened: the lowest chamber pressure of the fitted data is the commissioning's own
         # exclusion limit (windows below a few bar were left out of the fit); below it the entrained
@@ -191,6 +202,7 @@ def record(
         "and with the spool open the inlet "
         "and outlet edge drops within the cell of its direction and opening bin and D at most its largest "
         "there; every range "
-        f"widened by {REL_MARGIN:g} of its span, at least {P_MARGIN / 1e5:g} bar ({T_MARGIN:g} K), "
-        "but p_chamber_min (the fit's own exclusion limit)",
+        f"widened by {REL_MARGIN:g} of its span, at least {P_MARGIN / 1e5:g} bar, "
+        "but p_chamber_min (the fit's own exclusion limit) and T_P "
+        f"({T_COLD_MARGIN:g} K below the coldest recorded, {T_MARGIN:g} K above the warmest)",
     }
