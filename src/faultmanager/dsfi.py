@@ -169,6 +169,9 @@ class DSFI:
         S0, S1, S2, S3, S4, S5 = self.S
         b = self.b
         b0, b1, b2, b3, b4, b5 = b
+        # rows 0 to 5 repeat one Givens rotation each, deliberately (the loop of _rotate_in unrolled,
+        # each row one column shorter): the written-out hot path of the docstring, pinned bit for bit
+        # by tests/test_core_dsfi.py::test_update6_is_bit_identical_to_update
         # row 0
         sii = S0[0] * sl
         if r0 == 0.0:

@@ -263,6 +263,8 @@ class ParityBank:
             c2 = c3 = c4 = cB
             q2 = q3 = q4 = qB
         elif y_V < 0.0:
+            # mirrors the y_V > 0 branch above deliberately (the other edges, the other branch's
+            # coefficients): the symmetric pos/neg formulas read better written out on this hot path
             off = N_BRANCH
             d = p_A - p.p_T
             g0 = g1 = g4 = ((sqrt(d) if d >= 0.0 else -sqrt(-d)) if lam2 == 0.0 else d / sqrt(sqrt(d * d + lam2))) * T0
@@ -282,6 +284,8 @@ class ParityBank:
             c2 = c3 = c4 = cB
             q2 = q3 = q4 = qB
         e = off + N_BRANCH
+        # the five residuals' model terms, one block each, deliberately written out (no loop over
+        # the residuals on this hot path; pinned as the docstring says)
         th0, th1, th2, th3, th4 = self.theta
         a0, a1, a2, a3, aG, aK, aQ = th0[off:e]
         f0 = a0 * g0 + a1 * (g0 * x) + a2 * (g0 * x2) + a3 * (g0 * x3) + aG * leak

@@ -148,7 +148,9 @@ def memory_degree(
     """Degree of a class from a direction memory: the rule of each seen direction (strong entries
     relaxed to weak where that direction raised no symptom), and some strong entry of a direction
     with a symptom met (positive evidence: weak and '0' entries alone diagnose nothing)."""
-    # the two rules (rule_degree) written out: the minimum over both patterns' entries
+    # the two rules (rule_degree) written out: the minimum over both patterns' entries; the
+    # negative direction's block repeats the positive one's deliberately (no loop over the two
+    # directions: this runs for every class every sample)
     d = 1.0
     mm = mem_mus[0]
     if mm is not None:
