@@ -212,7 +212,9 @@ static void evaluate(ModelData *d, double t, const double x[], Aux *a, double dx
         if (fabs(pn - pV) < NEWTON_TOL || hi - lo < NEWTON_TOL) break;
         pV = pn;
     }
-    /* algebraic node at valve port T: A->T plus B->T = return line flow */
+    /* algebraic node at valve port T: A->T plus B->T = return line flow. The same safeguarded
+     * Newton iteration as at port P above, deliberately written out a second time: each node has
+     * its own flows and derivatives, and the plant's outputs are pinned by servoaxis regression */
     lo = fmin(0.0, fmin(pA, pB));
     hi = fmax(0.0, fmax(pA, pB));
     pT = d->guess_pT;
@@ -586,7 +588,9 @@ int model_get_real(ModelInstance *comp, fmi2ValueReference vr, double *value)
     }
 }
 
-/* the inputs; parameters are set by ../common/variables.c */
+/* the inputs; parameters are set by ../common/variables.c. Every model.c writes its own
+ * model_get_* / model_set_* switches (../PositionController/model.c has the same shape),
+ * deliberately: the contract of ../common/model.h, one switch per model and type */
 int model_set_real(ModelInstance *comp, fmi2ValueReference vr, double value)
 {
     ModelData *d = &comp->s.d;
@@ -597,7 +601,9 @@ int model_set_real(ModelInstance *comp, fmi2ValueReference vr, double value)
     }
 }
 
-/* the Integer variables are all parameters (../common/variables.c) */
+/* the Integer variables are all parameters (../common/variables.c). These stubs have the
+ * shape of variables.c's String stubs, deliberately: one function per call of the model.h
+ * contract, even where a type has no variable of the model's own */
 int model_get_integer(ModelInstance *comp, fmi2ValueReference vr, int *value)
 {
     (void)comp; (void)vr; (void)value;

@@ -94,6 +94,8 @@ int model_get_real(ModelInstance *comp, fmi2ValueReference vr, double *value)
     }
 }
 
+/* the inputs: the same switch shape as ../HydraulicServoAxis/model.c's model_set_real,
+ * deliberately (each model.c implements the contract of ../common/model.h) */
 int model_set_real(ModelInstance *comp, fmi2ValueReference vr, double value)
 {
     ModelData *d = &comp->s.d;

@@ -618,6 +618,9 @@ fmi2Status fmi2CancelStep(fmi2Component c)
     return fmi2Error;
 }
 
+/* the five fmi2Get*Status functions below are near copies, deliberately: the FMI API's
+ * one function per call and type, each with its own state mask (BEGIN) and answer, as the
+ * Reference FMUs write them */
 fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *value)
 {
     BEGIN(GetStatus)

@@ -80,7 +80,9 @@ VARIABLE_ACCESS(Real, real, fmi2Real)
 VARIABLE_ACCESS(Integer, integer, fmi2Integer)
 VARIABLE_ACCESS(Boolean, boolean, fmi2Boolean)
 
-/* no String variables (the generator refuses them) */
+/* no String variables (the generator refuses them); stubs of the shape of a model's
+ * model_get_integer / model_set_integer (../HydraulicServoAxis/model.c), deliberately: the FMI
+ * glue's one function per call */
 int variable_get_String(ModelInstance *comp, fmi2ValueReference vr, fmi2String *value)
 {
     (void)comp; (void)vr; (void)value;

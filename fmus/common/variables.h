@@ -10,6 +10,9 @@
 /* every parameter at the start value of the modelDescription */
 void parameters_set_start(Params *p);
 
+/* the same get/set per type as model_get_* / model_set_* in model.h, deliberately: those are a
+ * model's own variables, these (variables.c) every variable, dispatching to the model's and then to
+ * the parameters; one declaration per FMI type, as fmi2Functions.c calls them */
 int variable_get_Real(ModelInstance *comp, fmi2ValueReference vr, fmi2Real *value);
 int variable_set_Real(ModelInstance *comp, fmi2ValueReference vr, fmi2Real value);
 int variable_get_Integer(ModelInstance *comp, fmi2ValueReference vr, fmi2Integer *value);
