@@ -19,6 +19,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
+from campaign_rows import result_row
 from servoaxis import campaigns as c
 from servoaxis import paths
 from servoaxis.sim.metrics import expected_class
@@ -454,31 +455,7 @@ def test_real_fmus_local_and_dask_agree(tmp_path, dask_cluster):
 
 
 def _row(**kw):
-    base = {
-        "run_id": f"r{len(HAND)}",
-        "status": "ok",
-        "label": "",
-        "fault_sensor": 0,
-        "fault_sensor_name": "",
-        "fault_kind": 0,
-        "fault_fs": None,
-        "fault_sign": None,
-        "process_fault": 0,
-        "duration": 20.0,
-        "fault_free_time": 20.0,
-        "false_alarms": 0,
-        "false_alarm_time": 0.0,
-        "expected": "fault_free",
-        "detected": None,
-        "detection_delay": None,
-        "isolation_delay": None,
-        "diagnosed": None,
-        "switch_time": None,
-        "y_C_rms_10s": None,
-        "wall_time": 1.0,
-    }
-    base.update(kw)
-    HAND.append(base)
+    HAND.append(result_row(f"r{len(HAND)}", **kw))
 
 
 HAND = []

@@ -5,6 +5,7 @@ import re
 
 import pandas as pd
 
+from campaign_rows import result_row
 from servoaxis.reports import campaign as cr
 from servoaxis.reports.campaign import write_campaign_report
 
@@ -13,32 +14,7 @@ def _results(path):
     rows = []
 
     def add(**kw):
-        base = {
-            "run_id": f"r{len(rows):03d}",
-            "status": "ok",
-            "label": "",
-            "fault_sensor": 0,
-            "fault_sensor_name": "",
-            "fault_kind": 0,
-            "fault_fs": None,
-            "fault_sign": None,
-            "process_fault": 0,
-            "duration": 20.0,
-            "fault_free_time": 20.0,
-            "false_alarms": 0,
-            "false_alarm_time": 0.0,
-            "expected": "fault_free",
-            "detected": None,
-            "diagnosed": None,
-            "detection_delay": None,
-            "isolation_delay": None,
-            "switch_time": None,
-            "y_C_rms_10s": None,
-            "symptoms_isolation": None,
-            "wall_time": 2.0,
-        }
-        base.update(kw)
-        rows.append(base)
+        rows.append(result_row(f"r{len(rows):03d}", **{"symptoms_isolation": None, "wall_time": 2.0, **kw}))
 
     for _ in range(3):
         add()
