@@ -205,14 +205,7 @@ def test_module_name_changes_with_the_sources(tmp_path):
     xml = tmp_path / "FaultManager.xml"
     xml.write_text(XML.read_text().replace('version="0.1.0"', 'version="0.1.0-test"'))
     a = pyfmu.build_faultmanager(tmp_path / "a")
-    b = pyfmu.build_python_fmu(
-        "FaultManager",
-        xml,
-        "faultmanager_slave",
-        "FaultManagerSlave",
-        {"faultmanager": ROOT / "src" / "faultmanager"},
-        tmp_path / "b",
-    )
+    b = pyfmu.build_faultmanager_from(xml, tmp_path / "b")
     ma = zipfile.ZipFile(a).read("resources/pyfmu.cfg")
     mb = zipfile.ZipFile(b).read("resources/pyfmu.cfg")
     assert ma != mb

@@ -7,15 +7,11 @@ interpreter it carries (resources/python/) by itself.
 import shutil
 import subprocess
 import zipfile
-from pathlib import Path
 
 import pytest
 
-from servoaxis import paths  # noqa: E402
-
-ROOT = paths.ROOT
-
-from servoaxis.fmubuild import pyfmu  # noqa: E402
+from servoaxis.bench.fmu import compile_c_host
+from servoaxis.fmubuild import pyfmu
 
 CC = shutil.which("cc") or shutil.which("gcc")
 pytestmark = pytest.mark.skipif(CC is None, reason="no C compiler")
@@ -23,26 +19,7 @@ pytestmark = pytest.mark.skipif(CC is None, reason="no C compiler")
 
 @pytest.fixture(scope="module")
 def host(tmp_path_factory):
-    import fmpy
-
-    d = tmp_path_factory.mktemp("c_host")
-    exe = d / "fmu_c_host"
-    subprocess.run(
-        [
-            CC,
-            "-std=gnu11",
-            "-O2",
-            "-Wall",
-            f"-I{Path(fmpy.__file__).parent / 'c-code'}",
-            str(ROOT / "fmus" / "pyruntime" / "fmu_c_host.c"),
-            "-o",
-            str(exe),
-            "-ldl",
-            "-lm",
-        ],
-        check=True,
-    )
-    return exe
+    return compile_c_host(tmp_path_factory.mktemp("c_host") / "fmu_c_host", flags=("-Wall",), cc=CC)
 
 
 @pytest.fixture(scope="module")

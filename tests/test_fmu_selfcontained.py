@@ -24,6 +24,7 @@ import numpy as np
 import pytest
 
 from servoaxis import paths
+from servoaxis.bench.fmu import compile_c_host
 from servoaxis.fmubuild import pyfmu
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -155,27 +156,8 @@ def test_reference_replay_is_the_paper_scenario(reference):
 def c_host(tmp_path_factory):
     if CC is None:
         pytest.skip("no C compiler")
-    import fmpy
-
     exe = tmp_path_factory.mktemp("c_host_ns") / "fmu_c_host"
-    subprocess.run(
-        [
-            CC,
-            "-std=gnu11",
-            "-O2",
-            "-Wall",
-            "-Wextra",
-            "-Werror",
-            f"-I{Path(fmpy.__file__).parent / 'c-code'}",
-            str(ROOT / "fmus" / "pyruntime" / "fmu_c_host.c"),
-            "-o",
-            str(exe),
-            "-ldl",
-            "-lm",
-        ],
-        check=True,
-    )
-    return exe
+    return compile_c_host(exe, flags=("-Wall", "-Wextra", "-Werror"), cc=CC)
 
 
 def test_c_host_without_any_python_gives_the_same_outputs(c_host, unzipped, paper_inputs, reference, tmp_path):
@@ -304,8 +286,6 @@ def test_two_builds_in_one_c_host_without_python(fmu, unzipped, tmp_path):
     on the machine, each giving what it gives alone."""
     import zipfile
 
-    import fmpy
-
     if CC is None:
         pytest.skip("no C compiler")
     xml = tmp_path / "FaultManager.xml"
@@ -314,35 +294,13 @@ def test_two_builds_in_one_c_host_without_python(fmu, unzipped, tmp_path):
         .read_text()
         .replace('version="0.1.0"', 'version="0.1.0-second"')
     )
-    other = pyfmu.build_python_fmu(
-        "FaultManager",
-        xml,
-        "faultmanager_slave",
-        "FaultManagerSlave",
-        {"faultmanager": ROOT / "src" / "faultmanager"},
-        tmp_path / "b",
-        facade_dir=ROOT / "fmus" / "FaultManager",
-    )
+    other = pyfmu.build_faultmanager_from(xml, tmp_path / "b")
     b = tmp_path / "b_unzipped"
     zipfile.ZipFile(other).extractall(b)
     (b / "binaries" / "linux64" / "FaultManager.so").chmod(0o755)
     src = tmp_path / "two.c"
     src.write_text(TWO_FMUS_C)
-    exe = tmp_path / "two"
-    subprocess.run(
-        [
-            CC,
-            "-std=gnu11",
-            "-O2",
-            f"-I{Path(fmpy.__file__).parent / 'c-code'}",
-            str(src),
-            "-o",
-            str(exe),
-            "-ldl",
-            "-lm",
-        ],
-        check=True,
-    )
+    exe = compile_c_host(tmp_path / "two", src, cc=CC)
     r = run_without_python([exe, unzipped, b])
     assert r.returncode == 0, r.stdout + r.stderr
     both = dict(line.split()[1:] for line in r.stdout.splitlines() if line.startswith("y_C "))
@@ -356,30 +314,12 @@ def test_a_c_host_that_links_another_libpython_keeps_it_and_the_fmu_runs_its_own
     """The C host linked with Python 3.12's libpython (not started: its symbols in the global
     scope): the FMU's bundled 3.11, RTLD_LOCAL | RTLD_DEEPBIND with its extension modules bound to
     it, runs beside it and gives what it gives in a plain C host."""
-    import fmpy
 
     libs = sorted(Path("/root/.pyenv/versions").glob("3.12.*/lib/libpython3.12.so"))
     if not libs or CC is None:
         pytest.skip("no libpython3.12 to link against (or no C compiler)")
-    exe = tmp_path / "host312"
-    subprocess.run(
-        [
-            CC,
-            "-std=gnu11",
-            "-O2",
-            f"-I{Path(fmpy.__file__).parent / 'c-code'}",
-            str(ROOT / "fmus" / "pyruntime" / "fmu_c_host.c"),
-            "-o",
-            str(exe),
-            "-ldl",
-            "-lm",
-            "-Wl,--no-as-needed",
-            f"-L{libs[-1].parent}",
-            "-lpython3.12",
-            f"-Wl,-rpath,{libs[-1].parent}",
-        ],
-        check=True,
-    )
+    link = ("-Wl,--no-as-needed", f"-L{libs[-1].parent}", "-lpython3.12", f"-Wl,-rpath,{libs[-1].parent}")
+    exe = compile_c_host(tmp_path / "host312", libs=link, cc=CC)
     runs = [
         subprocess.run(["env", "-i", str(h), str(unzipped), "run", "2000"], capture_output=True, text=True)
         for h in (exe, c_host)

@@ -398,12 +398,38 @@ def build_old_fmu(work_dir, commit=OLD_COMMIT):
     return fmu
 
 
-def c_host(work_dir):
-    """fmus/pyruntime/fmu_c_host.c compiled into ``work_dir`` (once)."""
+def compile_c_host(exe, src=None, flags=(), libs=(), cc=None):
+    """Compile a plain C FMU host (default: fmus/pyruntime/fmu_c_host.c) into ``exe``; returns it.
+
+    ``flags`` (warnings, defines) go before the sources, ``libs`` after ``-ldl -lm``; the FMI
+    headers are fmpy's. The one compile command of the C hosts of the bench and the tests."""
     import subprocess
 
     import fmpy
 
+    from ..paths import PYRUNTIME
+
+    subprocess.run(
+        [
+            cc or shutil.which("cc") or "gcc",
+            "-std=gnu11",
+            "-O2",
+            *flags,
+            f"-I{Path(fmpy.__file__).parent / 'c-code'}",
+            str(src or PYRUNTIME / "fmu_c_host.c"),
+            "-o",
+            str(exe),
+            "-ldl",
+            "-lm",
+            *libs,
+        ],
+        check=True,
+    )
+    return exe
+
+
+def c_host(work_dir):
+    """fmus/pyruntime/fmu_c_host.c compiled into ``work_dir`` (once)."""
     from ..paths import PYRUNTIME
 
     work_dir = Path(work_dir)
@@ -411,20 +437,7 @@ def c_host(work_dir):
     exe = work_dir / "fmu_c_host"
     src = PYRUNTIME / "fmu_c_host.c"
     if not exe.is_file() or exe.stat().st_mtime < src.stat().st_mtime:
-        subprocess.run(
-            [
-                shutil.which("cc") or "gcc",
-                "-std=gnu11",
-                "-O2",
-                f"-I{Path(fmpy.__file__).parent / 'c-code'}",
-                str(src),
-                "-o",
-                str(exe),
-                "-ldl",
-                "-lm",
-            ],
-            check=True,
-        )
+        compile_c_host(exe, src)
     return exe
 
 

@@ -269,30 +269,21 @@ def _version(dist):
         return None
 
 
+def build_faultmanager_from(xml, out, core=CORE_DIR):
+    """FaultManager.fmu in ``out`` from the modelDescription file ``xml`` (the authored one or a
+    variant of it) with the core package ``core`` and the facade of fmus/FaultManager."""
+    return build_python_fmu("FaultManager", xml, "faultmanager_slave", "FaultManagerSlave", {"faultmanager": core}, out)
+
+
 def build_faultmanager(out, commissioning=None):
     """FaultManager.fmu in ``out``; with ``commissioning`` (a file of ``servoaxis commission``) that
     axis's data packed inside instead of the project's, and the geometry parameters' start values
     (and T_0) those of the file. The GUID is a hash of the content, so it changes with the data."""
     if commissioning is None:
-        return build_python_fmu(
-            "FaultManager",
-            model_description("FaultManager"),
-            "faultmanager_slave",
-            "FaultManagerSlave",
-            {"faultmanager": CORE_DIR},
-            out,
-        )
+        return build_faultmanager_from(model_description("FaultManager"), out)
     with tempfile.TemporaryDirectory(prefix="fm_axis_") as tmp:
         core, xml = _with_commissioning(Path(tmp), Path(commissioning))
-        return build_python_fmu(
-            "FaultManager",
-            xml,
-            "faultmanager_slave",
-            "FaultManagerSlave",
-            {"faultmanager": core},
-            out,
-            facade_dir=model_dir("FaultManager"),
-        )
+        return build_faultmanager_from(xml, out, core)
 
 
 def _with_commissioning(tmp, path):

@@ -21,8 +21,8 @@ from pathlib import Path
 
 from faultmanager.classes import SENSORS
 
-from ..paths import CORE_DIR, model_description
-from .pyfmu import build_python_fmu, write_zip
+from ..paths import model_description
+from .pyfmu import build_faultmanager_from, write_zip
 
 SSD_NS = "http://ssp-standard.org/SSP1/SystemStructureDescription"
 SSC_NS = "http://ssp-standard.org/SSP1/SystemStructureCommon"
@@ -141,15 +141,7 @@ def build_faultmanager_u_available(out_dir):
     xml.write_text(
         faultmanager_xml_u_available(model_description("FaultManager").read_text(encoding="utf-8")), encoding="utf-8"
     )
-    return build_python_fmu(
-        "FaultManager",
-        xml,
-        "faultmanager_slave",
-        "FaultManagerSlave",
-        {"faultmanager": CORE_DIR},
-        out_dir,
-        facade_dir=model_description("FaultManager").parent,
-    )
+    return build_faultmanager_from(xml, out_dir)
 
 
 def build_ssp(out):
