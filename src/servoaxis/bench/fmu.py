@@ -181,24 +181,28 @@ class Instance:
         shutil.rmtree(self.unzipdir, ignore_errors=True)
 
 
+def replay(calls, rows, t=0.0):
+    """Set inputs + doStep (1 ms) + get all outputs for each of ``rows``, from time ``t``, with
+    ``calls`` = (set_inputs, do_step, get_outputs) of :meth:`Instance.raw` or :meth:`Instance.fmpy`;
+    returns the time after the last step."""
+    set_inputs, do_step, get_outputs = calls
+    for row in rows:
+        set_inputs(row)
+        do_step(t, 1e-3)
+        get_outputs()
+        t += 1e-3
+    return t
+
+
 def round_trip(fmu_path, inputs, rows, api="raw", warmup=500):
     """Mean microseconds per step of set inputs + doStep + get all outputs over ``rows``."""
     inst = Instance(fmu_path, inputs)
     try:
-        set_inputs, do_step, get_outputs = inst.raw() if api == "raw" else inst.fmpy()
+        calls = inst.raw() if api == "raw" else inst.fmpy()
         clock = time.perf_counter
-        t = 0.0
-        for row in rows[:warmup]:
-            set_inputs(row)
-            do_step(t, 1e-3)
-            get_outputs()
-            t += 1e-3
+        t = replay(calls, rows[:warmup])
         t0 = clock()
-        for row in rows[warmup:]:
-            set_inputs(row)
-            do_step(t, 1e-3)
-            get_outputs()
-            t += 1e-3
+        replay(calls, rows[warmup:], t)
         return (clock() - t0) / (len(rows) - warmup) * 1e6
     finally:
         inst.free()
@@ -499,14 +503,8 @@ def _ir_child():
         for r in rows[:steps]:
             step(*r)
         return
-    inst = Instance(kind, INPUTS)
-    set_inputs, do_step, get_outputs = inst.raw()
-    t = 0.0
-    for r in rows[:steps]:
-        set_inputs(r)
-        do_step(t, 1e-3)
-        get_outputs()
-        t += 1e-3
+    inst = Instance(kind, INPUTS)  # kept referenced while its calls run
+    replay(inst.raw(), rows[:steps])
 
 
 def instructions_per_step(kind, sensors, steps=2000, work_dir=None):

@@ -277,20 +277,23 @@ def run_bench(out, quick=False, fmu_dir=None):
         lambda: bench_fmu.round_trip(narrow_path, ("x",), narrow_rows, "fmpy"),
     )
     v = lambda k: figures[k]["value"]  # noqa: E731
-    record(
-        "fmu_over_floor_fmpy",
-        v("fmu_fmpy_us") / v("floor_fmpy_us"),
-        "x",
-        "FaultManager FMU / floor, same fmpy call sequence (target <= 6)",
-    )
-    record("fmu_over_floor_raw", v("fmu_raw_us") / v("floor_raw_us"), "x", "FaultManager FMU / floor, raw calls")
-    record(
-        "fmu_over_floor_narrow_raw",
-        v("fmu_raw_us") / v("floor_narrow_raw_us"),
-        "x",
-        "FaultManager FMU / narrowest floor (y = x), raw calls",
-    )
-    record("fmu_over_core", v("fmu_raw_us") / v("core_step_us"), "x", "FaultManager FMU raw / core called directly")
+    for key, over, under, what in (
+        (
+            "fmu_over_floor_fmpy",
+            "fmu_fmpy_us",
+            "floor_fmpy_us",
+            "FaultManager FMU / floor, same fmpy call sequence (target <= 6)",
+        ),
+        ("fmu_over_floor_raw", "fmu_raw_us", "floor_raw_us", "FaultManager FMU / floor, raw calls"),
+        (
+            "fmu_over_floor_narrow_raw",
+            "fmu_raw_us",
+            "floor_narrow_raw_us",
+            "FaultManager FMU / narrowest floor (y = x), raw calls",
+        ),
+        ("fmu_over_core", "fmu_raw_us", "core_step_us", "FaultManager FMU raw / core called directly"),
+    ):
+        record(key, v(over) / v(under), "x", what)
 
     stop = 10.0 if quick else 20.0
     for mode in ("none", "core", "fmu"):
@@ -300,20 +303,14 @@ def run_bench(out, quick=False, fmu_dir=None):
             "core": "plant + core + controller",
             "fmu": "plant + FaultManager.fmu + controller",
         }[mode]
-        record(
-            f"closed_loop_{mode}_step_us",
-            statistics.median(r[0] for r in runs),
-            "us",
-            f"closed loop per step, {label}",
-            [r[0] for r in runs],
-        )
-        record(
-            f"closed_loop_{mode}_rtf",
-            statistics.median(r[1] for r in runs),
-            "x",
-            f"real-time factor, {label} (target >= 20 for fmu)",
-            [r[1] for r in runs],
-        )
+        for i, (key, unit, text) in enumerate(
+            (
+                (f"closed_loop_{mode}_step_us", "us", f"closed loop per step, {label}"),
+                (f"closed_loop_{mode}_rtf", "x", f"real-time factor, {label} (target >= 20 for fmu)"),
+            )
+        ):
+            values = [r[i] for r in runs]
+            record(key, statistics.median(values), unit, text, values)
     record(
         "master_overhead_us",
         v("closed_loop_fmu_step_us") - v("fmu_raw_us") - v("plant_step_us"),
