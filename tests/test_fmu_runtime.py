@@ -202,6 +202,9 @@ def test_logging_is_quiet_unless_asked_and_filtered_by_category(fm):
 
 # ------------------------------------------------------------------ a probe FMU
 
+# Written out in full, deliberately, although all but its parameter ``mode`` is the modelDescription
+# of the bench's floor FMU (src/servoaxis/bench/fmu.py, FLOOR_XML): a test FMU's XML reads on its own
+# here, one ScalarVariable per line as the standard writes them, and the bench's may change freely.
 PROBE_XML = """<?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="2.0" modelName="Probe" guid="{00000000-0000-0000-0000-000000000000}"
   description="test probe" variableNamingConvention="flat" numberOfEventIndicators="0">
@@ -302,17 +305,27 @@ def test_all_python_fmus_of_the_project_load_in_one_process(fm, probes):
     a.free()
 
 
-def test_python_exception_becomes_fmi2error_with_its_message(probes):
+def failing_step(probes, name, mode):
+    """A probe in ``mode`` whose first doStep fails; (the instance, the (status, message) logged)."""
     msgs = []
-    f = probe(probes[0], "err", mode=1, logger=lambda e, n, s, c, m: msgs.append((s, m.decode())))
+    f = probe(probes[0], name, mode=mode, logger=lambda e, n, s, c, m: msgs.append((s, m.decode())))
     f.setReal([0], [1.0])
     with pytest.raises(FMICallException):
         f.doStep(0.0, 1e-3)
-    assert any(s == 3 and "ValueError: probe core failure" in m for s, m in msgs)
+    return f, msgs
+
+
+def reset_and_initialize(f):
     f.reset()  # the FMI way out of the error state
     f.setupExperiment(startTime=0.0)
     f.enterInitializationMode()
     f.exitInitializationMode()
+
+
+def test_python_exception_becomes_fmi2error_with_its_message(probes):
+    f, msgs = failing_step(probes, "err", mode=1)
+    assert any(s == 3 and "ValueError: probe core failure" in m for s, m in msgs)
+    reset_and_initialize(f)
     f.freeInstance()
 
 
@@ -320,20 +333,13 @@ def test_an_exception_that_escapes_the_facade_is_an_fmi2error_and_reset_recovers
     # the shim holds nothing but references to Python objects: an exception that escapes the
     # facade (a bug in a subclass) is reported with its text, the instance goes to the error
     # state (FMI 2.0), fmi2Reset brings it back, nothing is freed twice
-    msgs = []
-    f = probe(probes[0], "boom", mode=2, logger=lambda e, n, s, c, m: msgs.append((s, m.decode())))
-    f.setReal([0], [1.0])
-    with pytest.raises(FMICallException):
-        f.doStep(0.0, 1e-3)
+    f, msgs = failing_step(probes, "boom", mode=2)
     assert any(s == 3 and "escapes the facade" in m for s, m in msgs)
     with pytest.raises(FMICallException):  # the error state refuses a step, and says so
         f.doStep(0.0, 1e-3)
     assert any("not allowed in state 'error'" in m for _s, m in msgs)
     assert f.getReal([1]) == [0.0]  # reading in the error state is allowed
-    f.reset()
-    f.setupExperiment(startTime=0.0)
-    f.enterInitializationMode()
-    f.exitInitializationMode()  # mode 0 again: the start value
+    reset_and_initialize(f)  # mode 0 again: the start value
     f.setReal([0], [2.0])
     f.doStep(0.0, 1e-3)
     assert f.getReal([1]) == [4.0]
