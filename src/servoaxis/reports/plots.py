@@ -116,20 +116,31 @@ def residuals(result, path, thresholds=None, class_names=None, window=None):
     return _save(fig, path)
 
 
-def consolidated_position(result, path):
-    """Fig. 9: y_C against the true position and the faulty sensor reading."""
-    t = result["time"]
+def _position_and_error(t, lines, error, error_label):
+    """Two panels over ``t``: positions in mm above (``lines``: (values [m], format, keyword
+    arguments of ``plot``) each) and an error in mm below; returns (fig, ax, ax_err)."""
     fig, (ax, ax_err) = plt.subplots(2, 1, figsize=(10, 6), sharex=True, gridspec_kw={"height_ratios": [2, 1]})
-    ax.plot(t, result["y"] * 1e3, color="0.6", lw=0.8, label="y (sensor)")
-    ax.plot(t, result["y_true"] * 1e3, "k", lw=1.0, label="y_true")
-    ax.plot(t, result["y_C"] * 1e3, "C0--", lw=1.0, label="y_C (consolidated)")
+    for values, fmt, kw in lines:
+        ax.plot(t, values * 1e3, fmt, **kw)
     ax.set_ylabel("position [mm]")
     ax.legend(fontsize=8)
     ax.grid(True, alpha=0.3)
-    ax_err.plot(t, (result["y_C"] - result["y_true"]) * 1e3, "C0", lw=0.8)
-    ax_err.set_ylabel("y_C - y_true [mm]")
+    ax_err.plot(t, error * 1e3, "C0", lw=0.8)
+    ax_err.set_ylabel(error_label)
     ax_err.set_xlabel("t [s]")
     ax_err.grid(True, alpha=0.3)
+    return fig, ax, ax_err
+
+
+def consolidated_position(result, path):
+    """Fig. 9: y_C against the true position and the faulty sensor reading."""
+    t = result["time"]
+    lines = [
+        (result["y"], "-", {"color": "0.6", "lw": 0.8, "label": "y (sensor)"}),
+        (result["y_true"], "k", {"lw": 1.0, "label": "y_true"}),
+        (result["y_C"], "C0--", {"lw": 1.0, "label": "y_C (consolidated)"}),
+    ]
+    fig, ax, ax_err = _position_and_error(t, lines, result["y_C"] - result["y_true"], "y_C - y_true [mm]")
     if "soft_sensor_active" in result.dtype.names:
         on = np.flatnonzero(result["soft_sensor_active"] > 0.5)
         if on.size:
@@ -141,15 +152,11 @@ def consolidated_position(result, path):
 
 def tracking(result, path):
     """Position loop only: y_ref, y_true and the tracking error."""
-    t = result["time"]
-    fig, (ax, ax_err) = plt.subplots(2, 1, figsize=(10, 6), sharex=True, gridspec_kw={"height_ratios": [2, 1]})
-    ax.plot(t, result["y_ref"] * 1e3, "k--", lw=1.0, label="y_ref")
-    ax.plot(t, result["y_true"] * 1e3, "C0", lw=1.0, label="y_true")
-    ax.set_ylabel("position [mm]")
-    ax.legend(fontsize=8)
-    ax.grid(True, alpha=0.3)
-    ax_err.plot(t, (result["y_true"] - result["y_ref"]) * 1e3, "C0", lw=0.8)
-    ax_err.set_ylabel("y_true - y_ref [mm]")
-    ax_err.set_xlabel("t [s]")
-    ax_err.grid(True, alpha=0.3)
+    lines = [
+        (result["y_ref"], "k--", {"lw": 1.0, "label": "y_ref"}),
+        (result["y_true"], "C0", {"lw": 1.0, "label": "y_true"}),
+    ]
+    fig, _ax, _ax_err = _position_and_error(
+        result["time"], lines, result["y_true"] - result["y_ref"], "y_true - y_ref [mm]"
+    )
     return _save(fig, path)
