@@ -147,19 +147,22 @@ class _Plant:
             else:
                 inst.setReal([self.vr[name]], [float(value)])
 
+    def _instance(self, cls, model_identifier, name, start_values):
+        """An fmpy ``cls`` (FMU2Slave or FMU2Model) instantiated, its experiment set up and its
+        parameters at ``start_values`` (the pump ripple off), before initialization."""
+        inst = cls(guid=self.md.guid, unzipDirectory=self.unzip, modelIdentifier=model_identifier, instanceName=name)
+        inst.instantiate()
+        inst.setupExperiment(startTime=0.0)
+        self._params(inst, {"ripple": 0.0, **start_values})
+        return inst
+
     def run_constant(self, u0: float, t_end: float, y_start: float, **start_values):
         """Run the CS FMU with constant u0; return the final state vector."""
         from fmpy.fmi2 import FMU2Slave
 
-        s = FMU2Slave(
-            guid=self.md.guid,
-            unzipDirectory=self.unzip,
-            modelIdentifier=self.md.coSimulation.modelIdentifier,
-            instanceName="design",
+        s = self._instance(
+            FMU2Slave, self.md.coSimulation.modelIdentifier, "design", {"y_start": y_start, **start_values}
         )
-        s.instantiate()
-        s.setupExperiment(startTime=0.0)
-        self._params(s, {"ripple": 0.0, "y_start": y_start, **start_values})
         s.setReal([self.vr["u"]], [u0])
         s.enterInitializationMode()
         s.exitInitializationMode()
@@ -179,15 +182,7 @@ class _Plant:
 
         from fmpy.fmi2 import FMU2Model
 
-        m = FMU2Model(
-            guid=self.md.guid,
-            unzipDirectory=self.unzip,
-            modelIdentifier=self.md.modelExchange.modelIdentifier,
-            instanceName="lin",
-        )
-        m.instantiate()
-        m.setupExperiment(startTime=0.0)
-        self._params(m, {"ripple": 0.0, **start_values})
+        m = self._instance(FMU2Model, self.md.modelExchange.modelIdentifier, "lin", start_values)
         m.enterInitializationMode()
         m.exitInitializationMode()
         m.newDiscreteStates()
