@@ -207,25 +207,9 @@ def test_cs_and_me_agree_on_valve_steps(plant):
     ):
         rows += [(t0, u, 0.0), (t1, u, 0.0)]
     sig = np.array(rows, dtype=[("time", float), ("u", float), ("F_load", float)])
-    outputs = TRUE
-    cs = simulate_fmu(
-        str(plant.path),
-        fmi_type="CoSimulation",
-        stop_time=t_end,
-        step_size=T0,
-        output_interval=T0,
-        input=sig,
-        output=outputs,
-    )
-    me = simulate_fmu(
-        str(plant.path),
-        fmi_type="ModelExchange",
-        stop_time=t_end,
-        output_interval=T0,
-        input=sig,
-        output=outputs,
-        relative_tolerance=1e-7,
-    )
+    run = {"stop_time": t_end, "output_interval": T0, "input": sig, "output": TRUE}
+    cs = simulate_fmu(str(plant.path), fmi_type="CoSimulation", step_size=T0, **run)
+    me = simulate_fmu(str(plant.path), fmi_type="ModelExchange", relative_tolerance=1e-7, **run)
     me = _unique_last(me)
     dy = np.max(np.abs(cs["y_true"] - np.interp(cs["time"], me["time"], me["y_true"])))
     dp = max(
