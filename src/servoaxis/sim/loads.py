@@ -8,6 +8,8 @@ p_A A_A - p_B A_B = F_load (friction apart).
 
 import numpy as np
 
+from .trajectories import call_kind
+
 
 def steps(t, levels=(0.0, 2000.0, -2000.0, 0.0), period=2.0, start=1.0):
     """Piecewise-constant force, each level held ``period`` seconds from ``start`` on, cycling."""
@@ -58,10 +60,4 @@ def make(spec, t):
     """Evaluate the load ``spec`` (dict with ``kind``, or None: no load) at ``t``."""
     if not spec:
         return None
-    spec = dict(spec)
-    kind = spec.pop("kind", "steps")
-    try:
-        function = KINDS[kind]
-    except KeyError:
-        raise ValueError(f"unknown load kind {kind!r}; known: {', '.join(KINDS)}") from None
-    return function(np.asarray(t, dtype=float), **spec)
+    return call_kind(KINDS, spec, "steps", "load", t)

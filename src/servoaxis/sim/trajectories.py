@@ -118,12 +118,18 @@ def sequence(t, segments=(), blend=0.0):
 KINDS = {f.__name__: f for f in (sine, triangle, steps, multisine, constant, trapezoid, ramp, sequence)}
 
 
+def call_kind(kinds, spec, default, what, t):
+    """``kinds[kind](t, **arguments)`` of the dict ``spec`` (its ``kind``, ``default`` without one; the
+    rest are the arguments); an unknown kind is a ValueError naming ``what`` and the known ones."""
+    spec = dict(spec)
+    kind = spec.pop("kind", default)
+    try:
+        function = kinds[kind]
+    except KeyError:
+        raise ValueError(f"unknown {what} kind {kind!r}; known: {', '.join(kinds)}") from None
+    return function(np.asarray(t, dtype=float), **spec)
+
+
 def make(spec, t):
     """Evaluate the trajectory ``spec`` (dict with ``kind`` and arguments) at ``t``."""
-    spec = dict(spec or {"kind": "sine"})
-    kind = spec.pop("kind", "sine")
-    try:
-        function = KINDS[kind]
-    except KeyError:
-        raise ValueError(f"unknown trajectory kind {kind!r}; known: {', '.join(KINDS)}") from None
-    return function(np.asarray(t, dtype=float), **spec)
+    return call_kind(KINDS, spec or {"kind": "sine"}, "sine", "trajectory", t)
