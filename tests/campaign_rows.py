@@ -29,3 +29,17 @@ def result_row(run_id, **kw):
     }
     row.update(kw)
     return row
+
+
+def offset_fault(sensor, code, fs, sign):
+    """The fault columns of an offset on ``sensor`` (its ``code``) of ``fs`` full scale and ``sign``,
+    from 10 s on."""
+    return {
+        "fault_sensor": code,
+        "fault_sensor_name": sensor,
+        "fault_kind": 1,
+        "fault_fs": fs,
+        "fault_sign": sign,
+        "fault_free_time": 10.0,
+        "expected": f"{sensor}_offset_{'pos' if sign > 0 else 'neg'}",
+    }

@@ -19,7 +19,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from campaign_rows import result_row
+from campaign_rows import offset_fault, result_row
 from servoaxis import campaigns as c
 from servoaxis import paths
 from servoaxis.sim.metrics import expected_class
@@ -462,18 +462,12 @@ HAND = []
 
 
 def _offset(sensor, fs, sign, detected, diagnosed=None, delay=0.02):
-    code = c.SENSOR_CODES[sensor]
+    fault = offset_fault(sensor, c.SENSOR_CODES[sensor], fs, sign)
     _row(
-        fault_sensor=code,
-        fault_sensor_name=sensor,
-        fault_kind=1,
-        fault_fs=fs,
-        fault_sign=sign,
-        fault_free_time=10.0,
-        expected=f"{sensor}_offset_{'pos' if sign > 0 else 'neg'}",
+        **fault,
         detected=int(detected),
         detection_delay=delay if detected else None,
-        diagnosed=(diagnosed or f"{sensor}_offset_{'pos' if sign > 0 else 'neg'}") if detected else "fault_free",
+        diagnosed=(diagnosed or fault["expected"]) if detected else "fault_free",
     )
 
 

@@ -5,7 +5,7 @@ import re
 
 import pandas as pd
 
-from campaign_rows import result_row
+from campaign_rows import offset_fault, result_row
 from servoaxis.reports import campaign as cr
 from servoaxis.reports.campaign import write_campaign_report
 
@@ -23,15 +23,10 @@ def _results(path):
         for fs in (0.0025, 0.01, 0.05):
             for sign in (1, -1):
                 hit = fs >= 0.01
-                exp = f"{sensor}_offset_{'pos' if sign > 0 else 'neg'}"
+                fault = offset_fault(sensor, code, fs, sign)
+                exp = fault["expected"]
                 add(
-                    fault_sensor=code,
-                    fault_sensor_name=sensor,
-                    fault_kind=1,
-                    fault_fs=fs,
-                    fault_sign=sign,
-                    fault_free_time=10.0,
-                    expected=exp,
+                    **fault,
                     detected=int(hit),
                     detection_delay=0.03 if hit else None,
                     isolation_delay=0.05 if hit else None,
