@@ -15,6 +15,9 @@ LEVEL, ALONE, MARGIN, DWELL, TIE_DWELL = 0.5, 0.3, 0.3, 3, 6
 PA, PB, YP = INDEX["p_A_offset_pos"], INDEX["p_B_offset_pos"], INDEX["y_offset_pos"]
 
 
+# The keyword defaults below and the call of decide, one argument per line, are written out
+# deliberately: each decision-table row names only what it sets. They resemble
+# src/servoaxis/campaigns/runner.py's run_campaign signature by shape alone.
 def run(
     best_i=PA,
     best=0.9,

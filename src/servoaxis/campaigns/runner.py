@@ -14,6 +14,9 @@ from .spec import expand, load_spec
 from .summary import headline_text, write_summary
 
 
+# Its keyword parameters, one per line as ruff format writes them, resemble other long keyword
+# lists by shape alone (tests/test_core_decision.py's run and its call of decide): deliberate,
+# no logic is shared.
 def run_campaign(
     spec,
     out=None,

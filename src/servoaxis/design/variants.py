@@ -28,7 +28,11 @@ from pathlib import Path
 
 from ..paths import OUT
 
-#: plant parameters that make a variant (the rest of a scenario's plant dict is the run's own)
+#: plant parameters that make a variant (the rest of a scenario's plant dict is the run's own).
+#: The first seven are the plant's fault parameters, the same keys as the tuple that
+#: campaigns/spec.py's _make_run pops from a group's plant dict: kept here as a set of their own,
+#: deliberately, while spec.py (under change elsewhere) has no named constant to share; one
+#: constant of the fault keys in spec.py could serve both.
 RUN_KEYS = {
     "fault_sensor",
     "fault_kind",

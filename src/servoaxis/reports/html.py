@@ -10,6 +10,10 @@ from pathlib import Path
 
 from ..sim.metrics import format_metrics
 
+# docs/results/full_report.html repeats this style (and the page's head) deliberately: it is a
+# generated artefact, this template's output (`servoaxis report out/campaigns/full.csv --out
+# docs/results/full_report.html`, docs/results/README.md), committed so the results can be read
+# without a run; regenerate it rather than edit it.
 _STYLE = """
 body { font-family: sans-serif; max-width: 1100px; margin: 2em auto; color: #222; }
 table { border-collapse: collapse; margin: 1em 0; }
