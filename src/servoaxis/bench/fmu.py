@@ -181,24 +181,28 @@ class Instance:
         shutil.rmtree(self.unzipdir, ignore_errors=True)
 
 
+def replay(calls, rows, t=0.0):
+    """Set inputs + doStep (1 ms) + get all outputs for each of ``rows``, from time ``t``, with
+    ``calls`` = (set_inputs, do_step, get_outputs) of :meth:`Instance.raw` or :meth:`Instance.fmpy`;
+    returns the time after the last step."""
+    set_inputs, do_step, get_outputs = calls
+    for row in rows:
+        set_inputs(row)
+        do_step(t, 1e-3)
+        get_outputs()
+        t += 1e-3
+    return t
+
+
 def round_trip(fmu_path, inputs, rows, api="raw", warmup=500):
     """Mean microseconds per step of set inputs + doStep + get all outputs over ``rows``."""
     inst = Instance(fmu_path, inputs)
     try:
-        set_inputs, do_step, get_outputs = inst.raw() if api == "raw" else inst.fmpy()
+        calls = inst.raw() if api == "raw" else inst.fmpy()
         clock = time.perf_counter
-        t = 0.0
-        for row in rows[:warmup]:
-            set_inputs(row)
-            do_step(t, 1e-3)
-            get_outputs()
-            t += 1e-3
+        t = replay(calls, rows[:warmup])
         t0 = clock()
-        for row in rows[warmup:]:
-            set_inputs(row)
-            do_step(t, 1e-3)
-            get_outputs()
-            t += 1e-3
+        replay(calls, rows[warmup:], t)
         return (clock() - t0) / (len(rows) - warmup) * 1e6
     finally:
         inst.free()
@@ -398,12 +402,38 @@ def build_old_fmu(work_dir, commit=OLD_COMMIT):
     return fmu
 
 
-def c_host(work_dir):
-    """fmus/pyruntime/fmu_c_host.c compiled into ``work_dir`` (once)."""
+def compile_c_host(exe, src=None, flags=(), libs=(), cc=None):
+    """Compile a plain C FMU host (default: fmus/pyruntime/fmu_c_host.c) into ``exe``; returns it.
+
+    ``flags`` (warnings, defines) go before the sources, ``libs`` after ``-ldl -lm``; the FMI
+    headers are fmpy's. The one compile command of the C hosts of the bench and the tests."""
     import subprocess
 
     import fmpy
 
+    from ..paths import PYRUNTIME
+
+    subprocess.run(
+        [
+            cc or shutil.which("cc") or "gcc",
+            "-std=gnu11",
+            "-O2",
+            *flags,
+            f"-I{Path(fmpy.__file__).parent / 'c-code'}",
+            str(src or PYRUNTIME / "fmu_c_host.c"),
+            "-o",
+            str(exe),
+            "-ldl",
+            "-lm",
+            *libs,
+        ],
+        check=True,
+    )
+    return exe
+
+
+def c_host(work_dir):
+    """fmus/pyruntime/fmu_c_host.c compiled into ``work_dir`` (once)."""
     from ..paths import PYRUNTIME
 
     work_dir = Path(work_dir)
@@ -411,20 +441,7 @@ def c_host(work_dir):
     exe = work_dir / "fmu_c_host"
     src = PYRUNTIME / "fmu_c_host.c"
     if not exe.is_file() or exe.stat().st_mtime < src.stat().st_mtime:
-        subprocess.run(
-            [
-                shutil.which("cc") or "gcc",
-                "-std=gnu11",
-                "-O2",
-                f"-I{Path(fmpy.__file__).parent / 'c-code'}",
-                str(src),
-                "-o",
-                str(exe),
-                "-ldl",
-                "-lm",
-            ],
-            check=True,
-        )
+        compile_c_host(exe, src)
     return exe
 
 
@@ -486,14 +503,8 @@ def _ir_child():
         for r in rows[:steps]:
             step(*r)
         return
-    inst = Instance(kind, INPUTS)
-    set_inputs, do_step, get_outputs = inst.raw()
-    t = 0.0
-    for r in rows[:steps]:
-        set_inputs(r)
-        do_step(t, 1e-3)
-        get_outputs()
-        t += 1e-3
+    inst = Instance(kind, INPUTS)  # kept referenced while its calls run
+    replay(inst.raw(), rows[:steps])
 
 
 def instructions_per_step(kind, sensors, steps=2000, work_dir=None):
