@@ -82,6 +82,32 @@ def test_temperature_interpolation():
     assert np.allclose(s.at(400.0), 2 * a)
 
 
+def test_three_sets_or_more_interpolate_a_quadratic_exactly():
+    """Sets sampled from theta(T) = a (1 + c1 (T - 293.15) + c2 (T - 293.15)^2): the Lagrange quadratic
+    through the three nearest reproduces it everywhere between the sets (with three sets and with five,
+    unevenly spaced), the sets themselves at their temperatures, and holds the end sets outside."""
+    a = np.array(nominal_theta(Params()))
+
+    def theta(T):
+        x = T - 293.15
+        return a * (1.0 + 0.03 * x + 4e-4 * x * x)
+
+    for temps in ([293.15, 313.15, 333.15], [293.15, 300.15, 313.15, 330.15, 343.15]):
+        s = ParitySet(temps[::-1], [theta(T).tolist() for T in temps[::-1]])
+        for T in np.linspace(temps[0], temps[-1], 57):
+            assert np.allclose(s.at(float(T)), theta(T), rtol=1e-12, atol=0.0)
+        for T in temps:
+            assert s.at(T) == theta(T).tolist() or np.allclose(s.at(T), theta(T), rtol=1e-15, atol=0.0)
+        assert np.allclose(s.at(temps[0] - 5.0), theta(temps[0])) and np.allclose(
+            s.at(temps[-1] + 5.0), theta(temps[-1])
+        )
+    # continuous where the triple changes (at the sets' own temperatures), on sets that no quadratic fits
+    s = ParitySet(temps, [(theta(T) * (1.0 + 0.01 * ((i % 2) - 0.5))).tolist() for i, T in enumerate(temps)])
+    sweep = np.array([s.at(float(T)) for T in np.linspace(temps[0], temps[-1], 50001)])
+    step = np.max(np.abs(np.diff(sweep, axis=0)) / (np.abs(sweep[:-1]) + 1e-300))
+    assert step < 1e-4  # a jump of the 1 % alternation would be ~1e-2
+
+
 def test_long_window_equals_vectorised_window_and_travel():
     """The long window (O(1): rings of cumulative sums) is the same bounded form over W_long."""
     p = Params(W=50, W_long=400)

@@ -121,7 +121,15 @@ def inv_abs(p_gauge: float) -> float:
 
 
 class ParitySet:
-    """Temperature-dependent parameter sets, linearly interpolated in T_P."""
+    """Temperature-dependent parameter sets, interpolated in T_P: through the three nearest sets by
+    the Lagrange quadratic (linearly with two; held at the ends outside their range).
+
+    The parameters follow the fluid's viscosity and bulk modulus, which change with T_P far from
+    linearly (viscosity about exponentially), and the straight line between two sets misses that
+    curvature most midway: commissioned at 20/40/60 degC, r_5 reached 1.02 x its threshold at 30 degC
+    on steps (0.63 at 20, 0.73 at 40) and false-alarmed twice in the full campaign's 30 degC runs;
+    through the three sets 0.83 at 30 degC, and the largest |r|/threshold over 12 unseen trajectories
+    at 30 degC fell from 0.99 to 0.81 (docs/core.md, "Residuals and thresholds")."""
 
     def __init__(self, temperatures: Sequence[float], thetas: Sequence[Sequence[Sequence[float]]]) -> None:
         # thetas[t][i] = 12 floats of residual i at temperatures[t]
@@ -138,10 +146,21 @@ class ParitySet:
         j = 1
         while T[j] < T_P:
             j += 1
-        w = (T_P - T[j - 1]) / (T[j] - T[j - 1])
-        lo, hi = self.thetas[j - 1], self.thetas[j]
-        om = 1.0 - w
-        return [[om * a + w * b for a, b in zip(lo[i], hi[i])] for i in range(N_RES)]
+        if len(T) == 2:
+            w = (T_P - T[0]) / (T[1] - T[0])
+            lo, hi = self.thetas[0], self.thetas[1]
+            om = 1.0 - w
+            return [[om * a + w * b for a, b in zip(lo[i], hi[i])] for i in range(N_RES)]
+        # the three sets T[k-1..k+1] with T[j-1] < T_P <= T[j]: the next set above (the one below in the
+        # top interval). The triple changes only at a set's own temperature, which both triples
+        # reproduce exactly, so theta(T_P) is continuous
+        k = min(j, len(T) - 2)
+        t0, t1, t2 = T[k - 1], T[k], T[k + 1]
+        l0 = (T_P - t1) * (T_P - t2) / ((t0 - t1) * (t0 - t2))
+        l1 = (T_P - t0) * (T_P - t2) / ((t1 - t0) * (t1 - t2))
+        l2 = (T_P - t0) * (T_P - t1) / ((t2 - t0) * (t2 - t1))
+        a0, a1, a2 = self.thetas[k - 1], self.thetas[k], self.thetas[k + 1]
+        return [[l0 * x + l1 * y + l2 * z for x, y, z in zip(a0[i], a1[i], a2[i])] for i in range(N_RES)]
 
 
 def load_commissioning(path: str | os.PathLike[str]) -> "dict[str, Any]":
