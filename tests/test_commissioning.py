@@ -81,3 +81,16 @@ def test_a_bad_recording_is_refused_and_nothing_is_written(axis, tmp_path, capsy
     with pytest.raises(SystemExit, match="p_A looks like bar"):
         cli(["commission", str(bad), str(recs[1]), "--out", str(out)])
     assert not out.exists()
+
+
+def test_a_variants_cached_commissioning_is_keyed_by_its_code_too():
+    """servoaxis.design.variants caches each variant's commissioning under out/variants/<key>: the key
+    changes with the variant and with the code that commissions it (a new commit must not reuse an
+    old commit's files), and is stable otherwise."""
+    from servoaxis.design import variants
+
+    v = {"Q_V_nom": 5e-4}
+    assert variants.key_of(v) == variants.key_of(dict(v))
+    assert variants.key_of(v) != variants.key_of({"Q_V_nom": 5.1e-4})
+    assert variants.key_of(v, code="a") != variants.key_of(v, code="b")
+    assert variants.key_of(v) == variants.key_of(v, code=variants._code_hash())

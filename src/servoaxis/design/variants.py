@@ -54,8 +54,24 @@ def variant_of(plant):
     return {k: v for k, v in sorted((plant or {}).items()) if k not in RUN_KEYS}
 
 
-def key_of(variant):
-    return hashlib.sha256(json.dumps(variant, sort_keys=True).encode()).hexdigest()[:12]
+def _code_hash():
+    """A hash of the code a variant's commissioning runs: the core (its parity models, thresholds'
+    use) and the design tools that record and commission. A cached commissioning made by other code
+    would otherwise be reused silently (a campaign at a new commit got an old commit's files)."""
+    from .. import paths
+
+    h = hashlib.sha256()
+    for folder in (paths.ROOT / "src" / "faultmanager", paths.ROOT / "src" / "servoaxis" / "design"):
+        for f in sorted(folder.rglob("*.py")):
+            h.update(f.name.encode())
+            h.update(f.read_bytes())
+    return h.hexdigest()
+
+
+def key_of(variant, code=None):
+    """The cache key of a variant's commissioning: its parameters and the code that commissions it."""
+    code = _code_hash() if code is None else code
+    return hashlib.sha256((json.dumps(variant, sort_keys=True) + code).encode()).hexdigest()[:12]
 
 
 def geometry_of(variant):
