@@ -60,6 +60,18 @@ PARAM_COLUMNS = [
 #: metrics of servoaxis.sim.metrics.run_metrics (others are added as columns when they appear)
 
 
+#: the plant's fault parameters (../shared/INTERFACE.md): a run sets them, a group's plant dict may not
+FAULT_KEYS = (
+    "fault_sensor",
+    "fault_kind",
+    "fault_magnitude",
+    "fault_time",
+    "process_fault",
+    "process_fault_magnitude",
+    "process_fault_time",
+)
+
+
 def load_spec(path):
     """Read a campaign TOML; ``name`` defaults to the file stem."""
     import tomllib
@@ -266,15 +278,7 @@ def _make_run(spec, group, fault, point):
         "process_fault_magnitude": None,
         "process_fault_time": None,
     }
-    for key in (
-        "fault_sensor",
-        "fault_kind",
-        "fault_magnitude",
-        "fault_time",
-        "process_fault",
-        "process_fault_magnitude",
-        "process_fault_time",
-    ):
+    for key in FAULT_KEYS:
         plant.pop(key, None)
     if fault["type"] == "sensor":
         s, k = fault["sensor"], fault["kind"]

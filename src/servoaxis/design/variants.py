@@ -26,25 +26,12 @@ import math
 import time
 from pathlib import Path
 
+from ..campaigns.spec import FAULT_KEYS
 from ..paths import OUT
 
-#: plant parameters that make a variant (the rest of a scenario's plant dict is the run's own).
-#: The first seven are the plant's fault parameters, the same keys as the tuple that
-#: campaigns/spec.py's _make_run pops from a group's plant dict: kept here as a set of their own,
-#: deliberately, while spec.py (under change elsewhere) has no named constant to share; one
-#: constant of the fault keys in spec.py could serve both.
-RUN_KEYS = {
-    "fault_sensor",
-    "fault_kind",
-    "fault_magnitude",
-    "fault_time",
-    "process_fault",
-    "process_fault_magnitude",
-    "process_fault_time",
-    "noise_seed",
-    "T_P_start",
-    "y_start",
-}
+#: plant parameters that are a run's, not the variant's: the fault parameters and the run's seed, start
+#: temperature and position
+RUN_KEYS = {*FAULT_KEYS, "noise_seed", "T_P_start", "y_start"}
 TEMPERATURES_C = (20.0, 40.0, 60.0)
 ROOT = OUT / "variants"
 
