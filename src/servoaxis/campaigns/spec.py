@@ -57,9 +57,6 @@ PARAM_COLUMNS = [
     "fault_manager",
     "scenario",
 ]
-#: metrics of servoaxis.sim.metrics.run_metrics (others are added as columns when they appear)
-
-
 #: the plant's fault parameters (../shared/INTERFACE.md): a run sets them, a group's plant dict may not
 FAULT_KEYS = (
     "fault_sensor",
