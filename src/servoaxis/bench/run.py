@@ -117,6 +117,21 @@ def campaign_overhead(fmu_dir, n_small=4, n_large=12, stop_time=1.0):
     return walls[0] - n_small * per_run, per_run
 
 
+def reused_run_s(fmu_dir, stop_time, repeats=5):
+    """Wall time [s] of one closed-loop run (fmu) on FMU instances reused from the previous run, as
+    a campaign worker runs them (the instantiation is the worker's start-up, not the run's)."""
+    scenario = Scenario(
+        stop_time=stop_time, trajectory=PAPER_TRAJECTORY, use_fault_manager="fmu", plant={"noise_seed": 1}
+    )
+    simulate(scenario, fmu_dir=fmu_dir, reuse=True)
+    walls = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        simulate(scenario, fmu_dir=fmu_dir, reuse=True)
+        walls.append(time.perf_counter() - t0)
+    return statistics.median(walls)
+
+
 def closed_loop(fmu_dir, mode="fmu", stop_time=20.0):
     """Wall time per step and real-time factor of the closed loop of three FMUs."""
     scenario = Scenario(
@@ -553,14 +568,14 @@ def campaign_figures(record, figures, fmu_dir, quick):
         f"{all_workers} workers / 1 worker, 1-s runs (target >= 1.7 on 2)",
     )
     start, per_run = campaign_overhead(fmu_dir)
-    sim, _ = closed_loop(fmu_dir, "fmu", stop_time=1.0)
+    sim = reused_run_s(fmu_dir, 1.0)
     record("campaign_worker_start_s", start, "s", "1-worker campaign: wall time at 0 runs (fit over 4 and 12 runs)")
     record("campaign_per_run_s", per_run, "s", "1-worker campaign: wall time per 1-s run (same fit)")
     record(
         "campaign_per_run_overhead_s",
-        per_run - sim * 1e-6 * 1000,
+        per_run - sim,
         "s",
-        "per run beyond its closed-loop simulation (metrics, CSV, IPC, instance reset)",
+        "per run beyond its closed-loop simulation on reused instances (metrics, CSV, IPC)",
     )
 
 
