@@ -22,8 +22,6 @@ from faultmanager.rules import (
 )
 from faultmanager.symptoms import (
     ALL_RESIDUALS,
-    CHAMBER_A_RESIDUALS,
-    CHAMBER_B_RESIDUALS,
     adaptive_thresholds,
     all_stepped,
     direction_of,
@@ -58,26 +56,16 @@ def test_all_stepped(r, stepped):
     assert all_stepped(r, [0.0] * 5, THR) == stepped
 
 
-def test_a_step_judged_on_the_physical_chamber_only():
-    """Chamber A cavitating: r_1, r_2 step by unrelated amounts, chamber B's r_3, r_4 by the offset."""
+def test_no_step_test_while_a_chamber_was_below_the_fit_over_the_window():
+    """Chamber A cavitating: r_1, r_2 step by unrelated amounts; no step test then (none of the five),
+    all five once both chambers were physical over the whole window."""
     r = [278e-4, 277e-4, 200.2e-4, 200.2e-4, 200.2e-4]
     assert not all_stepped(r, [0.0] * 5, THR)
-    assert all_stepped(r, [0.0] * 5, THR, CHAMBER_B_RESIDUALS)
-    assert not all_stepped(r, [0.0] * 5, THR, ())  # no chamber physical: no step test
-
-
-@pytest.mark.parametrize(
-    "window, A, B, use, need_dy",
-    [
-        (True, True, True, ALL_RESIDUALS, False),  # physical over the window: all five
-        (False, True, True, ALL_RESIDUALS[:4], True),  # physical now, not over the window: y must show it
-        (False, False, True, CHAMBER_B_RESIDUALS, True),
-        (False, True, False, CHAMBER_A_RESIDUALS, True),
-        (False, False, False, (), True),
-    ],
-)
-def test_step_residuals(window, A, B, use, need_dy):
-    assert step_residuals(window, A, B) == (use, need_dy)
+    assert not all_stepped(r, [0.0] * 5, THR, step_residuals(False))
+    assert step_residuals(True) == ALL_RESIDUALS and step_residuals(False) == ()
+    equal = [200.2e-4] * 5
+    assert all_stepped(equal, [0.0] * 5, THR, step_residuals(True))
+    assert not all_stepped(equal, [0.0] * 5, THR, step_residuals(False))
 
 
 def test_spool_run_counts_each_direction_and_stops_near_null():

@@ -64,10 +64,6 @@ T_MARGIN = 2.0  # [K]
 #: 1.05 x a threshold at 19.5 degC (1-Hz sine over 0.27 of the stroke), 1.08-1.42 x at 16-18 degC
 #: on 2-Hz motion, <= 0.93 x at 20 degC
 T_COLD_MARGIN = 0.1  # [K]
-#: the farthest the piston can move unmodelled in one sample, as a multiple of the fastest the model
-#: travelled in a commissioning window (D_max / W): a chamber below the fit's pressures lets a load
-#: move it without flow (0.6 m/s seen in the envelope campaign where 0.56 m/s was recorded)
-STEP_SPEED_FACTOR = 2.0
 
 
 def opening_bin(a: float) -> int:

@@ -237,8 +237,6 @@ class Diagnoser:
         regime_long: int = 0,
         valid: bool = True,
         step_use: tuple[int, ...] = ALL_RESIDUALS,
-        dy: float = 0.0,
-        dy_min: float = 0.0,
     ) -> None:
         """One sample: residuals r, spool travel y_V, a class diagnosed without the rules (an
         invalid sensor, the spool sensor's own residual; None: none),
@@ -248,13 +246,10 @@ class Diagnoser:
         vouches for the residuals (faultmanager.envelope). While it does not, only what needs no
         model is evidence: a class diagnosed without the rules, and five residuals that stepped
         together (a step of y); the symptom memory takes nothing and the decision waits. The step
-        test of y uses the residuals ``step_use``, and with ``dy_min`` > 0 the reading's own change
-        ``dy`` must exceed it and the largest threshold (:func:`.symptoms.step_residuals`)."""
+        test of y uses the residuals ``step_use`` (:func:`.symptoms.step_residuals`: none while a
+        chamber is below the fit's pressures)."""
         thr = adaptive_thresholds(self.thr, self.thr0[regime], self.thr1[regime], D)
-        jump = all_stepped(r, self._r_prev, thr, step_use)
-        if jump and dy_min > 0.0:
-            jump = (dy if dy >= 0.0 else -dy) > dy_min + max(thr)
-        self.jump = jump
+        self.jump = all_stepped(r, self._r_prev, thr, step_use)
         self._r_prev[:] = r
         self.run = run = spool_run(self.run, y_V, self.y_V_min)
         zL, one_dir = self._long_deflections(rL, DL, run, regime_long)

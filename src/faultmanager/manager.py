@@ -29,7 +29,7 @@ bit-identically (the FMU's get/set FMU state relies on this).
 
 from . import commissioning, position, tables
 from .classes import CLASSES, INDEX, POSITION_SENSOR_CLASSES, SUSPECT_CLASS
-from .envelope import STEP_SPEED_FACTOR, Envelope, Validity
+from .envelope import Envelope, Validity
 from .estimator import ValveEstimator
 from .fuzzy import Diagnoser
 from .model import ssqrt
@@ -86,9 +86,6 @@ class Manager:
         self.invalid = self.plausibility.invalid
         self._p_A_prev: float | None = None
         self._since_unphysical = 1 << 30  # samples since a chamber was below the fit's pressures (step test)
-        # the farthest the piston can move in one sample, unmodelled (step test with a chamber below the
-        # fit's pressures): twice the fastest the model travelled in a commissioning window
-        self._dy_credible = STEP_SPEED_FACTOR * self.envelope.D_max / int(p.W) if self.envelope is not None else 0.0
         self._y_prev: float | None = None
         self._y_frozen = 0  # samples the reading of y has repeated exactly (a stuck sensor)
         self._k = 0
@@ -186,9 +183,7 @@ class Manager:
         # 1. plausibility
         (p_S, p_P, p_A, p_B, T_P, y_V, y), invalid_class = self.plausibility.check(p_S, p_P, p_A, p_B, T_P, y_V, y)
         # a reading of y that repeats exactly (a stuck sensor; a live one shows its noise)
-        y_prev = self._y_prev
-        dy = y - y_prev if y_prev is not None else 0.0
-        self._y_frozen = self._y_frozen + 1 if y == y_prev else 0
+        self._y_frozen = self._y_frozen + 1 if y == self._y_prev else 0
         self._y_prev = y
         # 2. detection and diagnosis
         k = self._k
@@ -204,10 +199,10 @@ class Manager:
         inside = env.inside(p_S, p_A, p_B, pb.T_f, y_V, pb.D) if env is not None else True  # type: ignore[arg-type]
         env_valid = self.validity.update(inside)
         valid = env_valid and self.fit.fits
-        use, dy_min = self._step_test(p_A, p_B)
+        use = self._step_test(p_A, p_B)
         dg = self.diagnoser
         r_eval = r if k >= self._n_startup else self._zeros
-        dg.step(r_eval, y_V, direct, pb.D, rL, pb.DL, reg, reg_long, valid, use, dy, dy_min)
+        dg.step(r_eval, y_V, direct, pb.D, rL, pb.DL, reg, reg_long, valid, use)
         if k == self._n_startup - 1:
             # the step test of the first evaluated sample compares with the last start-up sample's
             # residuals, not with the zeros fed meanwhile (else every start would look like a step of y)
@@ -228,16 +223,15 @@ class Manager:
         self.fault_class = self._soft_step(p_S, p_A, p_B, y_V, y, detected, fault_class, k, valid)
         self._k = k + 1
 
-    def _step_test(self, p_A: float, p_B: float) -> tuple[tuple[int, ...], float]:
-        """(residuals, dy_min) of this sample's step test of y (faultmanager.symptoms.step_residuals):
-        the chambers against the fit's lowest pressure, now and over the window."""
+    def _step_test(self, p_A: float, p_B: float) -> tuple[int, ...]:
+        """The residuals of this sample's step test of y (faultmanager.symptoms.step_residuals): the
+        chambers against the fit's lowest pressure over the window."""
         env = self.envelope
         if env is None:
-            return ALL_RESIDUALS, 0.0
-        phys_A, phys_B = p_A >= env.p_min, p_B >= env.p_min
-        self._since_unphysical = self._since_unphysical + 1 if phys_A and phys_B else 0
-        use, need_dy = step_residuals(self._since_unphysical > self.parity.W, phys_A, phys_B)
-        return use, self._dy_credible if need_dy else 0.0
+            return ALL_RESIDUALS
+        physical = p_A >= env.p_min and p_B >= env.p_min
+        self._since_unphysical = self._since_unphysical + 1 if physical else 0
+        return step_residuals(self._since_unphysical > self.parity.W)
 
     def _direct_class(self, invalid_class: str | None, y_V: float, u: float, k: int) -> str | None:
         """The class diagnosed without the parity rules this sample, or None: an invalid sensor, or

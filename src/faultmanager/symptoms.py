@@ -64,11 +64,8 @@ def adaptive_thresholds(out: list[float], c0: list[float], c1: list[float], D: f
     return out
 
 
-#: the residuals a step test of y may use: r_1, r_2 model chamber A in both directions, r_3, r_4
-#: chamber B; r_5 changes chamber with the spool's direction
+#: the residuals a step test of y uses (symptoms.step_residuals: all five, or none)
 ALL_RESIDUALS = (0, 1, 2, 3, 4)
-CHAMBER_A_RESIDUALS = (0, 1)
-CHAMBER_B_RESIDUALS = (2, 3)
 
 
 def all_stepped(r: list[float], r_prev: list[float], thr: list[float], use: tuple[int, ...] = ALL_RESIDUALS) -> bool:
@@ -94,20 +91,19 @@ def all_stepped(r: list[float], r_prev: list[float], thr: list[float], use: tupl
     return True
 
 
-def step_residuals(window_physical: bool, physical_A: bool, physical_B: bool) -> tuple[tuple[int, ...], bool]:
-    """(the residuals the step test of y uses, whether y itself must show the step) this sample.
+def step_residuals(window_physical: bool) -> tuple[int, ...]:
+    """The residuals the step test of y uses this sample: all five when both chambers were at or
+    above the fit's lowest pressure over the whole window, none otherwise.
 
-    All five, when both chambers were at or above the fit's lowest pressure over the whole window
-    (a chamber below it breaks its models' pressure terms, and a piston that moves unmodelled there
-    steps every residual - also when that sample leaves the window, W samples later). Otherwise only
-    the residuals of the chambers physical now, and the reading of y must itself have moved farther
-    than the axis can (``dy_min``): a 2-cm offset of y while a pulling load cavitates chamber A steps
-    r_3 and r_4 by 20.02 mm and r_1, r_2 by 20-28 mm; the unmodelled motion there was at most 0.6 mm
-    in one sample."""
-    if window_physical:
-        return ALL_RESIDUALS, False
-    use = (CHAMBER_A_RESIDUALS if physical_A else ()) + (CHAMBER_B_RESIDUALS if physical_B else ())
-    return use, True
+    A chamber below it breaks its models' pressure terms, and a piston that moves unmodelled there
+    steps every residual, also when that sample leaves the window W samples later. Judging the step
+    on the physical chamber alone, with the reading's own jump beyond the commissioned speed, was
+    tried and let a healthy axis switch: a plant variant under a 13.6 kN pulling load cavitated
+    chamber B, the piston reversed from -1.1 to +0.9 m/s in two samples (the reading moved 1.3 mm in
+    one, 2 x the fastest commissioned travel was 0.64 mm) and chamber A's r_1, r_2 stepped with r_3,
+    r_4 by 0.6-0.8 mm, all beyond their thresholds. A y offset that starts while a chamber cavitates
+    is diagnosed once the chambers are physical again, by the symptoms, not by the step."""
+    return ALL_RESIDUALS if window_physical else ()
 
 
 def spool_run(run: int, y_V: float, y_V_min: float) -> int:
