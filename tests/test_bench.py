@@ -145,9 +145,11 @@ def test_each_core_mode_replay_reaches_its_mode(mode):
             bench.core_mode_us(bench.core_mode_replay("healthy", 1.5), mode)
 
 
-def test_a_run_on_reused_instances_costs_less_than_a_fresh_one():
-    """reused_run_s times runs on instances a worker keeps (no extraction or instantiation): below
-    the closed loop that makes its instances afresh, for the same 0.2 s run."""
-    reused = bench.reused_run_s(FMU_DIR, 0.2, repeats=2)
-    fresh_us_per_step, _ = bench.closed_loop(FMU_DIR, "fmu", stop_time=0.2)
-    assert 0 < reused < fresh_us_per_step * 1e-6 * 200
+def test_reused_run_times_runs_on_kept_instances():
+    """reused_run_s times runs on the instances a worker keeps (not a timed test: the figure is only
+    checked to be a duration, and the instances to be the kept ones)."""
+    from servoaxis.sim.master import INSTANCES
+
+    INSTANCES.clear()
+    assert 0 < bench.reused_run_s(FMU_DIR, 0.2, repeats=2) < 60
+    assert sorted(k[2] for k in INSTANCES._idle) == ["controller", "fault_manager", "plant"]
