@@ -21,15 +21,14 @@ from faultmanager.rules import (
     strong,
 )
 from faultmanager.symptoms import (
-    ALL_RESIDUALS,
     adaptive_thresholds,
     all_stepped,
+    chambers_vouch,
     direction_of,
     equality_degree,
     fuzzify,
     memberships5,
     spool_run,
-    step_residuals,
 )
 
 THR = [1e-4] * 5
@@ -57,15 +56,13 @@ def test_all_stepped(r, stepped):
 
 
 def test_no_step_test_while_a_chamber_was_below_the_fit_over_the_window():
-    """Chamber A cavitating: r_1, r_2 step by unrelated amounts; no step test then (none of the five),
-    all five once both chambers were physical over the whole window."""
+    """Chamber A cavitating: r_1, r_2 step by unrelated amounts, no step of y; the step test runs only
+    once both chambers were physical for more than the window (W samples)."""
     r = [278e-4, 277e-4, 200.2e-4, 200.2e-4, 200.2e-4]
     assert not all_stepped(r, [0.0] * 5, THR)
-    assert not all_stepped(r, [0.0] * 5, THR, step_residuals(False))
-    assert step_residuals(True) == ALL_RESIDUALS and step_residuals(False) == ()
-    equal = [200.2e-4] * 5
-    assert all_stepped(equal, [0.0] * 5, THR, step_residuals(True))
-    assert not all_stepped(equal, [0.0] * 5, THR, step_residuals(False))
+    assert all_stepped([200.2e-4] * 5, [0.0] * 5, THR)
+    assert not chambers_vouch(0, 50) and not chambers_vouch(50, 50)
+    assert chambers_vouch(51, 50)
 
 
 def test_spool_run_counts_each_direction_and_stops_near_null():

@@ -71,7 +71,6 @@ from .decision import decide
 from .memory import DirectionMemory
 from .rules import AMBIGUOUS, compile_table, current_degree, fit, memory_degree, memory_fit
 from .symptoms import (
-    ALL_RESIDUALS,
     N_RES,
     adaptive_thresholds,
     all_stepped,
@@ -236,7 +235,7 @@ class Diagnoser:
         regime: int = 0,
         regime_long: int = 0,
         valid: bool = True,
-        step_use: tuple[int, ...] = ALL_RESIDUALS,
+        step_ok: bool = True,
     ) -> None:
         """One sample: residuals r, spool travel y_V, a class diagnosed without the rules (an
         invalid sensor, the spool sensor's own residual; None: none),
@@ -246,10 +245,10 @@ class Diagnoser:
         vouches for the residuals (faultmanager.envelope). While it does not, only what needs no
         model is evidence: a class diagnosed without the rules, and five residuals that stepped
         together (a step of y); the symptom memory takes nothing and the decision waits. The step
-        test of y uses the residuals ``step_use`` (:func:`.symptoms.step_residuals`: none while a
-        chamber is below the fit's pressures)."""
+        test of y runs only with ``step_ok`` (:func:`.symptoms.chambers_vouch`: not while a chamber
+        was below the fit's pressures within the window)."""
         thr = adaptive_thresholds(self.thr, self.thr0[regime], self.thr1[regime], D)
-        self.jump = all_stepped(r, self._r_prev, thr, step_use)
+        self.jump = step_ok and all_stepped(r, self._r_prev, thr)
         self._r_prev[:] = r
         self.run = run = spool_run(self.run, y_V, self.y_V_min)
         zL, one_dir = self._long_deflections(rL, DL, run, regime_long)

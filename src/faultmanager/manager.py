@@ -39,7 +39,7 @@ from .plausibility import Plausibility
 from .regimes import RegimeTracker
 from .softsensor import SoftSensor
 from .spool import SpoolResidual
-from .symptoms import ALL_RESIDUALS, step_residuals
+from .symptoms import chambers_vouch
 
 _NAME_OF_CODE = {c: n for c, n in CLASSES}
 _CODE = {n: c for c, n in CLASSES}
@@ -199,10 +199,10 @@ class Manager:
         inside = env.inside(p_S, p_A, p_B, pb.T_f, y_V, pb.D) if env is not None else True  # type: ignore[arg-type]
         env_valid = self.validity.update(inside)
         valid = env_valid and self.fit.fits
-        use = self._step_test(p_A, p_B)
+        step_ok = self._step_test(p_A, p_B)
         dg = self.diagnoser
         r_eval = r if k >= self._n_startup else self._zeros
-        dg.step(r_eval, y_V, direct, pb.D, rL, pb.DL, reg, reg_long, valid, use)
+        dg.step(r_eval, y_V, direct, pb.D, rL, pb.DL, reg, reg_long, valid, step_ok)
         if k == self._n_startup - 1:
             # the step test of the first evaluated sample compares with the last start-up sample's
             # residuals, not with the zeros fed meanwhile (else every start would look like a step of y)
@@ -223,15 +223,15 @@ class Manager:
         self.fault_class = self._soft_step(p_S, p_A, p_B, y_V, y, detected, fault_class, k, valid)
         self._k = k + 1
 
-    def _step_test(self, p_A: float, p_B: float) -> tuple[int, ...]:
-        """The residuals of this sample's step test of y (faultmanager.symptoms.step_residuals): the
+    def _step_test(self, p_A: float, p_B: float) -> bool:
+        """Whether this sample's step test of y may run (faultmanager.symptoms.chambers_vouch): the
         chambers against the fit's lowest pressure over the window."""
         env = self.envelope
         if env is None:
-            return ALL_RESIDUALS
+            return True
         physical = p_A >= env.p_min and p_B >= env.p_min
         self._since_unphysical = self._since_unphysical + 1 if physical else 0
-        return step_residuals(self._since_unphysical > self.parity.W)
+        return chambers_vouch(self._since_unphysical, self.parity.W)
 
     def _direct_class(self, invalid_class: str | None, y_V: float, u: float, k: int) -> str | None:
         """The class diagnosed without the parity rules this sample, or None: an invalid sensor, or

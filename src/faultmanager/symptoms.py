@@ -64,13 +64,9 @@ def adaptive_thresholds(out: list[float], c0: list[float], c1: list[float], D: f
     return out
 
 
-#: the residuals a step test of y uses (symptoms.step_residuals: all five, or none)
-ALL_RESIDUALS = (0, 1, 2, 3, 4)
-
-
-def all_stepped(r: list[float], r_prev: list[float], thr: list[float], use: tuple[int, ...] = ALL_RESIDUALS) -> bool:
-    """The signature of a step of y (docs/core.md, "Position sensor"): every residual of ``use``
-    jumped within one sample by more than its threshold, all with the same sign and by the same
+def all_stepped(r: list[float], r_prev: list[float], thr: list[float]) -> bool:
+    """The signature of a step of y (docs/core.md, "Position sensor"): every residual jumped
+    within one sample by more than its threshold, all with the same sign and by the same
     amount within that threshold. An offset of y shows its whole size in one sample, and
     the same size in all five (each residual is a model's position minus y); a process
     fault or a pressure offset builds up over the window at the rate of its flow error.
@@ -78,22 +74,19 @@ def all_stepped(r: list[float], r_prev: list[float], thr: list[float], use: tupl
     chambers (p near vacuum after a pulling load lets go) make them jump together by
     unrelated amounts (6.5 mm in r_1, 0.24 mm in r_5 in one sample of the envelope
     campaign's load steps), which is no step of y."""
-    if len(use) < 2:
+    j0 = r[0] - r_prev[0]
+    if not abs(j0) > thr[0]:
         return False
-    i0 = use[0]
-    j0 = r[i0] - r_prev[i0]
-    if not abs(j0) > thr[i0]:
-        return False
-    for i in use[1:]:
+    for i in range(1, N_RES):
         ji = r[i] - r_prev[i]
         if (ji > 0.0) != (j0 > 0.0) or abs(ji) <= thr[i] or abs(ji - j0) > thr[i]:
             return False
     return True
 
 
-def step_residuals(window_physical: bool) -> tuple[int, ...]:
-    """The residuals the step test of y uses this sample: all five when both chambers were at or
-    above the fit's lowest pressure over the whole window, none otherwise.
+def chambers_vouch(samples_physical: int, W: int) -> bool:
+    """Whether the step test of y may run this sample: both chambers at or above the fit's lowest
+    pressure for more than the window's W samples.
 
     A chamber below it breaks its models' pressure terms, and a piston that moves unmodelled there
     steps every residual, also when that sample leaves the window W samples later. Judging the step
@@ -103,7 +96,7 @@ def step_residuals(window_physical: bool) -> tuple[int, ...]:
     one, 2 x the fastest commissioned travel was 0.64 mm) and chamber A's r_1, r_2 stepped with r_3,
     r_4 by 0.6-0.8 mm, all beyond their thresholds. A y offset that starts while a chamber cavitates
     is diagnosed once the chambers are physical again, by the symptoms, not by the step."""
-    return ALL_RESIDUALS if window_physical else ()
+    return samples_physical > W
 
 
 def spool_run(run: int, y_V: float, y_V_min: float) -> int:
