@@ -20,6 +20,7 @@ seeds than its recordings.
 """
 
 import fcntl
+import functools
 import hashlib
 import json
 import math
@@ -41,10 +42,12 @@ def variant_of(plant):
     return {k: v for k, v in sorted((plant or {}).items()) if k not in RUN_KEYS}
 
 
+@functools.lru_cache(maxsize=1)
 def _code_hash():
     """A hash of the code a variant's commissioning runs: the core (its parity models, thresholds'
     use) and the design tools that record and commission. A cached commissioning made by other code
-    would otherwise be reused silently (a campaign at a new commit got an old commit's files)."""
+    would otherwise be reused silently (a campaign at a new commit got an old commit's files).
+    Once per process: a worker's code does not change under it, and every run asks twice."""
     from .. import paths
 
     h = hashlib.sha256()
