@@ -185,6 +185,40 @@ _AXES = {  # axis key -> default
 }
 
 
+#: group keys of the second fault (injected by the harness after the switch; sim/second_fault.py)
+_SECOND_KEYS = ("second_sensors", "second_kinds", "second_magnitudes_fs", "second_signs")
+
+
+def _second_axis(group):
+    """The second faults of a group (the product of its ``second_*`` keys), or [None] without any.
+    Stuck and loss take no magnitude and no sign."""
+    sensors = group.get("second_sensors")
+    if not sensors:
+        return [None]
+    out = []
+    for s, k in product(sensors, group.get("second_kinds", ["offset"])):
+        if k in ("stuck", "loss"):
+            out.append({"sensor": s, "kind": k})
+            continue
+        for fs, sign in product(group.get("second_magnitudes_fs", [0.02]), group.get("second_signs", [1])):
+            out.append({"sensor": s, "kind": k, "fs": float(fs), "sign": 1 if float(sign) >= 0 else -1})
+    return out
+
+
+def _second_fault(spec, group, second, plant, first_time):
+    """(scenario's second_fault, label suffix) of an entry of :func:`_second_axis`: onset
+    ``second_delay`` (default 10) s after the first fault, magnitudes as fractions of full scale."""
+    if second is None:
+        return None, ""
+    delay = float(group.get("second_delay", spec.get("second_delay", 10.0)))
+    sf = {"sensor": second["sensor"], "kind": second["kind"], "time": float(first_time or 0.0) + delay}
+    label = f"; then {second['sensor']} {second['kind']}"
+    if "fs" in second:
+        sf["magnitude"] = second["sign"] * second["fs"] * full_scale(second["sensor"], plant)
+        label += f" {'+' if second['sign'] > 0 else '-'}{100 * second['fs']:g}%FS"
+    return sf, label
+
+
 def _is_range(v):
     return isinstance(v, dict) and "min" in v and "max" in v
 
@@ -196,6 +230,7 @@ def _grid_points(group):
         if _is_range(v):
             raise ValueError(f"group {group['name']!r}: {key} is a range; ranges need 'sample = N'")
         axes[key] = v if isinstance(v, list) else [v]
+    axes["second"] = _second_axis(group)
     for fault in _faults(group):
         for values in product(*axes.values()):
             yield fault, dict(zip(axes, values))
@@ -223,6 +258,8 @@ def _sample_points(group, seed):
         point = {
             key: _draw(rng, group.get(key, default), integer=(key == "noise_seeds")) for key, default in _AXES.items()
         }
+        if any(k in group for k in _SECOND_KEYS):  # only then: other groups draw what they drew
+            point["second"] = _draw(rng, _second_axis(group))
         yield fault, point
 
 
@@ -323,6 +360,10 @@ def _make_run(spec, group, fault, point):
     )
     if load:  # only then: the ids of runs without a load stay what they were
         scenario["load"] = _clean(dict(load))
+    second, suffix = _second_fault(spec, group, point.get("second"), plant, p["fault_time"])
+    if second:  # likewise
+        scenario["second_fault"] = _clean(second)
+        label += suffix
     if group.get("compare_without", spec.get("compare_without")):
         scenario["compare_without"] = True
     rid = run_id_of(scenario)

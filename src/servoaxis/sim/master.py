@@ -352,6 +352,7 @@ class Scenario:
     controller: dict = None
     use_fault_manager: str = "fmu"  # "fmu", "core" or "none"
     load: dict = None  # F_load(t) profile (servoaxis.sim.loads); None: no load
+    second_fault: dict = None  # a second sensor fault injected by the harness (sim/second_fault.py)
 
     @classmethod
     def from_dict(cls, data):
@@ -493,11 +494,12 @@ def _fault_manager(mode, fmu_dir, scenario, T_0, y_off, open_fmu):
     raise ValueError(f"use_fault_manager must be 'fmu', 'core' or 'none', not {mode!r}")
 
 
-def _loop(data, times, T_0, plant, plant_reads, plant_ints, fm, controller, set_load=None, load_off=0):
+def _loop(data, times, T_0, plant, plant_reads, plant_ints, fm, controller, set_load=None, load_off=0, inject=None):
     """The per-sample loop (see the module docstring), in place on the rows of ``data``: every FMI
     call reads its Real values from, or writes them to, their column of row k (a pointer into
     ``data``), so a step allocates nothing and copies nothing. The return codes of one sample are
-    OR'ed per FMU and checked once (see _check)."""
+    OR'ed per FMU and checked once (see _check). ``inject``: a second sensor fault
+    (:class:`~servoaxis.sim.second_fault.SecondFault`) altering row k before the FaultManager reads it."""
     ctrl_set_ref, ctrl_set_yc, ctrl_step, ctrl_get_u, plant_set_u, plant_step = controller
     row_bytes = data.strides[0]
     base = data.ctypes.data
@@ -516,6 +518,8 @@ def _loop(data, times, T_0, plant, plant_reads, plant_ints, fm, controller, set_
             st |= get(a_base + k * a_row)
         if st > 1:
             _check(st, plant, tk)
+        if inject is not None:
+            inject(k, tk, data[k])
         if fm_step is not None:
             fm_step(k, tk, row)
         st = ctrl_set_ref(row + 8) | ctrl_set_yc(yc_address(k, row)) | ctrl_step(tk, T_0, 1) | ctrl_get_u(row + u_off)
@@ -612,6 +616,11 @@ def simulate(scenario, fmu_dir=None, record=None, plant_fmu=None, reuse=False):
             fm.bind(data, plant_col, sensor_index, len(plant_out.names), T_0)
         plant_int_reads = plant_out.raw_int_reads(plant_col, n)
         plant_ints = [(get, a.ctypes.data, a.strides[0]) for get, a, _ in plant_int_reads]
+        inject = None
+        if scenario.second_fault:
+            from .second_fault import SecondFault
+
+            inject = SecondFault(scenario.second_fault, lambda s: plant_col + plant_out.names.index(s)).apply
         _loop(
             data,
             t.tolist(),
@@ -623,6 +632,7 @@ def simulate(scenario, fmu_dir=None, record=None, plant_fmu=None, reuse=False):
             _controller_calls(controller, plant),
             None if force is None else _raw_set(plant, ["F_load"]),
             (len(names) - 1) * data.itemsize,
+            inject,
         )
         # the Integer/Boolean outputs were read into int32 rows: into their float64 columns once
         for _get, values, cols in plant_int_reads + getattr(fm, "int_reads", []):
