@@ -506,6 +506,18 @@
     <ScalarVariable name="commissioning_file" valueReference="0" description="path of a commissioning file (servoaxis commission); empty: the data packed inside the FMU. A file of another format version, or one whose geometry contradicts the geometry parameters, is refused at initialisation (fmi2Error naming the field)" causality="parameter" variability="fixed" initial="exact">
       <String start=""/>
     </ScalarVariable>
+    <!-- 108 -->
+    <ScalarVariable name="second_fault_class" valueReference="77" description="after the switch to the soft sensor: the diagnosed second fault (class codes of fault_class; 0 none, 99 a symptom whose pattern is not yet unambiguous); fault_class keeps the first diagnosis" causality="output" variability="discrete">
+      <Integer/>
+    </ScalarVariable>
+    <!-- 109 -->
+    <ScalarVariable name="soft_sensor_healthy" valueReference="5" description="after the switch: false when no healthy model is left for the soft sensor (y_V faulty without the valve command u, or a second fault that stays unknown): stop the machine safely; true before the switch" causality="output" variability="discrete">
+      <Boolean/>
+    </ScalarVariable>
+    <!-- 110 -->
+    <ScalarVariable name="y_hat_sigma" valueReference="89" description="1-sigma uncertainty of y_hat: before the switch that of eq. (13)'s start value, after it the calibrated drift envelope since the switch or the last end-stop contact and the spread of the healthy models" causality="output" variability="discrete">
+      <Real unit="m" displayUnit="mm"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -564,6 +576,9 @@
       <Unknown index="104" dependencies=""/>
       <Unknown index="105" dependencies=""/>
       <Unknown index="106" dependencies=""/>
+      <Unknown index="108" dependencies=""/>
+      <Unknown index="109" dependencies=""/>
+      <Unknown index="110" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="8" dependencies="7 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
@@ -621,6 +636,9 @@
       <Unknown index="104" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
       <Unknown index="105" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
       <Unknown index="106" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="108" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="109" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="110" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -31,6 +31,13 @@ OUTPUTS.update({f"theta_neg_{j}": f"m.theta_neg[{j}]" for j in range(4)})
 OUTPUTS.update({"G_AB_hat": "m.G_AB_hat", "kappa_A_hat": "m.kappa_A_hat"})
 OUTPUTS.update({"r_V": "m.r_V", "symptom_V": "m.symptom_V"})
 OUTPUTS.update({"model_valid": "m.model_valid"})
+OUTPUTS.update(
+    {
+        "second_fault_class": "m.second_fault_class",
+        "soft_sensor_healthy": "m.soft_sensor_healthy",
+        "y_hat_sigma": "m.y_hat_sigma",
+    }
+)
 
 _RENAMED = {"lambda": "lambda_"}
 _THRESHOLDS = tuple(f"threshold_{i}" for i in range(1, 6))

@@ -28,6 +28,7 @@ bit-identically (the FMU's get/set FMU state relies on this).
 """
 
 from . import commissioning, position, tables
+from .after_switch import AfterSwitch
 from .classes import CLASSES, INDEX, POSITION_SENSOR_CLASSES, SUSPECT_CLASS
 from .envelope import STEP_SPEED_FACTOR, Envelope, Validity
 from .estimator import ValveEstimator
@@ -83,6 +84,7 @@ class Manager:
         self.fit = position.FitMonitor(int(round(p.t_fit / p.T_0)), p.fit_travel)
         self.evidence = position.PositionEvidence()
         self.plausibility = Plausibility(p)
+        self.after = AfterSwitch(p)  # the soft sensor after the switch (after_switch.py)
         self.invalid = self.plausibility.invalid
         self._p_A_prev: float | None = None
         self._since_unphysical = 1 << 30  # samples since a chamber was below the fit's pressures (step test)
@@ -138,6 +140,9 @@ class Manager:
         self.r_V = 0.0
         self.symptom_V = 0
         self.model_valid = False  # the model has not fitted this axis yet (FitMonitor)
+        self.second_fault_class = 0  # after the switch: the second fault (after_switch.py)
+        self.soft_sensor_healthy = True
+        self.y_hat_sigma = 0.0
         self.switch_refused = False  # a position-sensor class whose evidence is ambiguous
 
     @property
@@ -325,7 +330,11 @@ class Manager:
                 refused = True
         self.switch_refused = refused
         active = soft.active
-        y_hat = soft.y_hat
+        a = self.after
+        y_hat = a.step(self, y_V, y, detected, active, soft.y_hat)
+        self.second_fault_class = a.second_fault_class
+        self.soft_sensor_healthy = a.soft_sensor_healthy
+        self.y_hat_sigma = a.y_hat_sigma
         self.soft_sensor_active = active
         self.y_hat = y_hat
         self.y_C = y_hat if active else y

@@ -1,0 +1,336 @@
+"""The soft sensor after the switch (beyond the paper): fused models, a second fault, the drift bound.
+
+The paper's soft sensor integrates eq. (4) of chamber A with the estimates frozen at the
+detection, and nothing watches it (sine, 40 degC: 17.5 mm off 300 s after the switch; a
+second sensor fault takes it away). From the switch on this component gives ``y_hat``
+(= ``y_C``) instead:
+
+1. **models** (:mod:`.velocity_models`, :mod:`.rest`): the increments of the five parity
+   models, each with the velocity correction learned before the first detection, inside
+   the spool's overlap the closed-valve models; the soft sensor integrates the mean of the
+   healthy ones from eq. (13)'s start value,
+
+       y_hat(k) = y_hat(k-1) + fuse(dyhat'(k), healthy(direction)),   clipped to the stroke;
+
+2. **second fault** (:mod:`.second_level`, :mod:`.force`): the models compared with each
+   other and the force balance; once a second fault is diagnosed the models that read the
+   faulty sensor leave the fusion (:func:`.velocity_models.healthy`), a faulty chamber
+   pressure is replaced in the other chamber's leakage terms by the force balance's value,
+   a faulty y_V by the spool drive's model of it (needs the valve command u), and y_hat is
+   recomputed from before the fault's onset with the healthy models alone (a rewind over the
+   stored increments, as eq. 13 does for the first). No healthy model left (y_V faulty without
+   u), or a second fault that stays unknown: ``soft_sensor_healthy`` = false;
+
+3. **drift bound** (:mod:`.drift_bound`): end-stop contacts re-reference y_hat; ``y_hat_sigma``
+   says how far it may be off.
+
+Until the switch it only learns (the correction, the rest models, the force balance) and
+leaves every output of the paper's path as it was; ``y_hat_sigma`` is then the uncertainty
+of eq. (13)'s start value. Manager calls :meth:`AfterSwitch.step` once per sample from its
+soft-sensor step.
+"""
+
+from . import second_level
+from .drift_bound import SIGMA_CONTACT, EndStops, Uncertainty, accept, spread, start_sigma
+from .force import ForceBalance
+from .parity import P_ATM, ParityBank
+from .rest import N_REST, RestModel, chambers_of, rest_increments
+from .velocity_models import (
+    ALL,
+    N_MODELS,
+    VelocityCorrection,
+    direction,
+    fuse,
+    healthy,
+    latest_increments,
+    leak_substitution,
+)
+
+#: sensor order of Plausibility.last (faultmanager.classes.SENSORS)
+_P_S, _P_P, _P_A, _P_B, _T_P, _Y_V = range(6)
+#: samples after the switch before the second level may raise a symptom (windows filled)
+N_ARM = 500
+#: samples a second fault may stay unknown before the soft sensor is declared unhealthy
+N_UNKNOWN = 500
+#: increments kept for the rewind after a second diagnosis [samples]
+N_HISTORY = 2048
+#: window of the second level's r_PS and r_AB [samples]: a 1 % FS offset of p_S changes the fed
+#: chamber's model by ~2 % of its travel, the fault-free difference of the p_P and p_S models is
+#: ~47 um + 0.2 % of the travel; over W = 50 samples at 0.05 m/s (2.5 mm) the offset gave z = 0.9
+#: (trapezoid and triangle: 8 of 16 such runs not isolated), over 200 samples the travel term
+#: dominates the floor
+W_SECOND = 200
+
+
+class History:
+    """Ring of the soft sensor's value before each sample and that sample's corrected increments."""
+
+    def __init__(self, n=N_HISTORY):
+        self.n = int(n)
+        self.y = [0.0] * self.n
+        self.d = [None] * self.n
+        self.dirs = [-1] * self.n
+        self.k = 0
+
+    def push(self, y_before, dc, d):
+        j = self.k % self.n
+        self.y[j] = y_before
+        self.d[j] = tuple(dc)
+        self.dirs[j] = d
+        self.k += 1
+
+    def replay(self, back, models_of, lo, hi):
+        """y_hat recomputed over the last ``back`` samples (at most the ring) with the models
+        ``models_of(direction)``, from the value stored before the first of them; clipped."""
+        back = min(int(back), self.k, self.n)
+        if back <= 0:
+            return None
+        start = self.k - back
+        y = self.y[start % self.n]
+        for m in range(start, self.k):
+            j = m % self.n
+            y += fuse(self.d[j], models_of(self.dirs[j]))
+            y = lo if y < lo else (hi if y > hi else y)
+        return y
+
+
+class AfterSwitch:
+    """Learns before the switch, estimates the position after it (see the module docstring)."""
+
+    def __init__(self, params):
+        p = params
+        self.p = p
+        self.stroke = float(p.stroke)
+        self.correction = None  # built at the first step (they need the bank's overlap)
+        self.rest = None
+        self.stops = None
+        self.force = ForceBalance(p.A_A, p.A_B, p.T_0)
+        data = second_level.DATA
+        self.second = second_level.SecondLevel(data["thresholds"], data["table"], W=W_SECOND)
+        self.sigma = Uncertainty(**data["sigma"]) if data.get("sigma") else Uncertainty()
+        self.history = History()
+        self._vabs = [0.0] * max(1, int(p.d))  # |v_hat| of the last d samples (eq. 13's start value)
+        self._vabs_sum = 0.0
+        self._prev = None  # (p_A, p_B, 1/p_A,abs, 1/p_B,abs) of the last sample
+        self._d = [0.0] * N_MODELS
+        self._dc = [0.0] * N_MODELS
+        self._leak = [0.0] * N_MODELS
+        self._pos = [0.0] * N_MODELS  # the healthy models' positions since the reference
+        self.band_run = 0  # consecutive samples with the spool inside the overlap
+        self.k = 0
+        self.k_switch = -1
+        self.active = False
+        self.y_hat = 0.0
+        self.faulty = None  # the sensor of the second fault
+        self.bank2 = None  # the models with y_V from the spool drive
+        self.n_unknown = 0
+        self.second_fault_class = 0
+        self.soft_sensor_healthy = True
+        self.y_hat_sigma = start_sigma(0.0, p.T_0)
+
+    # -- one sample ---------------------------------------------------------------------------
+    def step(self, m, y_V, y, detected, switched, y_hat):
+        """One sample (after the Manager's parity step and the paper's soft-sensor step).
+
+        ``m``: the Manager (its parity bank, plausible sensor values, spool model, v_hat);
+        ``switched``: y_C comes from the soft sensor; ``y_hat``: the paper's soft-sensor value this
+        sample (eq. 13 before the switch). Returns the soft sensor's value: ``y_hat`` until the
+        switch, this component's after it."""
+        if self.correction is None:
+            self._build(m.parity)
+        self.k += 1
+        values = m.plausibility.last
+        yv = self._spool(m, y_V)
+        bank = self._bank(m, values, yv)
+        d = self._increments(bank, values, yv, y, detected)
+        if not self.correction.frozen:
+            self.correction.learn(y, yv, d, detected)
+        at_stop = self._stop(values, yv)
+        if not switched:  # learn only: the force balance on the raw models
+            self.force.step(values[_P_A], values[_P_B], fuse(d, ALL), self.stops.since == 0, True, False)
+            self._start_value(abs(m.v_hat))
+            return y_hat
+        dc = self.correction.correct(yv, d, self._dc)
+        self._substitute(bank, yv, values, dc)
+        dd = direction(yv)
+        d_F = fuse(dc, self._models(dd))
+        r_F = self.force.step(values[_P_A], values[_P_B], d_F, self.stops.since == 0, not self.second.detected)
+        if not self.active:
+            return self._start(y_hat)
+        self._second(m, dc, d_F, yv, r_F, values)
+        self.history.push(self.y_hat, dc, dd)
+        return self._integrate(dc, fuse(dc, self._models(dd)), dd, at_stop)
+
+    def _build(self, bank):
+        p = self.p
+        self.correction = VelocityCorrection(p.T_0, p.y_V_max, x0=bank.x0)
+        self.rest = RestModel(bank.x0, p.A_A, p.A_B, p.T_0)
+        self.stops = EndStops(2.0 * bank.x0)
+
+    def _start_value(self, v_abs):
+        """y_hat_sigma before the switch: eq. (13)'s start value over the last d samples."""
+        ring = self._vabs
+        j = self.k % len(ring)
+        self._vabs_sum += v_abs - ring[j]
+        ring[j] = v_abs
+        if j == len(ring) - 1:  # fresh sum once per turn: no round-off drift
+            self._vabs_sum = _sum(ring)
+        self.y_hat_sigma = start_sigma(self._vabs_sum, self.p.T_0)
+
+    def _start(self, y_hat):
+        """The switch sample: y_hat stays eq. (13)'s start value."""
+        self.active = True
+        self.k_switch = self.k
+        self.y_hat = y_hat
+        self.sigma.reset(self.y_hat_sigma)
+        return y_hat
+
+    def _models(self, d):
+        return healthy(self.faulty, d, self.bank2 is not None)
+
+    def _spool(self, m, y_V):
+        """y_V, or the spool drive's model of it once y_V is the second fault."""
+        if self.faulty == "y_V" and m.spool is not None:
+            return m.spool.x[0]
+        return y_V
+
+    def _bank(self, m, values, yv):
+        """The parity bank whose increments the models take: the Manager's, or (y_V faulty) one fed
+        with the spool drive's y_V."""
+        b2 = self.bank2
+        if b2 is None:
+            return m.parity
+        b2.step(values[_P_S], values[_P_P], values[_P_A], values[_P_B], values[_T_P], yv, self.y_hat)
+        return b2
+
+    # -- the models ---------------------------------------------------------------------------
+    def _increments(self, bank, values, y_V, y, detected):
+        """The five models' increments of this sample: the bank's, or once the spool has stayed in
+        the overlap band for N_REST samples the closed-valve models (:mod:`.rest`), learned here
+        before the first detection."""
+        d = latest_increments(bank, self._d)
+        p_sup, p_A, p_B = self._p_sup(values), values[_P_A], values[_P_B]
+        qa = 1.0 / max(p_A + P_ATM, 1e4)
+        qb = 1.0 / max(p_B + P_ATM, 1e4)
+        prev = self._prev or (p_A, p_B, qa, qb)
+        self._prev = (p_A, p_B, qa, qb)
+        rest = self.rest
+        self.band_run = self.band_run + 1 if -bank.x0 <= y_V <= bank.x0 else 0
+        if self.band_run < N_REST:  # moving, or a reversal passing the overlap
+            if not rest.frozen:
+                rest.learn(y, False, detected=detected)
+            return d
+        p = self.p
+        T_P = bank.T_f if bank.T_f is not None else values[_T_P]
+        y_vol = self.y_hat if self.active else y
+        rest_increments(
+            bank.theta,
+            y_V,
+            p.V_0A + p.A_A * y_vol,
+            p.V_0B + p.A_B * (p.stroke - y_vol),
+            p_A - prev[0],
+            p_B - prev[1],
+            prev[2] - qa,
+            prev[3] - qb,
+            d,
+        )
+        chambers = chambers_of(y_V)
+        if not rest.frozen:
+            rest.learn(y, True, y_V, p_sup, p_A, p_B, T_P, d[chambers.index("A")], d[chambers.index("B")], detected)
+        v_A, v_B = rest.velocities(y_V, p_sup, p_A, p_B, T_P)
+        T0 = p.T_0
+        for i in range(N_MODELS):
+            d[i] += T0 * (v_A if chambers[i] == "A" else v_B)
+        return d
+
+    def _p_sup(self, values):
+        return values[_P_S] if self.faulty == "p_P" else values[_P_P]
+
+    def _substitute(self, bank, y_V, values, dc):
+        """A faulty chamber pressure replaced in the leakage terms by the force balance's value."""
+        f = self.faulty
+        if f not in ("p_A", "p_B"):
+            return
+        p_A, p_B = values[_P_A], values[_P_B]
+        if f == "p_A":
+            dA, dB = p_A - self.force.p_A_substitute(p_B), 0.0
+        else:
+            dA, dB = 0.0, p_B - self.force.p_B_substitute(p_A)
+        add = leak_substitution(bank.theta, y_V, self.p.T_0, dA, dB, self._leak)
+        for i in range(N_MODELS):
+            dc[i] += add[i]
+
+    # -- the drift bound ------------------------------------------------------------------------
+    def _stop(self, values, y_V):
+        """An end-stop contact held long enough (+1/-1, 0), with the healthy sensors."""
+        f = self.faulty
+        return self.stops.update(y_V, self._p_sup(values), values[_P_A], values[_P_B], f != "p_A", f != "p_B")
+
+    def _integrate(self, dc, d_F, d, at_stop):
+        s = self.stroke
+        yh = self.y_hat + d_F
+        yh = 0.0 if yh < 0.0 else (s if yh > s else yh)
+        pos = self._pos
+        models = self._models(d)
+        for i in range(N_MODELS):
+            pos[i] += dc[i]
+        sig = self.sigma
+        y_stop = accept(at_stop, yh, self.y_hat_sigma, s) if at_stop else None
+        if y_stop is not None:  # re-referenced at an end stop
+            yh = y_stop
+            sig.reset(SIGMA_CONTACT)
+            for i in range(N_MODELS):
+                pos[i] = 0.0
+        self.y_hat = yh
+        self.y_hat_sigma = sig.step(d_F, self.p.T_0, spread([pos[i] for i in models]))
+        return yh
+
+    # -- the second fault ---------------------------------------------------------------------
+    def _second(self, m, dc, d_F, y_V, r_F, values):
+        sl = self.second
+        armed = self.k - self.k_switch > N_ARM and self.force.ready and self.stops.since > 2 * sl.W
+        was_latched = sl.latched
+        code = sl.step(
+            dc,
+            d_F,
+            y_V,
+            r_F,
+            self.force.psi[2],
+            armed,
+            m.plausibility.invalid,
+            values,
+            m.symptom_V if m.spool is not None else 0,
+        )
+        if sl.detected:
+            self.force.freeze()
+        self.n_unknown = self.n_unknown + 1 if code == second_level.UNKNOWN else 0
+        self.second_fault_class = code
+        if sl.latched and not was_latched:
+            self._isolated(m, code)
+        self.soft_sensor_healthy = self._healthy_left(m) and self.n_unknown < N_UNKNOWN
+
+    def _isolated(self, m, code):
+        """A second fault diagnosed: the healthy models take over, from before its onset."""
+        self.faulty = second_level.faulty_sensor(code)
+        if self.faulty == "y_V":
+            if m.spool is not None:
+                self.bank2 = ParityBank(self.p, m.parity.set, overlap=m.parity.x0, dp_lam=m.parity.dp_lam)
+            return
+        if self.faulty in (None, "T_P"):
+            return
+        back = self.second.n_detected + self.second.W + 10
+        y = self.history.replay(back, self._models, 0.0, self.stroke)
+        if y is not None:
+            self.sigma.add(abs(y - self.y_hat))
+            self.y_hat = y
+
+    def _healthy_left(self, m):
+        """False when the models left cannot give a position: y_V faulty without the valve command."""
+        return not (self.faulty == "y_V" and m.spool is None)
+
+
+def _sum(xs):
+    s = 0.0
+    for x in xs:
+        s += x
+    return s

@@ -1,0 +1,141 @@
+"""Bounding the soft sensor's drift: end-stop contacts re-reference it; its own uncertainty (beyond the paper).
+
+The soft sensor integrates model velocities, so its error is a random walk with a drift
+(the models' bias after their correction). Two things the axis offers bound it:
+
+**End stops** (the paper: "by driving the piston into the displacement limits, the
+integrator can always be reset to a known position value"). The contact shows in the
+pressures and the spool position, without y: the spool open towards a stop (|y_V| >
+``x_open``) but no flow, so the chamber fed by the supply edge sits at supply pressure and
+the other at tank pressure,
+
+    extending (y_V > x_open, stop at y = stroke):  p_sup - p_A < dp_tol  and  p_B < dp_tol,
+    retracting (y_V < -x_open, stop at y = 0):     p_sup - p_B < dp_tol  and  p_A < dp_tol,
+
+for ``n_hold`` consecutive samples (:func:`contact`; a condition on a sensor diagnosed faulty
+is dropped, one of the two must remain). In normal motion the fed chamber is tens of bar
+below supply; only a piston that cannot move gives both conditions at once, so the contact is
+accepted only where the soft sensor is near that stop (within 3 sigma + :data:`GATE` of it;
+a blocked piston elsewhere is no stop). On contact y_hat is set to the stop and its
+uncertainty to :data:`SIGMA_CONTACT` (the stop's compliance under the supply force, 9 kN on
+5e8 N/m: 19 um, and the stop's position tolerance).
+
+**Uncertainty** (:class:`Uncertainty`). 1-sigma of y_hat, a calibrated envelope of the
+error since the last reference (the switch, an end-stop contact):
+
+    sigma(k) = sqrt(sigma_0^2 + (c_D D(k) + c_t t(k))^2 + s(k)^2),
+
+D the fused model's travel since the reference, t the time since it, s the spread (standard
+deviation) of the healthy models' integrated positions since it: the models disagree as
+they drift apart, a live sign of model error that the calibrated terms cannot see (a second
+fault before it is isolated). c_D and c_t: the least values for which 3 sigma covered the
+error of the calibration runs (docs/degraded.md). Before the switch sigma is that of eq.
+(13)'s start value: the sensor's noise and the velocity estimates' error over the last d
+samples, sqrt(sigma_y^2 + (k_v T_0 sum |v_hat|)^2).
+"""
+
+from math import sqrt
+
+#: a contact is accepted where the soft sensor is within 3 sigma + GATE of the stop [m]
+GATE = 1e-3
+#: uncertainty of the position at an end-stop contact [m]
+SIGMA_CONTACT = 5e-5
+#: noise of the position sensor, the start value's floor [m] (DOMAIN.md: a few um)
+SIGMA_Y = 3e-6
+#: relative error of the velocity estimates of eq. (13)'s shift register
+K_V = 0.02
+#: calibrated envelope of the drift (docs/degraded.md): per metre of model travel, per second
+C_D = 2e-4
+C_T = 5e-6
+
+
+def contact(y_V, p_sup, p_A, p_B, x_open, dp_tol, ok_A=True, ok_B=True):
+    """+1 (the piston pushed against the extended stop), -1 (the retracted one) or 0, this sample
+    (module docstring). ``ok_A``/``ok_B``: the chamber pressure sensor may be used."""
+    if y_V > x_open:
+        d, feed, drain, ok_feed, ok_drain = 1, p_A, p_B, ok_A, ok_B
+    elif y_V < -x_open:
+        d, feed, drain, ok_feed, ok_drain = -1, p_B, p_A, ok_B, ok_A
+    else:
+        return 0
+    if not (ok_feed or ok_drain):
+        return 0
+    if ok_feed and not p_sup - feed < dp_tol:
+        return 0
+    if ok_drain and not drain < dp_tol:
+        return 0
+    return d
+
+
+def accept(stop, y_hat, sigma, stroke):
+    """The stop's position if a contact at ``stop`` (+1/-1) is plausible for the estimate, else None."""
+    y_stop = stroke if stop > 0 else 0.0
+    return y_stop if abs(y_hat - y_stop) <= 3.0 * sigma + GATE else None
+
+
+class EndStops:
+    """Counts consecutive contact samples; :meth:`update` gives the stop (+1/-1) once held."""
+
+    def __init__(self, x_open, dp_tol=2e5, n_hold=20):
+        self.x_open = float(x_open)
+        self.dp_tol = float(dp_tol)
+        self.n_hold = int(n_hold)
+        self.last = 0
+        self.n = 0
+        self.since = 10**9  # samples since the last contact sample
+
+    def update(self, y_V, p_sup, p_A, p_B, ok_A=True, ok_B=True):
+        c = contact(y_V, p_sup, p_A, p_B, self.x_open, self.dp_tol, ok_A, ok_B)
+        if c and c == self.last:
+            self.n += 1
+        else:
+            self.n = 1 if c else 0
+        self.last = c
+        self.since = 0 if c else self.since + 1
+        return c if self.n >= self.n_hold else 0
+
+
+class Uncertainty:
+    """sigma of y_hat after the switch (module docstring)."""
+
+    def __init__(self, c_D=C_D, c_t=C_T):
+        self.c_D = float(c_D)
+        self.c_t = float(c_t)
+        self.reset(0.0)
+
+    def reset(self, sigma_0):
+        """A new reference (the switch, a contact) with its own uncertainty."""
+        self.sigma_0 = float(sigma_0)
+        self.D = 0.0
+        self.t = 0.0
+
+    def add(self, sigma_add):
+        """An extra, independent error (e.g. the part of a second fault's onset a rewind cannot undo)."""
+        self.sigma_0 = sqrt(self.sigma_0 * self.sigma_0 + sigma_add * sigma_add)
+
+    def step(self, d_fused, T_0, spread):
+        self.D += d_fused if d_fused >= 0.0 else -d_fused
+        self.t += T_0
+        g = self.c_D * self.D + self.c_t * self.t
+        return sqrt(self.sigma_0 * self.sigma_0 + g * g + spread * spread)
+
+
+def start_sigma(v_abs_sum, T_0):
+    """sigma of eq. (13)'s start value: sqrt(sigma_y^2 + (k_v T_0 sum |v_hat|)^2) over the last d samples."""
+    e = K_V * T_0 * v_abs_sum
+    return sqrt(SIGMA_Y * SIGMA_Y + e * e)
+
+
+def spread(x):
+    """Standard deviation of the values ``x`` (population); 0.0 for fewer than two."""
+    n = len(x)
+    if n < 2:
+        return 0.0
+    m = 0.0
+    for v in x:
+        m += v
+    m /= n
+    s = 0.0
+    for v in x:
+        s += (v - m) * (v - m)
+    return sqrt(s / n)

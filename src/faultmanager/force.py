@@ -1,0 +1,183 @@
+"""The piston's force balance: a residual that tells a p_A fault from a p_B fault (beyond the paper).
+
+After the switch the flow models of chamber A and chamber B are compared with each
+other (:mod:`.second_level`). A positive offset of p_A and a positive offset of p_B move
+that comparison the same way: p_A + makes the chamber-A models slower extending (less
+p_S - p_A) and faster retracting (more p_A), i.e. their velocity falls in both
+directions; p_B + makes the chamber-B models faster extending and slower retracting, so
+their velocity rises: chamber A minus chamber B falls either way, only the sizes differ.
+The mechanics separates them. With the piston's velocity v from the soft sensor,
+
+    F(k) = p_A A_A - p_B A_B = m a + F_fric(v) + F_load,
+
+and an offset dp shifts F by +A_A dp (p_A) or by -A_B dp (p_B): opposite signs. The
+right-hand side is learned, not modelled: over windows of ``W`` samples the window mean of
+F against the window means of
+
+    psi = (1, tanh(v / v_0), v, a),   v_0 = 5 mm/s,   a = (v(k) - v(k - W)) / (W T_0)
+
+(Coulomb and Stribeck friction through the tanh, viscous friction, inertia, a constant
+load) by least squares with forgetting (memory 30 s) while no second fault is detected
+(:class:`ForceBalance`; windows at an end stop, where the stop carries the force, are left
+out). The residual is the window mean of F minus the prediction,
+
+    r_F(k) = mean_W F - psi(k)^T theta,
+
+and the part of it that keeps its sign for 50 samples (:class:`Persistence`) is what the
+second level reads.
+
+Measured on fault-free runs with the plant's true velocity (fitted 1-10 s, tested to
+600 s, W = 50): std 4-10 N, max 15-60 N; a 1 % FS offset is 314 N on p_A, 186 N on p_B.
+The load must be repeatable for this to hold (a cycle's load as a function of v and a); a
+load that changes shows in r_F alone, a pattern of no sensor fault.
+
+The model also gives the other chamber's pressure when one is faulty (the leakage terms
+of the healthy chamber's models read it):
+
+    p_A,sub = (p_B A_B + F_hat) / A_A,   p_B,sub = (p_A A_A - F_hat) / A_B.
+"""
+
+from collections import deque
+from math import tanh
+
+from .velocity_models import RidgeLS
+
+V_0 = 5e-3  #: [m/s] velocity scale of the friction's sign (tanh)
+N_PSI = 4
+#: samples over which the residual must keep its sign (:class:`Persistence`)
+N_PERSIST = 50
+
+
+class Persistence:
+    """The part of a residual that persists: over the last n samples the smallest value if all were
+    positive, the largest if all were negative, else 0 (sliding minimum and maximum, monotonic
+    queues, O(1) per sample). A sensor offset shifts the force balance for good; the model's errors
+    at a reversal or the start of a move last tens of ms (a triangle's reversal within 20 ms:
+    m a = 300 N and the friction's sign: |r_F| up to 545 N, against 314 N of a 1 % FS offset of p_A)."""
+
+    def __init__(self, n=N_PERSIST):
+        self.n = int(n)
+        self.k = 0
+        self.lo = deque()  # (k, r) increasing r: the window's minimum first
+        self.hi = deque()  # (k, r) decreasing r: the maximum first
+
+    def update(self, r):
+        k = self.k
+        self.k = k + 1
+        lo, hi = self.lo, self.hi
+        while lo and lo[-1][1] >= r:
+            lo.pop()
+        lo.append((k, r))
+        while hi and hi[-1][1] <= r:
+            hi.pop()
+        hi.append((k, r))
+        old = k - self.n
+        while lo[0][0] <= old:
+            lo.popleft()
+        while hi[0][0] <= old:
+            hi.popleft()
+        if k + 1 < self.n:
+            return 0.0
+        mn, mx = lo[0][1], hi[0][1]
+        return mn if mn > 0.0 else (mx if mx < 0.0 else 0.0)
+
+
+class ForceBalance:
+    """Learned force balance and its residual (see the module docstring); :meth:`step` per sample."""
+
+    def __init__(self, A_A, A_B, T_0, W=20, memory=30.0):
+        self.A_A = float(A_A)
+        self.A_B = float(A_B)
+        self.T_0 = float(T_0)
+        self.W = int(W)
+        lam = max(0.0, 1.0 - self.W * self.T_0 / float(memory)) if memory > 0.0 else 1.0
+        self.ls = RidgeLS(N_PSI, 1, lambda_=lam, groups=tuple((i, i + 1) for i in range(N_PSI)))
+        self.theta = [0.0] * N_PSI
+        self.ready = False
+        self.frozen = False
+        self.F = [0.0] * self.W  # ring of F
+        self.d = [0.0] * self.W  # ring of the fused increments
+        self.vw = [0.0] * self.W  # ring of the window velocities
+        self.sF = 0.0
+        self.sd = 0.0
+        self.k = 0
+        self.n_clean = 0  # samples since the last one at an end stop
+        self.psi = [1.0, 0.0, 0.0, 0.0]
+        self.F_mean = 0.0
+        self.r = 0.0
+        self.persist = Persistence()
+        self.pending = None
+
+    def step(self, p_A, p_B, d_fused, at_stop, learn, residual=True):
+        """One sample: the chamber pressures, the soft sensor's fused increment, whether the piston
+        is at an end stop, whether to learn (no second fault detected), whether the residual is
+        wanted (before the switch only the learning is: the regressor is then formed at window
+        ends only). Returns the persistent part of r_F (0.0 until the model is ready, at an end
+        stop, and without ``residual``)."""
+        W = self.W
+        j = self.k % W
+        self.k += 1
+        F = p_A * self.A_A - p_B * self.A_B
+        self.sF += F - self.F[j]
+        self.sd += d_fused - self.d[j]
+        self.F[j] = F
+        self.d[j] = d_fused
+        if j == W - 1:  # fresh sums once per turn: no round-off drift
+            self.sF = _sum(self.F)
+            self.sd = _sum(self.d)
+        v = self.sd / (W * self.T_0)
+        a = (v - self.vw[j]) / (W * self.T_0)
+        self.vw[j] = v
+        self.n_clean = 0 if at_stop else self.n_clean + 1
+        if not residual and j != W - 1:
+            return 0.0
+        self.F_mean = self.sF / W
+        psi = self.psi
+        psi[1] = tanh(v / V_0)
+        psi[2] = v
+        psi[3] = a
+        clean = self.n_clean >= 2 * W and self.k >= 2 * W
+        if learn and not self.frozen and j == W - 1:
+            self._learn(clean)
+        if not residual:
+            return 0.0
+        if not (self.ready and clean):
+            self.r = self.persist.update(0.0)
+            return self.r
+        self.r = self.persist.update(self.F_mean - self.predict())
+        return self.r
+
+    def _learn(self, clean):
+        """One window: enter the pending one (the window before), keep this one pending."""
+        if self.pending is not None:
+            self.ls.update(*self.pending)
+            if self.ls.count >= 2 * N_PSI:
+                self.theta = self.ls.solve()[0]
+                self.ready = True
+        self.pending = (list(self.psi), [self.F_mean]) if clean else None
+
+    def freeze(self):
+        """Stop learning (a second fault is detected): the pending window may hold it."""
+        self.frozen = True
+        self.pending = None
+
+    def predict(self):
+        """The force the model expects for the current window."""
+        th = self.theta
+        psi = self.psi
+        return th[0] * psi[0] + th[1] * psi[1] + th[2] * psi[2] + th[3] * psi[3]
+
+    def p_A_substitute(self, p_B):
+        """p_A from the force balance (p_A faulty)."""
+        return (p_B * self.A_B + self.predict()) / self.A_A
+
+    def p_B_substitute(self, p_A):
+        """p_B from the force balance (p_B faulty)."""
+        return (p_A * self.A_A - self.predict()) / self.A_B
+
+
+def _sum(xs):
+    s = 0.0
+    for x in xs:
+        s += x
+    return s

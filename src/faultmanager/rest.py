@@ -1,0 +1,190 @@
+"""The axis at rest: the soft sensor's models inside the spool's overlap (beyond the paper).
+
+With the spool inside the commissioned overlap x0 (|y_V| <= x0) every parity model's
+valve term is zero and what is left are its fitted leakage and compressibility terms.
+Neither describes a closed valve: the fitted leakage coefficients stand for the models'
+average error over motions (chamber A +0.5 mm/s, chamber B -0.7 mm/s at the same rest
+point). And in closed loop the soft sensor's loop parks the spool wherever its model says
+zero velocity, so the piston then moves at the plant's velocity *there*; what matters is
+that the model's velocity crosses zero where the plant's does.
+
+The plant at rest (trapezoid cycle, 1 s dwells): the pressures settle through the valve's
+null leakage, and the piston creeps at ~0.4 mm/s (the null leakage fills chamber A) until
+the healthy loop has moved the spool to the edge of the overlap (-15 ... -17 um), where the
+A->T edge cracks open and stops it. So inside the band the models of each chamber are the
+flow balance of a closed valve plus a correction that is a function of the spool position,
+
+    chamber A:  A_A v = s_T [G_V,A (p_sup - 2 p_A) + G_AB,A (p_B - p_A)] - kappa_A V_A pdot_A + A_A c_A(y_V)
+    chamber B:  A_B v = -s_T [G_V,B (p_sup - 2 p_B) + G_AB,B (p_A - p_B)] + kappa_B V_B pdot_B + A_B c_B(y_V)
+
+(null leakage of the two edges of an overlapped valve and the internal leakage; DOMAIN.md
+0.0016 l/(min bar) per edge for this valve class; s_T = nu_ref / nu(T_P) the laminar
+scaling, Walther's equation of the project's ISO VG 46 oil; the compressibility and air
+terms those of each parity model, :func:`rest_increments`), with c(y_V) = sum_j c_j phi_j on
+the hat functions :data:`KNOTS` (fractions of x0). Both chambers' coefficients are fitted
+before the first detection on windows of ``W`` consecutive in-band samples of the measured
+position (y(k) - y(k - W) minus the compressibility increments, against the window sums of
+T_0 times the regressors; a window enters only after the next one has passed without a
+detection), by least squares whose ridge pulls G to zero and c towards a restoring slope
+c_0(y_V) = :data:`K_PRIOR` y_V: where the data never put the spool the model moves away
+from there, and the loop has no reason to park the spool there.
+
+They apply once the spool has stayed in the band for :data:`N_REST` samples (a dwell, not a
+reversal passing through), and learn from such samples only.
+
+Measured on the trapezoid after the switch (one dwell each, 40 degC, the piston's motion in
+the dwell / the model's): the parity models' own terms held the spool at +29 um, 14 um beyond
+the plant's overlap, 4.4 mm/s of creep; compressibility alone with a slope towards the rest
+position parked it at -28 ... -32 um in every other dwell (+2.7 mm each); the leakage model
+with that slope at -29 um (-3 mm/s); the correction alone (ridge to zero) at +-20 ... 27 um
+(2.2-2.6 mm/s), with the slope prior at -9 um (0.4 mm/s, -0.3 mm per dwell).
+"""
+
+from math import log10
+
+from .parity import CHAMBER_NEG, CHAMBER_POS, N_BRANCH
+from .velocity_models import N_MODELS, HatBasis, RidgeLS
+
+#: knots of the rest correction, as fractions of the commissioned overlap x0
+KNOTS = tuple(i / 10.0 for i in range(-10, 11))
+#: slope of the rest correction's prior [1/s] (module docstring): 1 mm/s at 10 um of spool
+K_PRIOR = 100.0
+#: Walther's equation log10 log10(nu[cSt] + 0.7) = A - B log10(T[K]) of the oil (ISO VG 46, DOMAIN.md)
+WALTHER_A = 9.32
+WALTHER_B = 3.65
+T_REF = 313.15
+N_LEAK = 2
+#: samples the spool must have stayed inside the band before the models of rest apply: the
+#: reversals of a motion pass the band within ~40 ms (sine 0.5 Hz), where the parity models'
+#: own compressibility terms describe the decelerating piston (with the models of rest from the
+#: first in-band sample the sine's error after 290 s grew from 0.98 to 2.96 mm)
+N_REST = 50
+
+
+def viscosity(T, A=WALTHER_A, B=WALTHER_B):
+    """Kinematic viscosity [cSt] at T [K] (Walther)."""
+    return 10.0 ** (10.0 ** (A - B * log10(T))) - 0.7
+
+
+def chambers_of(y_V):
+    """The chamber ("A"/"B") of each model in the bank's branch of y_V (at null: CHAMBER_POS)."""
+    return CHAMBER_NEG if y_V < 0.0 else CHAMBER_POS
+
+
+def rest_increments(theta, y_V, V_A, V_B, dp_A, dp_B, dq_A, dq_B, out):
+    """The increments of the five models from their compressibility terms alone.
+
+    Chamber A: theta_kappa (-V_A dp_A) + theta_air (-V_A dq_A); chamber B: theta_kappa (V_B dp_B)
+    + theta_air (V_B dq_B) (parity.py: dq = 1/p_abs(k-1) - 1/p_abs(k)). Into ``out``."""
+    off = N_BRANCH if y_V < 0.0 else 0
+    chambers = chambers_of(y_V)
+    cA = -V_A * dp_A
+    qA = -V_A * dq_A
+    cB = V_B * dp_B
+    qB = V_B * dq_B
+    for i in range(N_MODELS):
+        th = theta[i]
+        if chambers[i] == "A":
+            out[i] = th[off + 5] * cA + th[off + 6] * qA
+        else:
+            out[i] = th[off + 5] * cB + th[off + 6] * qB
+    return out
+
+
+def leak_regressors(p_sup, p_A, p_B, A_A, A_B, scale):
+    """Regressors of the two chambers' closed-valve velocity (module docstring), times ``scale``
+    (nu_ref / nu): chamber A (G_V,A, G_AB,A), chamber B (G_V,B, G_AB,B)."""
+    return (
+        ((p_sup - 2.0 * p_A) / A_A * scale, (p_B - p_A) / A_A * scale),
+        (-(p_sup - 2.0 * p_B) / A_B * scale, -(p_A - p_B) / A_B * scale),
+    )
+
+
+class RestModel:
+    """The closed-valve models of both chambers (module docstring): learn, freeze, apply."""
+
+    def __init__(self, x0, A_A, A_B, T_0, W=20, memory=120.0):
+        self.x0 = float(x0)
+        self.A_A = float(A_A)
+        self.A_B = float(A_B)
+        self.T_0 = float(T_0)
+        self.W = int(W)
+        self.basis = HatBasis([k * self.x0 for k in KNOTS]) if self.x0 > 0.0 else None
+        self.n = N_LEAK + len(KNOTS)
+        lam = max(0.0, 1.0 - self.W * self.T_0 / float(memory)) if memory > 0.0 else 1.0
+        groups = ((0, N_LEAK), (N_LEAK, self.n))  # leakage coefficients, knots
+        self.ls = (RidgeLS(self.n, 1, lambda_=lam, groups=groups), RidgeLS(self.n, 1, lambda_=lam, groups=groups))
+        self.nu_ref = viscosity(T_REF)
+        self.frozen = self.basis is None
+        self.theta = (self.prior(), self.prior())
+        self.pending = None
+        self._start(None)
+
+    def prior(self):
+        """No leakage, the restoring slope c_0(y_V) = K_PRIOR y_V at the knots."""
+        return [0.0] * N_LEAK + [K_PRIOR * k * self.x0 for k in KNOTS]
+
+    def _start(self, y):
+        self.y_start = y
+        self.k = 0
+        self.psi = ([0.0] * self.n, [0.0] * self.n)
+        self.comp = [0.0, 0.0]
+
+    def scale(self, T_P):
+        """nu_ref / nu(T_P): the laminar coefficients at the fluid's temperature."""
+        return self.nu_ref / viscosity(T_P)
+
+    def _rows(self, y_V, p_sup, p_A, p_B, T_P):
+        """Per chamber: the (sparse) regressor of one sample as (leak values, knot j, phi_j, phi_j+1)."""
+        lA, lB = leak_regressors(p_sup, p_A, p_B, self.A_A, self.A_B, self.scale(T_P))
+        j, a, b = self.basis.weights(y_V)
+        return (lA, j, a, b), (lB, j, a, b)
+
+    def learn(
+        self, y, at_rest, y_V=0.0, p_sup=0.0, p_A=0.0, p_B=0.0, T_P=T_REF, comp_A=0.0, comp_B=0.0, detected=False
+    ):
+        """One sample of the measured position before the freeze. ``at_rest``: the models of rest
+        apply to this sample (else the window restarts); ``comp_A``/``comp_B``: this sample's
+        compressibility increments of a chamber-A and a chamber-B model."""
+        if self.frozen:
+            return
+        if detected:
+            self.freeze()
+            return
+        if not at_rest or self.y_start is None:
+            self._start(y if at_rest else None)
+            return
+        T0 = self.T_0
+        for c, (leak, j, a, b) in enumerate(self._rows(y_V, p_sup, p_A, p_B, T_P)):
+            psi = self.psi[c]
+            psi[0] += leak[0] * T0
+            psi[1] += leak[1] * T0
+            psi[N_LEAK + j] += a * T0
+            psi[N_LEAK + j + 1] += b * T0
+        self.comp[0] += comp_A
+        self.comp[1] += comp_B
+        self.k += 1
+        if self.k < self.W:
+            return
+        dy = y - self.y_start
+        window = ((self.psi[0], [dy - self.comp[0]]), (self.psi[1], [dy - self.comp[1]]))
+        if self.pending is not None:
+            self.ls[0].update(*self.pending[0])
+            self.ls[1].update(*self.pending[1])
+        self.pending = window
+        self._start(y)
+
+    def freeze(self):
+        """Stop learning (the pending window may hold the fault) and solve."""
+        if self.frozen:
+            return
+        self.frozen = True
+        self.pending = None
+        self.theta = (self.ls[0].solve(prior=self.prior())[0], self.ls[1].solve(prior=self.prior())[0])
+
+    def velocities(self, y_V, p_sup, p_A, p_B, T_P):
+        """(v_A, v_B): each chamber's closed-valve velocity without its compressibility terms."""
+        out = []
+        for th, (leak, j, a, b) in zip(self.theta, self._rows(y_V, p_sup, p_A, p_B, T_P)):
+            out.append(leak[0] * th[0] + leak[1] * th[1] + a * th[N_LEAK + j] + b * th[N_LEAK + j + 1])
+        return out[0], out[1]

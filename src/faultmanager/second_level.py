@@ -1,0 +1,312 @@
+"""The second-level diagnosis: a sensor fault after the switch to the soft sensor (beyond the paper).
+
+Once y has failed, the five parity models can only be compared with each other. Per
+spool direction they are three distinct flow balances (:mod:`.velocity_models`): the
+chamber fed by the supply edge, once with p_P and once with p_S (ext: r_1, r_2; ret: r_3,
+r_4), and the other chamber through its tank edge (ext: r_3 = r_4 = r_5 models; ret: r_1 =
+r_2 = r_5). A second fault makes them disagree in a pattern, as Table 1 does for the first.
+The residuals, each a sum over the last ``W`` samples of the corrected increments dyhat_i':
+
+* r_PS, supply sensors: the p_P model minus the p_S model of the fed chamber
+  (ext: dyhat_1 - dyhat_2; ret: dyhat_3 - dyhat_4). Only p_P and p_S enter (p_A or p_B
+  enter both terms alike);
+* r_AB, chambers: chamber A minus chamber B (ext: (dyhat_1 + dyhat_2)/2 - (dyhat_3 + dyhat_4 +
+  dyhat_5)/3; ret: (dyhat_1 + dyhat_2 + dyhat_5)/3 - (dyhat_3 + dyhat_4)/2). p_A and p_B enter,
+  p_P and p_S through the fed chamber's mean, half as much;
+* r_F, the force balance (:mod:`.force`): p_A and p_B with opposite signs.
+
+Each is normalised by its threshold (r_PS, r_AB: c0 + c1 D with D the fused model's travel in
+the window; r_F: c0 + c1 |v|), fuzzified like the first level (:func:`.symptoms.memberships5`),
+the most deflected value of each memorised per direction since the detection (the direction
+kept for ``W`` samples), and the rows of the second-level table (derived by injection,
+``servoaxis symptom-table --second-level``, data/second_level.json; the physics default
+:data:`PHYSICS_TABLE`) read as min-rules. The spool sensor needs none of this: its own residual
+(:mod:`.spool`, the valve command u) diagnoses y_V offsets directly, and a reading that is
+non-finite or impossible (:mod:`.plausibility`) or frozen at one value (:class:`FrozenTest`: a
+sensor with noise never repeats its reading 20 times) is ``<sensor>_invalid`` at once.
+
+Decision (:func:`decide`, a pure function): a direct class at once; else, while a symptom is
+present, ``unknown`` (99) until one class is at ``level`` with every other below it, or leads
+by ``margin``, for ``dwell`` samples; then it is latched (one second fault).
+"""
+
+import json
+
+from .classes import CODE
+from .params import DATA_DIR
+from .symptoms import memberships5
+
+RESIDUALS = ("r_PS", "r_AB", "r_F")
+N_Q = len(RESIDUALS)
+#: sensors the second level diagnoses, with their index in Plausibility's order (classes.SENSORS)
+SENSORS2 = (("p_S", 0), ("p_P", 1), ("p_A", 2), ("p_B", 3), ("T_P", 4), ("y_V", 5))
+#: classes of the second-level table (offsets of the four pressure sensors)
+TABLE2_CLASSES = tuple(f"{s}_offset_{sg}" for s in ("p_A", "p_B", "p_P", "p_S") for sg in ("pos", "neg"))
+UNKNOWN = 99
+
+#: what the models predict (module docstring), per class and direction (pos: y_V > 0, neg: y_V < 0),
+#: entries over (r_PS, r_AB, r_F) as the first level's (+-1, 0, +-0.5 weak, None not used)
+PHYSICS_TABLE = {
+    "p_S_offset_pos": {"pos": (-1, 0.5, 0), "neg": (1, 0.5, 0)},
+    "p_S_offset_neg": {"pos": (1, -0.5, 0), "neg": (-1, -0.5, 0)},
+    "p_P_offset_pos": {"pos": (1, 0.5, 0), "neg": (-1, 0.5, 0)},
+    "p_P_offset_neg": {"pos": (-1, -0.5, 0), "neg": (1, -0.5, 0)},
+    "p_A_offset_pos": {"pos": (0, -1, 1), "neg": (0, -1, 1)},
+    "p_A_offset_neg": {"pos": (0, 1, -1), "neg": (0, 1, -1)},
+    "p_B_offset_pos": {"pos": (0, -1, -1), "neg": (0, -1, -1)},
+    "p_B_offset_neg": {"pos": (0, 1, 1), "neg": (0, 1, 1)},
+}
+_ENTRY = {-1: 0, 0: 1, 1: 2, 0.5: 3, -0.5: 4}  # membership index of memberships5 (DEC NORM INC ...)
+#: thresholds (c0, c1) before they are derived: r_PS, r_AB [m, m/m of travel]; r_F [N, N/(m/s)]
+DEFAULT_THRESHOLDS = {"r_PS": (1e-4, 0.01), "r_AB": (1.5e-4, 0.015), "r_F": (100.0, 300.0)}
+DATA_FILE = DATA_DIR / "second_level.json"
+
+
+def load(path=DATA_FILE):
+    """{"thresholds", "table", ...} of a second-level data file (``servoaxis symptom-table
+    --second-level``); the defaults (:data:`DEFAULT_THRESHOLDS`, :data:`PHYSICS_TABLE`) without one."""
+    try:
+        with open(path) as f:
+            data = json.load(f)
+    except FileNotFoundError:
+        data = {}
+    out = {"thresholds": dict(DEFAULT_THRESHOLDS), "table": dict(PHYSICS_TABLE)}
+    out.update({k: v for k, v in data.items() if k in ("thresholds", "table", "sigma")})
+    return out
+
+
+def pair_increments(dc, d):
+    """(r_PS, r_AB) increments of one sample from the corrected increments ``dc`` of the five
+    models; ``d``: 0 extending, 1 retracting, -1 at null (no comparison)."""
+    if d == 0:
+        return dc[0] - dc[1], 0.5 * (dc[0] + dc[1]) - (dc[2] + dc[3] + dc[4]) / 3.0
+    if d == 1:
+        return dc[2] - dc[3], (dc[0] + dc[1] + dc[4]) / 3.0 - 0.5 * (dc[2] + dc[3])
+    return 0.0, 0.0
+
+
+def faulty_sensor(code):
+    """The sensor a second-level class blames (None for 0, 99 and classes of no sensor)."""
+    name = _NAME.get(code, "")
+    for s, _ in SENSORS2:
+        if name.startswith(s + "_"):
+            return s
+    return None
+
+
+_NAME = {c: n for n, c in CODE.items()}
+
+
+def direct_class(invalid, frozen, symptom_V):
+    """The class decided without the table: an invalid or frozen reading of p_S, p_P, p_A, p_B,
+    T_P or y_V (in that order; ``<sensor>_invalid``), else the spool residual's symptom
+    (``y_V_offset_pos/neg``); None."""
+    for s, i in SENSORS2:
+        if invalid[i] or frozen[i]:
+            return CODE[s + "_invalid"]
+    if symptom_V:
+        return CODE["y_V_offset_pos"] if symptom_V > 0 else CODE["y_V_offset_neg"]
+    return None
+
+
+def compile_rows(table):
+    """{class code: (pattern ext, pattern ret)} with patterns as ((residual, membership index), ...)."""
+    rules = {}
+    for name in TABLE2_CLASSES:
+        row = table.get(name)
+        if row is None:
+            continue
+        pats = tuple(
+            tuple((i, _ENTRY[float(e) if abs(e) == 0.5 else int(e)]) for i, e in enumerate(row[k]) if e is not None)
+            for k in ("pos", "neg")
+        )
+        rules[CODE[name]] = pats
+    return rules
+
+
+def degree(pats, mus):
+    """Min-rule over the directions seen (``mus[d]``: memberships of the memorised values, or None)."""
+    dg = 1.0
+    seen = False
+    for d in (0, 1):
+        m = mus[d]
+        if m is None:
+            continue
+        seen = True
+        for i, j in pats[d]:
+            if m[i][j] < dg:
+                dg = m[i][j]
+    return dg if seen else 0.0
+
+
+def held(detected, since, n_hold):
+    """A detection holds while a symptom was present within the last ``n_hold`` samples
+    (``since``: samples since the last one); a latched class holds for good (elsewhere)."""
+    return detected and since < n_hold
+
+
+def decide(latched, direct, detected, best, best_deg, second_deg, cand, cand_n, level, margin, dwell):
+    """One sample's second-level decision. Returns (class code or None for "unchanged", latched,
+    candidate, samples the candidate has been clear)."""
+    if latched:
+        return None, True, cand, cand_n
+    if direct is not None:
+        return direct, True, cand, cand_n
+    if not detected:
+        return 0, False, -1, 0
+    clear = best_deg >= level and (second_deg < level or best_deg - second_deg >= margin)
+    if not clear:
+        return UNKNOWN, False, -1, 0
+    cand_n = cand_n + 1 if best == cand else 1
+    if cand_n >= dwell:
+        return best, True, best, cand_n
+    return UNKNOWN, False, best, cand_n
+
+
+class FrozenTest:
+    """Per sensor: how many consecutive readings repeated the previous one exactly (stuck)."""
+
+    def __init__(self, n=20, sensors=6):
+        self.n = int(n)
+        self.last = [None] * sensors
+        self.count = [0] * sensors
+        self.frozen = [False] * sensors
+
+    def update(self, values):
+        for i in range(len(self.last)):
+            v = values[i]
+            self.count[i] = self.count[i] + 1 if v == self.last[i] else 0
+            self.last[i] = v
+            self.frozen[i] = self.count[i] >= self.n
+        return self.frozen
+
+
+class SecondLevel:
+    """Residuals, symptoms, memory and decision of the second level (module docstring)."""
+
+    def __init__(self, thresholds, table, W=50, level=0.5, width=0.15, margin=0.3, dwell=20):
+        self.W = int(W)
+        th = thresholds
+        self.c0 = [float(th["r_PS"][0]), float(th["r_AB"][0]), float(th["r_F"][0])]
+        self.c1 = [float(th["r_PS"][1]), float(th["r_AB"][1]), float(th["r_F"][1])]
+        self.rules = compile_rows(table)
+        self.level, self.w, self.margin, self.dwell = float(level), float(width), float(margin), int(dwell)
+        self.ring = [[0.0] * self.W for _ in range(3)]  # r_PS, r_AB increments; |fused increment|
+        self.sums = [0.0, 0.0, 0.0]
+        self.k = 0
+        self.run = 0  # spool direction and how long it has lasted (+ ext, - ret)
+        self.z = [0.0] * N_Q
+        self.mem = [None, None]  # per direction: the most deflected z of each residual
+        self.mus = [None, None]
+        self.frozen = FrozenTest()
+        self.detected = False
+        self.since = 10**9  # samples since the last symptom
+        self.n_detected = 0  # samples since the detection began
+        self.latched = False
+        self.fault_class = 0
+        self.cand = -1
+        self.cand_n = 0
+
+    def residuals(self, dc, d_fused, d, r_F, v):
+        """Window sums of this sample; returns the normalised residuals z (list of N_Q)."""
+        W = self.W
+        j = self.k % W
+        self.k += 1
+        qps, qab = pair_increments(dc, d)
+        trav = d_fused if d_fused >= 0.0 else -d_fused
+        s = self.sums
+        for c, x in enumerate((qps, qab, trav)):
+            ring = self.ring[c]
+            s[c] += x - ring[j]
+            ring[j] = x
+        if j == W - 1:  # fresh sums once per turn: no round-off drift
+            for c in range(3):
+                t = 0.0
+                for x in self.ring[c]:
+                    t += x
+                s[c] = t
+        D = s[2]
+        z = self.z
+        z[0] = s[0] / (self.c0[0] + self.c1[0] * D)
+        z[1] = s[1] / (self.c0[1] + self.c1[1] * D)
+        z[2] = r_F / (self.c0[2] + self.c1[2] * (v if v >= 0.0 else -v))
+        return z
+
+    def step(self, dc, d_fused, y_V, r_F, v, armed, invalid, values, symptom_V):
+        """One sample after the switch; returns the second-level class (0, 99 or a code)."""
+        z = self.residuals(dc, d_fused, 0 if y_V > 0.0 else (1 if y_V < 0.0 else -1), r_F, v)
+        frozen = self.frozen.update(values)
+        direct = direct_class(invalid, frozen, symptom_V) if armed else None
+        any_sym = armed and (abs(z[0]) > 1.0 or abs(z[1]) > 1.0 or abs(z[2]) > 1.0)
+        self._detection(any_sym or direct is not None)
+        self.run = self._direction_run(y_V)
+        best, best_deg, second_deg = -1, 0.0, 0.0
+        if self.detected and not self.latched and direct is None:
+            self._memorise(z)
+            best, best_deg, second_deg = self._best()
+        code, self.latched, self.cand, self.cand_n = decide(
+            self.latched,
+            direct,
+            self.detected,
+            best,
+            best_deg,
+            second_deg,
+            self.cand,
+            self.cand_n,
+            self.level,
+            self.margin,
+            self.dwell,
+        )
+        if code is not None:
+            self.fault_class = code
+        return self.fault_class
+
+    def _detection(self, now):
+        """Detected while a symptom was present within the last W samples (or a class is latched);
+        a detection that clears without a diagnosis forgets its memory."""
+        self.since = 0 if now else self.since + 1
+        was = self.detected
+        self.detected = self.latched or held(True, self.since, self.W)
+        self.n_detected = self.n_detected + 1 if self.detected else 0
+        if was and not self.detected:
+            self.mem = [None, None]
+            self.mus = [None, None]
+
+    def _direction_run(self, y_V):
+        run = self.run
+        if y_V > 0.0:
+            return run + 1 if run > 0 else 1
+        if y_V < 0.0:
+            return run - 1 if run < 0 else -1
+        return 0
+
+    def _memorise(self, z):
+        run = self.run
+        d = 0 if run >= self.W else (1 if -run >= self.W else -1)
+        if d < 0:
+            return
+        mem = self.mem[d]
+        if mem is None:
+            mem = self.mem[d] = [0.0] * N_Q
+        changed = self.mus[d] is None
+        for i in range(N_Q):
+            if abs(z[i]) > abs(mem[i]):
+                mem[i] = z[i]
+                changed = True
+        if changed:
+            self.mus[d] = [memberships5(x, self.w) for x in mem]
+
+    def _best(self):
+        best, b, second = -1, 0.0, 0.0
+        for code, pats in self.rules.items():
+            dg = degree(pats, self.mus)
+            if dg > b:
+                best, b, second = code, dg, b
+            elif dg > second:
+                second = dg
+        return best, b, second
+
+
+#: the second level's data: the packaged file, read when the core is imported (the FMU's resources
+#: exist then)
+DATA = load()

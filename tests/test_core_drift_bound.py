@@ -1,0 +1,56 @@
+"""End-stop contacts and the soft sensor's uncertainty."""
+
+import pytest
+
+from faultmanager.drift_bound import GATE, EndStops, Uncertainty, accept, contact, spread, start_sigma
+
+
+@pytest.mark.parametrize(
+    "y_V, p_A, p_B, okA, okB, expect",
+    [
+        (3e-4, 79.5e5, 0.3e5, True, True, 1),  # pushing out: A at supply, B at tank
+        (-3e-4, 0.2e5, 79.8e5, True, True, -1),  # pushing in
+        (3e-4, 60e5, 0.3e5, True, True, 0),  # A far below supply: moving, not at the stop
+        (3e-4, 79.5e5, 20e5, True, True, 0),
+        (3e-4, 10e5, 0.3e5, False, True, 1),  # p_A faulty: B's condition alone
+        (3e-4, 79.5e5, 0.3e5, False, False, 0),  # neither usable
+        (2e-5, 79.5e5, 0.3e5, True, True, 0),  # spool not open
+    ],
+)
+def test_contact(y_V, p_A, p_B, okA, okB, expect):
+    assert contact(y_V, 80e5, p_A, p_B, 5e-5, 2e5, okA, okB) == expect
+
+
+def test_accept_only_near_the_stop():
+    assert accept(1, 0.2995, 1e-4, 0.3) == 0.3
+    assert accept(-1, 0.0004, 1e-4, 0.3) == 0.0
+    assert accept(-1, 0.05, 1e-4, 0.3) is None  # a blocked piston mid-stroke
+    assert accept(1, 0.3 - GATE - 3e-3 + 1e-6, 1e-3, 0.3) == 0.3
+
+
+def test_end_stops_need_the_contact_held():
+    es = EndStops(5e-5, 2e5, n_hold=3)
+    out = [es.update(3e-4, 80e5, 79.9e5, 0.1e5) for _ in range(4)]
+    assert out == [0, 0, 1, 1] and es.since == 0
+    assert es.update(0.0, 80e5, 50e5, 30e5) == 0 and es.since == 1
+
+
+def test_uncertainty_grows_with_travel_and_time_and_resets():
+    u = Uncertainty(c_D=1e-3, c_t=1e-4)
+    u.reset(1e-5)
+    s = 0.0
+    for _ in range(1000):
+        s = u.step(1e-4, 1e-3, 0.0)  # 0.1 m travel in 1 s
+    assert s == pytest.approx((1e-10 + (1e-4 + 1e-4) ** 2) ** 0.5)
+    assert u.step(0.0, 1e-3, 3e-3) > 3e-3  # the models' spread enters
+    u.reset(5e-5)
+    assert u.step(0.0, 0.0, 0.0) == pytest.approx(5e-5)
+    u.add(1.2e-4)
+    assert u.step(0.0, 0.0, 0.0) == pytest.approx(1.3e-4)
+
+
+def test_start_sigma_and_spread():
+    assert start_sigma(0.0, 1e-3) == pytest.approx(3e-6)
+    assert start_sigma(2.0, 1e-3) > 3e-6  # 20 samples at 0.1 m/s: 40 um of velocity error
+    assert spread([1.0]) == 0.0
+    assert spread([1.0, 3.0]) == pytest.approx(1.0)

@@ -1,0 +1,56 @@
+"""The models at rest: viscosity, compressibility increments, the closed-valve fit and its prior."""
+
+import random
+
+import pytest
+
+from faultmanager.parity import N_THETA
+from faultmanager.rest import K_PRIOR, KNOTS, RestModel, chambers_of, rest_increments, viscosity
+
+
+def test_viscosity_is_the_oils():
+    assert viscosity(313.15) == pytest.approx(41.0, rel=0.05)  # DOMAIN.md: 41 cSt at 40 degC
+    assert viscosity(293.15) == pytest.approx(116.0, rel=0.08)
+    assert viscosity(333.15) == pytest.approx(19.0, rel=0.08)
+
+
+def test_rest_increments_read_each_models_chamber():
+    theta = [[0.0] * N_THETA for _ in range(5)]
+    for i in range(5):
+        theta[i][5] = theta[i][12] = 1.0  # kappa columns, both branches
+    out = [0.0] * 5
+    rest_increments(theta, 1e-6, 2.0, 3.0, 0.5, 0.25, 0.0, 0.0, out)
+    assert chambers_of(1e-6) == ("A", "A", "B", "B", "B")
+    assert out == [-1.0, -1.0, 0.75, 0.75, 0.75]
+    rest_increments(theta, -1e-6, 2.0, 3.0, 0.5, 0.25, 0.0, 0.0, out)
+    assert out == [-1.0, -1.0, 0.75, 0.75, -1.0]
+
+
+def test_rest_model_fits_leakage_and_keeps_its_slope_where_the_spool_never_was():
+    """Synthetic rest data: the piston creeps as chamber A's null leakage says (G_V = 2.7e-13) while
+    the spool stays between -15 and -5 um; the fit recovers the creep there, and at +20 um, never
+    visited, the model keeps the restoring slope of its prior."""
+    x0, AA, AB, T0 = 25e-6, 1.96e-3, 1.16e-3, 1e-3
+    rm = RestModel(x0, AA, AB, T0, W=20, memory=1e9)
+    rng = random.Random(2)
+    y = 0.1
+    for _k in range(40000):
+        yv = rng.uniform(-15e-6, -5e-6)
+        p_A, p_B = 30e5 + 5e5 * rng.random(), 50e5
+        v = 2.7e-13 * (80e5 - 2 * p_A) / AA  # chamber A's balance, no compressibility
+        y += T0 * v
+        rm.learn(y, True, yv, 80e5, p_A, p_B, 313.15, 0.0, 0.0, False)
+    rm.freeze()
+    vA, _ = rm.velocities(-10e-6, 80e5, 32e5, 50e5, 313.15)
+    assert vA == pytest.approx(2.7e-13 * (80e5 - 64e5) / AA, rel=0.1)
+    vA20, _ = rm.velocities(20e-6, 80e5, 32e5, 50e5, 313.15)
+    assert vA20 > 0.5 * K_PRIOR * 20e-6
+    assert len(rm.prior()) == 2 + len(KNOTS)
+
+
+def test_rest_model_windows_restart_outside_rest():
+    rm = RestModel(25e-6, 1.96e-3, 1.16e-3, 1e-3, W=5)
+    for _k in range(4):
+        rm.learn(0.1, True, 0.0, 80e5, 30e5, 50e5)
+    rm.learn(0.1, False)
+    assert rm.k == 0 and rm.y_start is None

@@ -1,0 +1,67 @@
+"""The soft sensor after the switch on short closed-loop runs (plant and controller FMUs, the core).
+
+A +2 cm offset of y at 10 s switches y_C to the soft sensor; a second sensor fault, injected by the
+harness at 20 s (servoaxis.sim.second_fault), must be detected and isolated, and y_C kept.
+"""
+
+import numpy as np
+import pytest
+
+from faultmanager.classes import CODE
+
+pytestmark = pytest.mark.slow
+
+
+def _run(fmu_paths, second=None, stop=26.0, trajectory=None, fm=None):
+    from servoaxis.sim.master import Scenario, simulate
+
+    plant = {"fault_sensor": 7, "fault_kind": 1, "fault_magnitude": 0.02, "fault_time": 10.0, "noise_seed": 7}
+    sc = Scenario(
+        stop_time=stop,
+        trajectory=trajectory or {"kind": "sine", "amplitude": 0.06},
+        plant=plant,
+        use_fault_manager="core",
+        second_fault=second,
+        fault_manager=fm or {},
+    )
+    return simulate(sc, fmu_dir=fmu_paths["HydraulicServoAxis"].parent)
+
+
+def _first(t, mask, after):
+    idx = np.flatnonzero(mask & (t >= after))
+    return float(t[idx[0]] - after) if idx.size else None
+
+
+@pytest.mark.parametrize(
+    "sensor, magnitude, code",
+    [
+        ("p_A", 3.2e5, CODE["p_A_offset_pos"]),
+        ("p_B", -3.2e5, CODE["p_B_offset_neg"]),
+        ("p_S", 3.2e5, CODE["p_S_offset_pos"]),
+    ],
+)
+def test_second_offset_detected_isolated_and_y_C_kept(fmu_paths, sensor, magnitude, code):
+    r = _run(fmu_paths, {"sensor": sensor, "kind": "offset", "magnitude": magnitude, "time": 20.0})
+    t, c = r["time"], r["second_fault_class"]
+    assert _first(t, c != 0, 0.0) >= 20.0  # nothing before the second fault
+    assert _first(t, c != 0, 20.0) < 0.2
+    assert c[-1] == code
+    after = t >= 20.0
+    assert np.max(np.abs(r["y_C"] - r["y_true"])[after]) < 5e-3
+    assert r["soft_sensor_healthy"][-1] > 0.5
+    assert r["fault_class"][-1] == CODE["y_offset_pos"]  # the first diagnosis stays readable
+
+
+def test_stuck_spool_sensor_without_u_leaves_no_healthy_model(fmu_paths):
+    r = _run(fmu_paths, {"sensor": "y_V", "kind": "stuck", "time": 20.0}, stop=21.0, fm={"u_available": False})
+    t = r["time"]
+    assert _first(t, r["soft_sensor_healthy"] < 0.5, 20.0) < 0.2
+    assert r["second_fault_class"][-1] == CODE["y_V_invalid"]
+
+
+def test_before_the_switch_the_new_outputs_are_their_start_values(fmu_paths):
+    r = _run(fmu_paths, stop=12.0)
+    before = r["time"] < 10.0
+    assert np.all(r["second_fault_class"][before] == 0)
+    assert np.all(r["soft_sensor_healthy"][before] == 1)
+    assert np.all((r["y_hat_sigma"][before] > 0.0) & (r["y_hat_sigma"][before] < 1e-4))
