@@ -33,6 +33,14 @@ COMMANDS = {
         "servoaxis.design.symptom_table",
         "derive the fault-symptom table by fault injection into the plant FMU",
     ),
+    "degraded-summary": (
+        "servoaxis.campaigns.degraded_summary",
+        "the degraded-mode campaign's criteria (issue 14) from its results file",
+    ),
+    "drift-envelope": (
+        "servoaxis.design.drift_envelope",
+        "calibrate the soft sensor's uncertainty after the switch on training runs",
+    ),
     "controller-design": (
         "servoaxis.design.controller_design",
         "design the PositionController gains on the linearised plant",

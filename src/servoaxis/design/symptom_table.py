@@ -411,6 +411,12 @@ def add_arguments(ap):
     ap.add_argument("--fmu-dir", help="folder of the plant and controller FMUs (default build/fmus)")
     ap.add_argument("--workers", type=int, default=2, help="parallel simulations (default 2)")
     ap.add_argument("--from-runs", help="recombine the runs of an earlier output file (no simulation)")
+    ap.add_argument(
+        "--second-level",
+        action="store_true",
+        help="derive the second-level table instead (faults after the switch to the soft sensor; "
+        "writes the core's data/second_level.json and docs/second_level_table.md)",
+    )
 
 
 def main(argv=None):
@@ -421,6 +427,10 @@ def main(argv=None):
 
 def run(a):
     """Derive the table (or recombine earlier runs) and write the table file and its markdown."""
+    if getattr(a, "second_level", False):
+        from .second_level_table import run as run_second
+
+        return run_second(a)
     if a.from_runs:
         runs = json.loads(Path(a.from_runs).read_text())["runs"]
         table = table_from_runs(runs)

@@ -1,0 +1,118 @@
+"""Calibrate the soft sensor's uncertainty after the switch (faultmanager.drift_bound.Uncertainty).
+
+``servoaxis drift-envelope`` runs the closed loop with the core on training runs (a +2 cm offset
+of y at 10 s, then :data:`AFTER` s of the soft sensor, the cycles of the degraded campaign at
+20/40/60 degC, seeds of :data:`SEEDS`, none of the campaign's), replays each through a fresh
+``faultmanager.Manager`` and records per sample the error e = y_hat - y_true and the envelope's
+inputs (sigma_0, the model travel D and the time t since the reference, the healthy models'
+spread s). It then picks, on a grid of c_t, the least c_D for which
+
+    |e| <= 3 sqrt(sigma_0^2 + (c_D D + c_t t)^2 + s^2)
+
+holds in :data:`COVERAGE` of all samples, and of those pairs the one with the smallest mean sigma;
+written into the core's data/second_level.json ("sigma") and printed.
+"""
+
+import json
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+from ..paths import CORE_DATA
+from .second_level_table import TRAJECTORIES, replay, scenario
+
+SEEDS = (501,)
+TEMPERATURES = (20.0, 40.0, 60.0)
+AFTER = 600.0
+COVERAGE = 0.995
+C_T_GRID = (0.0, 1e-6, 2e-6, 5e-6, 1e-5, 2e-5)
+
+
+def samples(job):
+    """(|e|, sigma_0, D, t, spread) every 10th sample after the switch of one training run."""
+    traj, T_C, seed, stop, fmu_dir = job
+    from faultmanager.classes import SENSORS
+
+    from ..sim.master import Scenario
+    from ..sim.master import simulate as master_simulate
+
+    res = master_simulate(
+        Scenario.from_dict(scenario(traj, T_C, seed, stop)), fmu_dir=fmu_dir, record=list(SENSORS) + ["u", "y_true"]
+    )
+    y_true = np.asarray(res["y_true"])
+    out = []
+
+    def hook(m, k):
+        a = m.after
+        if a.active and k % 10 == 0:
+            sg = a.sigma
+            models = a._models(-1)
+            pos = [a._pos[i] for i in models]
+            mean = sum(pos) / len(pos)
+            s = (sum((p - mean) ** 2 for p in pos) / len(pos)) ** 0.5
+            out.append((abs(a.y_hat - y_true[k]), sg.sigma_0, sg.D, sg.t, s))
+
+    replay(res, hook)
+    return {"trajectory": traj, "T_C": T_C, "seed": seed, "samples": out}
+
+
+def calibrate(S, coverage=COVERAGE):
+    """(c_D, c_t) of the module docstring from the samples (rows |e|, sigma_0, D, t, s)."""
+    S = np.asarray(S, float)
+    e, s0, D, t, sp = S.T
+    best = None
+    for c_t in C_T_GRID:
+        # needed c_D per sample: (sqrt((e/3)^2 - s0^2 - sp^2) - c_t t) / D
+        rest = np.maximum((e / 3.0) ** 2 - s0**2 - sp**2, 0.0) ** 0.5 - c_t * t
+        need = np.where(D > 0.0, rest / np.maximum(D, 1e-12), np.where(rest > 0.0, np.inf, 0.0))
+        c_D = float(max(np.quantile(need, coverage), 0.0))
+        if not np.isfinite(c_D):
+            continue
+        mean_sigma = float(np.mean(np.sqrt(s0**2 + (c_D * D + c_t * t) ** 2 + sp**2)))
+        if best is None or mean_sigma < best[2]:
+            best = (c_D, c_t, mean_sigma)
+    return best
+
+
+def add_arguments(ap):
+    ap.add_argument("--fmu-dir", help="folder of the plant and controller FMUs (default build/fmus)")
+    ap.add_argument("--workers", type=int, default=2, help="parallel simulations (default 2)")
+    ap.add_argument("--quick", action="store_true", help="two short runs (a smoke test, not for use)")
+    ap.add_argument(
+        "--out",
+        default=str(CORE_DATA / "second_level.json"),
+        help="the file whose 'sigma' entry is written (default the core's data/second_level.json)",
+    )
+
+
+def run(a):
+    trajs = ["sine"] if a.quick else list(TRAJECTORIES)
+    temps = (40.0,) if a.quick else TEMPERATURES
+    stop = 40.0 if a.quick else 10.0 + AFTER
+    jobs = [(tr, T, s, stop, a.fmu_dir) for tr in trajs for T in temps for s in SEEDS]
+    with ProcessPoolExecutor(a.workers) as ex:
+        runs = list(ex.map(samples, jobs))
+    S = [x for r in runs for x in r["samples"]]
+    c_D, c_t, mean_sigma = calibrate(S)
+    for r in runs:
+        R = np.asarray(r["samples"])
+        print(
+            f"{r['trajectory']:10s} T {r['T_C']:.0f}: max |e| {R[:, 0].max() * 1e3:.2f} mm, "
+            f"travel {R[:, 2].max():.1f} m"
+        )
+    print(
+        f"c_D = {c_D:.4g} /m, c_t = {c_t:.4g} m/s, mean sigma {mean_sigma * 1e3:.3f} mm "
+        f"({len(S)} samples, coverage {COVERAGE:g})"
+    )
+    out = Path(a.out)
+    data = json.loads(out.read_text()) if out.exists() else {}
+    data["sigma"] = {"c_D": c_D, "c_t": c_t}
+    data["sigma_calibration"] = {
+        "runs": [{k: v for k, v in r.items() if k != "samples"} for r in runs],
+        "coverage": COVERAGE,
+        "mean_sigma": mean_sigma,
+        "after_s": AFTER,
+    }
+    out.write_text(json.dumps(data, indent=1))
+    print(f"written {out}")
