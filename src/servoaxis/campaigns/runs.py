@@ -53,7 +53,7 @@ def run_scenario(scenario, fmu_dir=None):
     sc = Scenario.from_dict(scenario)
     result = simulate(sc, fmu_dir=fmu_dir, reuse=True)  # a worker's FMU instances, reset between runs
     names = class_names() if sc.use_fault_manager != "none" else None
-    m = run_metrics(result, sc.plant, names)
+    m = run_metrics(result, sc.plant, names, sc.second_fault)
     m.update(symptom_metrics(result, sc.plant))
     if compare:
         sc.use_fault_manager = "none"

@@ -53,7 +53,7 @@ def first_time(t, mask, after=-math.inf):
     return float(t[idx[0]]) if idx.size else None
 
 
-def run_metrics(result, plant=None, class_names=None):
+def run_metrics(result, plant=None, class_names=None, second_fault=None):
     """Dict of the run's metrics (plain floats / ints / strings; None where not applicable)."""
     t = result["time"]
     names = result.dtype.names
@@ -114,6 +114,94 @@ def run_metrics(result, plant=None, class_names=None):
                 m[f"y_C_error_{after:g}s"] = float(abs(err[k])) if k < len(t) else None
             win = (t >= t_sw) & (t < t_sw + 10.0)
             m["y_C_rms_10s"] = float(np.sqrt(np.mean(err[win] ** 2))) if t[-1] >= t_sw + 10.0 else None
+            if "y_hat_sigma" in names:
+                m.update(degraded_metrics(result, t_sw, second_fault, class_names))
+    return m
+
+
+#: windows after the switch [s] over which the degraded metrics take the largest |y_C - y_true|
+MAX_WINDOWS = (60.0, 120.0, 300.0, 600.0)
+#: the second level is armed this long after the switch (faultmanager.after_switch.N_ARM)
+ARM_TIME = 0.5
+
+
+def expected_second_class(second_fault):
+    """The class a second fault should be diagnosed as: offsets by sign, stuck and loss as
+    ``<sensor>_invalid`` (a frozen or non-finite reading), other kinds ``<sensor>_fault``."""
+    if not second_fault:
+        return "fault_free"
+    sensor = second_fault["sensor"]
+    sensor = SENSOR_NAMES[sensor] if isinstance(sensor, int) else sensor
+    kind = second_fault.get("kind", 1)
+    kind = {"offset": 1, "gain": 2, "drift": 3, "stuck": 4, "loss": 5, "noise": 6}.get(kind, kind)
+    if kind == 1:
+        return f"{sensor}_offset_{'pos' if second_fault.get('magnitude', 0.0) > 0 else 'neg'}"
+    if kind in (4, 5):
+        return f"{sensor}_invalid"
+    return f"{sensor}_fault"
+
+
+def stop_contacts(t, y_true, stroke, after):
+    """Start times (t >= after) of the piston's contacts with an end stop (the true position at or
+    beyond 0 or the stroke)."""
+    at = (y_true <= 1e-6) | (y_true >= stroke - 1e-6)
+    starts = np.flatnonzero(at[1:] & ~at[:-1]) + 1
+    return [float(t[k]) for k in starts if t[k] >= after]
+
+
+def degraded_metrics(result, t_sw, second_fault=None, class_names=None, stroke=0.3):
+    """The soft sensor after the switch (docs/degraded.md): the largest error over growing windows,
+    the error after end-stop contacts, how often its 3-sigma bound covered the error, and the second
+    fault's detection, isolation and effect."""
+    t = result["time"]
+    err = np.abs(result["y_C"] - result["y_true"])
+    after = t >= t_sw
+    m = {}
+    for w in MAX_WINDOWS:
+        m[f"y_C_error_max_{w:g}s"] = float(err[after & (t <= t_sw + w)].max()) if t[-1] >= t_sw + w else None
+    m["y_C_error_max"] = float(err[after].max())
+    m["sigma_coverage"] = float(np.mean(err[after] <= 3.0 * result["y_hat_sigma"][after]))
+    contacts = stop_contacts(t, result["y_true"], stroke, t_sw)
+    worst = None
+    for tc in contacts:
+        win = (t >= tc + 0.05) & (t <= tc + 1.0)
+        if win.any():
+            worst = max(worst or 0.0, float(err[win].max()))
+    m["stop_contacts"] = len(contacts)
+    m["stop_error_max_1s"] = worst
+    if "second_fault_class" in result.dtype.names:
+        m.update(_second_fault_metrics(result, t_sw, second_fault, class_names))
+    return m
+
+
+def _second_fault_metrics(result, t_sw, second_fault, class_names):
+    t = result["time"]
+    cls = result["second_fault_class"]
+    healthy = result["soft_sensor_healthy"] > 0.5
+    t2 = float(second_fault["time"]) if second_fault else math.inf
+    armed = t >= t_sw + ARM_TIME
+    before = armed & (t < t2)
+    m = {
+        "second_expected": expected_second_class(second_fault),
+        "second_false_alarm": bool(np.any(cls[before] != 0)),
+        "second_false_alarm_time": float(np.count_nonzero(cls[before] != 0) * _dt(t)),
+        "second_armed_time": float(np.count_nonzero(before) * _dt(t)),
+        "unhealthy_before_second": bool(np.any(~healthy[before])),
+    }
+    if not second_fault:
+        return m
+    t_det = first_time(t, cls != 0, after=t2)
+    t_iso = first_time(t, (cls != 0) & (cls != 99), after=t2)
+    t_unh = first_time(t, ~healthy, after=t2)
+    m["second_detection_delay"] = None if t_det is None else t_det - t2
+    m["second_isolation_delay"] = None if t_iso is None else t_iso - t2
+    code = int(cls[np.searchsorted(t, t_iso)]) if t_iso is not None else (99 if t_det is not None else 0)
+    m["second_diagnosed"] = class_names.get(code, str(code)) if class_names else code
+    m["unhealthy_delay"] = None if t_unh is None else t_unh - t2
+    err = np.abs(result["y_C"] - result["y_true"])
+    win = (t >= t2) & (t <= t2 + 60.0)
+    m["y_C_error_max_after_second_60s"] = float(err[win].max()) if t[-1] >= t2 + 60.0 - 1e-9 else None
+    m["y_C_error_max_after_second"] = float(err[t >= t2].max())
     return m
 
 
