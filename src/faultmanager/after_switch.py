@@ -30,6 +30,8 @@ of eq. (13)'s start value. Manager calls :meth:`AfterSwitch.step` once per sampl
 soft-sensor step.
 """
 
+from collections.abc import Callable, Sequence
+
 from . import second_level
 from .drift_bound import SIGMA_CONTACT, EndStops, Uncertainty, accept, spread, start_sigma
 from .force import ForceBalance
@@ -45,6 +47,11 @@ from .velocity_models import (
     latest_increments,
     leak_substitution,
 )
+
+TYPE_CHECKING = False  # typing.TYPE_CHECKING without importing typing at run time
+if TYPE_CHECKING:
+    from .manager import Manager
+    from .params import Params
 
 #: sensor order of Plausibility.last (faultmanager.classes.SENSORS)
 _P_S, _P_P, _P_A, _P_B, _T_P, _Y_V = range(6)
@@ -65,21 +72,21 @@ W_SECOND = 200
 class History:
     """Ring of the soft sensor's value before each sample and that sample's corrected increments."""
 
-    def __init__(self, n=N_HISTORY):
+    def __init__(self, n: int = N_HISTORY) -> None:
         self.n = int(n)
         self.y = [0.0] * self.n
-        self.d = [None] * self.n
+        self.d: list[tuple[float, ...]] = [()] * self.n
         self.dirs = [-1] * self.n
         self.k = 0
 
-    def push(self, y_before, dc, d):
+    def push(self, y_before: float, dc: Sequence[float], d: int) -> None:
         j = self.k % self.n
         self.y[j] = y_before
         self.d[j] = tuple(dc)
         self.dirs[j] = d
         self.k += 1
 
-    def replay(self, back, models_of, lo, hi):
+    def replay(self, back: int, models_of: Callable[[int], frozenset[int]], lo: float, hi: float) -> float | None:
         """y_hat recomputed over the last ``back`` samples (at most the ring) with the models
         ``models_of(direction)``, from the value stored before the first of them; clipped."""
         back = min(int(back), self.k, self.n)
@@ -97,13 +104,13 @@ class History:
 class AfterSwitch:
     """Learns before the switch, estimates the position after it (see the module docstring)."""
 
-    def __init__(self, params):
+    def __init__(self, params: "Params") -> None:
         p = params
         self.p = p
         self.stroke = float(p.stroke)
-        self.correction = None  # built at the first step (they need the bank's overlap)
-        self.rest = None
-        self.stops = None
+        self.correction: VelocityCorrection = None  # type: ignore[assignment]  # built at the first step (they need the bank's overlap)
+        self.rest: RestModel = None  # type: ignore[assignment]  # (built with correction)
+        self.stops: EndStops = None  # type: ignore[assignment]  # (built with correction)
         self.force = ForceBalance(p.A_A, p.A_B, p.T_0)
         data = second_level.DATA
         self.second = second_level.SecondLevel(data["thresholds"], data["table"], W=W_SECOND)
@@ -111,7 +118,9 @@ class AfterSwitch:
         self.history = History()
         self._vabs = [0.0] * max(1, int(p.d))  # |v_hat| of the last d samples (eq. 13's start value)
         self._vabs_sum = 0.0
-        self._prev = None  # (p_A, p_B, 1/p_A,abs, 1/p_B,abs) of the last sample
+        self._prev: tuple[float, float, float, float] | None = (
+            None  # (p_A, p_B, 1/p_A,abs, 1/p_B,abs) of the last sample
+        )
         self._d = [0.0] * N_MODELS
         self._dc = [0.0] * N_MODELS
         self._leak = [0.0] * N_MODELS
@@ -121,15 +130,15 @@ class AfterSwitch:
         self.k_switch = -1
         self.active = False
         self.y_hat = 0.0
-        self.faulty = None  # the sensor of the second fault
-        self.bank2 = None  # the models with y_V from the spool drive
+        self.faulty: str | None = None  # the sensor of the second fault
+        self.bank2: ParityBank | None = None  # the models with y_V from the spool drive
         self.n_unknown = 0
         self.second_fault_class = 0
         self.soft_sensor_healthy = True
         self.y_hat_sigma = start_sigma(0.0, p.T_0)
 
     # -- one sample ---------------------------------------------------------------------------
-    def step(self, m, y_V, y, detected, switched, y_hat):
+    def step(self, m: "Manager", y_V: float, y: float, detected: bool, switched: bool, y_hat: float) -> float:
         """One sample (after the Manager's parity step and the paper's soft-sensor step).
 
         ``m``: the Manager (its parity bank, plausible sensor values, spool model, v_hat);
@@ -161,13 +170,13 @@ class AfterSwitch:
         self.history.push(self.y_hat, dc, dd)
         return self._integrate(dc, fuse(dc, self._models(dd)), dd, at_stop)
 
-    def _build(self, bank):
+    def _build(self, bank: ParityBank) -> None:
         p = self.p
         self.correction = VelocityCorrection(p.T_0, p.y_V_max, x0=bank.x0)
         self.rest = RestModel(bank.x0, p.A_A, p.A_B, p.T_0)
         self.stops = EndStops(2.0 * bank.x0)
 
-    def _start_value(self, v_abs):
+    def _start_value(self, v_abs: float) -> None:
         """y_hat_sigma before the switch: eq. (13)'s start value over the last d samples."""
         ring = self._vabs
         j = self.k % len(ring)
@@ -177,7 +186,7 @@ class AfterSwitch:
             self._vabs_sum = _sum(ring)
         self.y_hat_sigma = start_sigma(self._vabs_sum, self.p.T_0)
 
-    def _start(self, y_hat):
+    def _start(self, y_hat: float) -> float:
         """The switch sample: y_hat stays eq. (13)'s start value."""
         self.active = True
         self.k_switch = self.k
@@ -185,16 +194,16 @@ class AfterSwitch:
         self.sigma.reset(self.y_hat_sigma)
         return y_hat
 
-    def _models(self, d):
+    def _models(self, d: int) -> frozenset[int]:
         return healthy(self.faulty, d, self.bank2 is not None)
 
-    def _spool(self, m, y_V):
+    def _spool(self, m: "Manager", y_V: float) -> float:
         """y_V, or the spool drive's model of it once y_V is the second fault."""
-        if self.faulty == "y_V" and m.spool is not None:
+        if self.faulty == "y_V" and m.spool is not None and m.spool.x is not None:
             return m.spool.x[0]
         return y_V
 
-    def _bank(self, m, values, yv):
+    def _bank(self, m: "Manager", values: Sequence[float], yv: float) -> ParityBank:
         """The parity bank whose increments the models take: the Manager's, or (y_V faulty) one fed
         with the spool drive's y_V."""
         b2 = self.bank2
@@ -204,7 +213,9 @@ class AfterSwitch:
         return b2
 
     # -- the models ---------------------------------------------------------------------------
-    def _increments(self, bank, values, y_V, y, detected):
+    def _increments(
+        self, bank: ParityBank, values: Sequence[float], y_V: float, y: float, detected: bool
+    ) -> list[float]:
         """The five models' increments of this sample: the bank's, or once the spool has stayed in
         the overlap band for N_REST samples the closed-valve models (:mod:`.rest`), learned here
         before the first detection."""
@@ -243,10 +254,10 @@ class AfterSwitch:
             d[i] += T0 * (v_A if chambers[i] == "A" else v_B)
         return d
 
-    def _p_sup(self, values):
+    def _p_sup(self, values: Sequence[float]) -> float:
         return values[_P_S] if self.faulty == "p_P" else values[_P_P]
 
-    def _substitute(self, bank, y_V, values, dc):
+    def _substitute(self, bank: ParityBank, y_V: float, values: Sequence[float], dc: list[float]) -> None:
         """A faulty chamber pressure replaced in the leakage terms by the force balance's value."""
         f = self.faulty
         if f not in ("p_A", "p_B"):
@@ -261,12 +272,12 @@ class AfterSwitch:
             dc[i] += add[i]
 
     # -- the drift bound ------------------------------------------------------------------------
-    def _stop(self, values, y_V):
+    def _stop(self, values: Sequence[float], y_V: float) -> int:
         """An end-stop contact held long enough (+1/-1, 0), with the healthy sensors."""
         f = self.faulty
         return self.stops.update(y_V, self._p_sup(values), values[_P_A], values[_P_B], f != "p_A", f != "p_B")
 
-    def _integrate(self, dc, d_F, d, at_stop):
+    def _integrate(self, dc: Sequence[float], d_F: float, d: int, at_stop: int) -> float:
         s = self.stroke
         yh = self.y_hat + d_F
         yh = 0.0 if yh < 0.0 else (s if yh > s else yh)
@@ -286,7 +297,9 @@ class AfterSwitch:
         return yh
 
     # -- the second fault ---------------------------------------------------------------------
-    def _second(self, m, dc, d_F, y_V, r_F, values):
+    def _second(
+        self, m: "Manager", dc: Sequence[float], d_F: float, y_V: float, r_F: float, values: Sequence[float]
+    ) -> None:
         sl = self.second
         armed = self.k - self.k_switch > N_ARM and self.force.ready and self.stops.since > 2 * sl.W
         was_latched = sl.latched
@@ -309,7 +322,7 @@ class AfterSwitch:
             self._isolated(m, code)
         self.soft_sensor_healthy = self._healthy_left(m) and self.n_unknown < N_UNKNOWN
 
-    def _isolated(self, m, code):
+    def _isolated(self, m: "Manager", code: int) -> None:
         """A second fault diagnosed: the healthy models take over, from before its onset."""
         self.faulty = second_level.faulty_sensor(code)
         if self.faulty == "y_V":
@@ -324,12 +337,12 @@ class AfterSwitch:
             self.sigma.add(abs(y - self.y_hat))
             self.y_hat = y
 
-    def _healthy_left(self, m):
+    def _healthy_left(self, m: "Manager") -> bool:
         """False when the models left cannot give a position: y_V faulty without the valve command."""
         return not (self.faulty == "y_V" and m.spool is None)
 
 
-def _sum(xs):
+def _sum(xs: Sequence[float]) -> float:
     s = 0.0
     for x in xs:
         s += x

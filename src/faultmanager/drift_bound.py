@@ -34,6 +34,7 @@ error of the calibration runs (docs/degraded.md). Before the switch sigma is tha
 samples, sqrt(sigma_y^2 + (k_v T_0 sum |v_hat|)^2).
 """
 
+from collections.abc import Sequence
 from math import sqrt
 
 #: a contact is accepted where the soft sensor is within 3 sigma + GATE of the stop [m]
@@ -49,7 +50,9 @@ C_D = 2e-4
 C_T = 5e-6
 
 
-def contact(y_V, p_sup, p_A, p_B, x_open, dp_tol, ok_A=True, ok_B=True):
+def contact(
+    y_V: float, p_sup: float, p_A: float, p_B: float, x_open: float, dp_tol: float, ok_A: bool = True, ok_B: bool = True
+) -> int:
     """+1 (the piston pushed against the extended stop), -1 (the retracted one) or 0, this sample
     (module docstring). ``ok_A``/``ok_B``: the chamber pressure sensor may be used."""
     if y_V > x_open:
@@ -67,7 +70,7 @@ def contact(y_V, p_sup, p_A, p_B, x_open, dp_tol, ok_A=True, ok_B=True):
     return d
 
 
-def accept(stop, y_hat, sigma, stroke):
+def accept(stop: int, y_hat: float, sigma: float, stroke: float) -> float | None:
     """The stop's position if a contact at ``stop`` (+1/-1) is plausible for the estimate, else None."""
     y_stop = stroke if stop > 0 else 0.0
     return y_stop if abs(y_hat - y_stop) <= 3.0 * sigma + GATE else None
@@ -76,7 +79,7 @@ def accept(stop, y_hat, sigma, stroke):
 class EndStops:
     """Counts consecutive contact samples; :meth:`update` gives the stop (+1/-1) once held."""
 
-    def __init__(self, x_open, dp_tol=2e5, n_hold=20):
+    def __init__(self, x_open: float, dp_tol: float = 2e5, n_hold: int = 20) -> None:
         self.x_open = float(x_open)
         self.dp_tol = float(dp_tol)
         self.n_hold = int(n_hold)
@@ -84,7 +87,7 @@ class EndStops:
         self.n = 0
         self.since = 10**9  # samples since the last contact sample
 
-    def update(self, y_V, p_sup, p_A, p_B, ok_A=True, ok_B=True):
+    def update(self, y_V: float, p_sup: float, p_A: float, p_B: float, ok_A: bool = True, ok_B: bool = True) -> int:
         c = contact(y_V, p_sup, p_A, p_B, self.x_open, self.dp_tol, ok_A, ok_B)
         if c and c == self.last:
             self.n += 1
@@ -98,35 +101,35 @@ class EndStops:
 class Uncertainty:
     """sigma of y_hat after the switch (module docstring)."""
 
-    def __init__(self, c_D=C_D, c_t=C_T):
+    def __init__(self, c_D: float = C_D, c_t: float = C_T) -> None:
         self.c_D = float(c_D)
         self.c_t = float(c_t)
         self.reset(0.0)
 
-    def reset(self, sigma_0):
+    def reset(self, sigma_0: float) -> None:
         """A new reference (the switch, a contact) with its own uncertainty."""
         self.sigma_0 = float(sigma_0)
         self.D = 0.0
         self.t = 0.0
 
-    def add(self, sigma_add):
+    def add(self, sigma_add: float) -> None:
         """An extra, independent error (e.g. the part of a second fault's onset a rewind cannot undo)."""
         self.sigma_0 = sqrt(self.sigma_0 * self.sigma_0 + sigma_add * sigma_add)
 
-    def step(self, d_fused, T_0, spread):
+    def step(self, d_fused: float, T_0: float, spread: float) -> float:
         self.D += d_fused if d_fused >= 0.0 else -d_fused
         self.t += T_0
         g = self.c_D * self.D + self.c_t * self.t
         return sqrt(self.sigma_0 * self.sigma_0 + g * g + spread * spread)
 
 
-def start_sigma(v_abs_sum, T_0):
+def start_sigma(v_abs_sum: float, T_0: float) -> float:
     """sigma of eq. (13)'s start value: sqrt(sigma_y^2 + (k_v T_0 sum |v_hat|)^2) over the last d samples."""
     e = K_V * T_0 * v_abs_sum
     return sqrt(SIGMA_Y * SIGMA_Y + e * e)
 
 
-def spread(x):
+def spread(x: Sequence[float]) -> float:
     """Standard deviation of the values ``x`` (population); 0.0 for fewer than two."""
     n = len(x)
     if n < 2:

@@ -38,6 +38,7 @@ of the healthy chamber's models read it):
 """
 
 from collections import deque
+from collections.abc import Sequence
 from math import tanh
 
 from .velocity_models import RidgeLS
@@ -55,13 +56,13 @@ class Persistence:
     at a reversal or the start of a move last tens of ms (a triangle's reversal within 20 ms:
     m a = 300 N and the friction's sign: |r_F| up to 545 N, against 314 N of a 1 % FS offset of p_A)."""
 
-    def __init__(self, n=N_PERSIST):
+    def __init__(self, n: int = N_PERSIST) -> None:
         self.n = int(n)
         self.k = 0
-        self.lo = deque()  # (k, r) increasing r: the window's minimum first
-        self.hi = deque()  # (k, r) decreasing r: the maximum first
+        self.lo: deque[tuple[int, float]] = deque()  # (k, r) increasing r: the window's minimum first
+        self.hi: deque[tuple[int, float]] = deque()  # (k, r) decreasing r: the maximum first
 
-    def update(self, r):
+    def update(self, r: float) -> float:
         k = self.k
         self.k = k + 1
         lo, hi = self.lo, self.hi
@@ -85,7 +86,7 @@ class Persistence:
 class ForceBalance:
     """Learned force balance and its residual (see the module docstring); :meth:`step` per sample."""
 
-    def __init__(self, A_A, A_B, T_0, W=20, memory=30.0):
+    def __init__(self, A_A: float, A_B: float, T_0: float, W: int = 20, memory: float = 30.0) -> None:
         self.A_A = float(A_A)
         self.A_B = float(A_B)
         self.T_0 = float(T_0)
@@ -106,9 +107,9 @@ class ForceBalance:
         self.F_mean = 0.0
         self.r = 0.0
         self.persist = Persistence()
-        self.pending = None
+        self.pending: tuple[list[float], list[float]] | None = None
 
-    def step(self, p_A, p_B, d_fused, at_stop, learn, residual=True):
+    def step(self, p_A: float, p_B: float, d_fused: float, at_stop: bool, learn: bool, residual: bool = True) -> float:
         """One sample: the chamber pressures, the soft sensor's fused increment, whether the piston
         is at an end stop, whether to learn (no second fault detected), whether the residual is
         wanted (before the switch only the learning is: the regressor is then formed at window
@@ -147,7 +148,7 @@ class ForceBalance:
         self.r = self.persist.update(self.F_mean - self.predict())
         return self.r
 
-    def _learn(self, clean):
+    def _learn(self, clean: bool) -> None:
         """One window: enter the pending one (the window before), keep this one pending."""
         if self.pending is not None:
             self.ls.update(*self.pending)
@@ -156,27 +157,27 @@ class ForceBalance:
                 self.ready = True
         self.pending = (list(self.psi), [self.F_mean]) if clean else None
 
-    def freeze(self):
+    def freeze(self) -> None:
         """Stop learning (a second fault is detected): the pending window may hold it."""
         self.frozen = True
         self.pending = None
 
-    def predict(self):
+    def predict(self) -> float:
         """The force the model expects for the current window."""
         th = self.theta
         psi = self.psi
         return th[0] * psi[0] + th[1] * psi[1] + th[2] * psi[2] + th[3] * psi[3]
 
-    def p_A_substitute(self, p_B):
+    def p_A_substitute(self, p_B: float) -> float:
         """p_A from the force balance (p_A faulty)."""
         return (p_B * self.A_B + self.predict()) / self.A_A
 
-    def p_B_substitute(self, p_A):
+    def p_B_substitute(self, p_A: float) -> float:
         """p_B from the force balance (p_B faulty)."""
         return (p_A * self.A_A - self.predict()) / self.A_B
 
 
-def _sum(xs):
+def _sum(xs: Sequence[float]) -> float:
     s = 0.0
     for x in xs:
         s += x

@@ -40,6 +40,7 @@ with that slope at -29 um (-3 mm/s); the correction alone (ridge to zero) at +-2
 (2.2-2.6 mm/s), with the slope prior at -9 um (0.4 mm/s, -0.3 mm per dwell).
 """
 
+from collections.abc import Sequence
 from math import log10
 
 from .parity import CHAMBER_NEG, CHAMBER_POS, N_BRANCH
@@ -60,18 +61,33 @@ N_LEAK = 2
 #: first in-band sample the sine's error after 290 s grew from 0.98 to 2.96 mm)
 N_REST = 50
 
+#: one chamber's regressor of a sample: (leak values, knot j, phi_j, phi_j+1)
+_Row = tuple[tuple[float, float], int, float, float]
+#: one finished window per chamber: (regressor, [target])
+_Window = tuple[tuple[list[float], list[float]], tuple[list[float], list[float]]]
 
-def viscosity(T, A=WALTHER_A, B=WALTHER_B):
+
+def viscosity(T: float, A: float = WALTHER_A, B: float = WALTHER_B) -> float:
     """Kinematic viscosity [cSt] at T [K] (Walther)."""
-    return 10.0 ** (10.0 ** (A - B * log10(T))) - 0.7
+    return float(10.0 ** (10.0 ** (A - B * log10(T)))) - 0.7
 
 
-def chambers_of(y_V):
+def chambers_of(y_V: float) -> tuple[str, ...]:
     """The chamber ("A"/"B") of each model in the bank's branch of y_V (at null: CHAMBER_POS)."""
     return CHAMBER_NEG if y_V < 0.0 else CHAMBER_POS
 
 
-def rest_increments(theta, y_V, V_A, V_B, dp_A, dp_B, dq_A, dq_B, out):
+def rest_increments(
+    theta: Sequence[Sequence[float]],
+    y_V: float,
+    V_A: float,
+    V_B: float,
+    dp_A: float,
+    dp_B: float,
+    dq_A: float,
+    dq_B: float,
+    out: list[float],
+) -> list[float]:
     """The increments of the five models from their compressibility terms alone.
 
     Chamber A: theta_kappa (-V_A dp_A) + theta_air (-V_A dq_A); chamber B: theta_kappa (V_B dp_B)
@@ -91,7 +107,9 @@ def rest_increments(theta, y_V, V_A, V_B, dp_A, dp_B, dq_A, dq_B, out):
     return out
 
 
-def leak_regressors(p_sup, p_A, p_B, A_A, A_B, scale):
+def leak_regressors(
+    p_sup: float, p_A: float, p_B: float, A_A: float, A_B: float, scale: float
+) -> tuple[tuple[float, float], tuple[float, float]]:
     """Regressors of the two chambers' closed-valve velocity (module docstring), times ``scale``
     (nu_ref / nu): chamber A (G_V,A, G_AB,A), chamber B (G_V,B, G_AB,B)."""
     return (
@@ -103,7 +121,7 @@ def leak_regressors(p_sup, p_A, p_B, A_A, A_B, scale):
 class RestModel:
     """The closed-valve models of both chambers (module docstring): learn, freeze, apply."""
 
-    def __init__(self, x0, A_A, A_B, T_0, W=20, memory=120.0):
+    def __init__(self, x0: float, A_A: float, A_B: float, T_0: float, W: int = 20, memory: float = 120.0) -> None:
         self.x0 = float(x0)
         self.A_A = float(A_A)
         self.A_B = float(A_B)
@@ -117,32 +135,43 @@ class RestModel:
         self.nu_ref = viscosity(T_REF)
         self.frozen = self.basis is None
         self.theta = (self.prior(), self.prior())
-        self.pending = None
+        self.pending: _Window | None = None
         self._start(None)
 
-    def prior(self):
+    def prior(self) -> list[float]:
         """No leakage, the restoring slope c_0(y_V) = K_PRIOR y_V at the knots."""
         return [0.0] * N_LEAK + [K_PRIOR * k * self.x0 for k in KNOTS]
 
-    def _start(self, y):
+    def _start(self, y: float | None) -> None:
         self.y_start = y
         self.k = 0
-        self.psi = ([0.0] * self.n, [0.0] * self.n)
+        self.psi: tuple[list[float], list[float]] = ([0.0] * self.n, [0.0] * self.n)
         self.comp = [0.0, 0.0]
 
-    def scale(self, T_P):
+    def scale(self, T_P: float) -> float:
         """nu_ref / nu(T_P): the laminar coefficients at the fluid's temperature."""
         return self.nu_ref / viscosity(T_P)
 
-    def _rows(self, y_V, p_sup, p_A, p_B, T_P):
+    def _rows(self, y_V: float, p_sup: float, p_A: float, p_B: float, T_P: float) -> tuple[_Row, _Row]:
         """Per chamber: the (sparse) regressor of one sample as (leak values, knot j, phi_j, phi_j+1)."""
         lA, lB = leak_regressors(p_sup, p_A, p_B, self.A_A, self.A_B, self.scale(T_P))
+        assert self.basis is not None  # rows are formed only while learning or applying (x0 > 0)
         j, a, b = self.basis.weights(y_V)
         return (lA, j, a, b), (lB, j, a, b)
 
     def learn(
-        self, y, at_rest, y_V=0.0, p_sup=0.0, p_A=0.0, p_B=0.0, T_P=T_REF, comp_A=0.0, comp_B=0.0, detected=False
-    ):
+        self,
+        y: float,
+        at_rest: bool,
+        y_V: float = 0.0,
+        p_sup: float = 0.0,
+        p_A: float = 0.0,
+        p_B: float = 0.0,
+        T_P: float = T_REF,
+        comp_A: float = 0.0,
+        comp_B: float = 0.0,
+        detected: bool = False,
+    ) -> None:
         """One sample of the measured position before the freeze. ``at_rest``: the models of rest
         apply to this sample (else the window restarts); ``comp_A``/``comp_B``: this sample's
         compressibility increments of a chamber-A and a chamber-B model."""
@@ -174,7 +203,7 @@ class RestModel:
         self.pending = window
         self._start(y)
 
-    def freeze(self):
+    def freeze(self) -> None:
         """Stop learning (the pending window may hold the fault) and solve."""
         if self.frozen:
             return
@@ -182,8 +211,11 @@ class RestModel:
         self.pending = None
         self.theta = (self.ls[0].solve(prior=self.prior())[0], self.ls[1].solve(prior=self.prior())[0])
 
-    def velocities(self, y_V, p_sup, p_A, p_B, T_P):
-        """(v_A, v_B): each chamber's closed-valve velocity without its compressibility terms."""
+    def velocities(self, y_V: float, p_sup: float, p_A: float, p_B: float, T_P: float) -> tuple[float, float]:
+        """(v_A, v_B): each chamber's closed-valve velocity without its compressibility terms (none
+        without a commissioned overlap)."""
+        if self.basis is None:
+            return 0.0, 0.0
         out = []
         for th, (leak, j, a, b) in zip(self.theta, self._rows(y_V, p_sup, p_A, p_B, T_P)):
             out.append(leak[0] * th[0] + leak[1] * th[1] + a * th[N_LEAK + j] + b * th[N_LEAK + j + 1])

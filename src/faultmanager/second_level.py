@@ -31,10 +31,21 @@ by ``margin``, for ``dwell`` samples; then it is latched (one second fault).
 """
 
 import json
+import os
+from collections.abc import Mapping, Sequence
 
 from .classes import CODE
 from .params import DATA_DIR
 from .symptoms import memberships5
+
+TYPE_CHECKING = False  # typing.TYPE_CHECKING without importing typing at run time
+if TYPE_CHECKING:
+    from typing import Any
+
+#: the memberships (memberships5) of one direction's memorised residuals
+Mus5 = list[tuple[float, float, float, float, float]]
+#: per class code: the (residual, membership index) pattern of each direction (ext, ret)
+Rules = dict[int, tuple[tuple[tuple[int, int], ...], ...]]
 
 RESIDUALS = ("r_PS", "r_AB", "r_F")
 N_Q = len(RESIDUALS)
@@ -62,7 +73,7 @@ DEFAULT_THRESHOLDS = {"r_PS": (1e-4, 0.01), "r_AB": (1.5e-4, 0.015), "r_F": (100
 DATA_FILE = DATA_DIR / "second_level.json"
 
 
-def load(path=DATA_FILE):
+def load(path: str | os.PathLike[str] = DATA_FILE) -> "dict[str, Any]":
     """{"thresholds", "table", ...} of a second-level data file (``servoaxis symptom-table
     --second-level``); the defaults (:data:`DEFAULT_THRESHOLDS`, :data:`PHYSICS_TABLE`) without one."""
     try:
@@ -70,12 +81,12 @@ def load(path=DATA_FILE):
             data = json.load(f)
     except FileNotFoundError:
         data = {}
-    out = {"thresholds": dict(DEFAULT_THRESHOLDS), "table": dict(PHYSICS_TABLE)}
+    out: dict[str, Any] = {"thresholds": dict(DEFAULT_THRESHOLDS), "table": dict(PHYSICS_TABLE)}
     out.update({k: v for k, v in data.items() if k in ("thresholds", "table", "sigma")})
     return out
 
 
-def pair_increments(dc, d):
+def pair_increments(dc: Sequence[float], d: int) -> tuple[float, float]:
     """(r_PS, r_AB) increments of one sample from the corrected increments ``dc`` of the five
     models; ``d``: 0 extending, 1 retracting, -1 at null (no comparison)."""
     if d == 0:
@@ -85,7 +96,7 @@ def pair_increments(dc, d):
     return 0.0, 0.0
 
 
-def faulty_sensor(code):
+def faulty_sensor(code: int) -> str | None:
     """The sensor a second-level class blames (None for 0, 99 and classes of no sensor)."""
     name = _NAME.get(code, "")
     for s, _ in SENSORS2:
@@ -97,7 +108,7 @@ def faulty_sensor(code):
 _NAME = {c: n for n, c in CODE.items()}
 
 
-def direct_class(invalid, frozen, symptom_V):
+def direct_class(invalid: Sequence[bool], frozen: Sequence[bool], symptom_V: int) -> int | None:
     """The class decided without the table: an invalid or frozen reading of p_S, p_P, p_A, p_B,
     T_P or y_V (in that order; ``<sensor>_invalid``), else the spool residual's symptom
     (``y_V_offset_pos/neg``); None."""
@@ -109,9 +120,9 @@ def direct_class(invalid, frozen, symptom_V):
     return None
 
 
-def compile_rows(table):
+def compile_rows(table: "Mapping[str, Any]") -> Rules:
     """{class code: (pattern ext, pattern ret)} with patterns as ((residual, membership index), ...)."""
-    rules = {}
+    rules: Rules = {}
     for name in TABLE2_CLASSES:
         row = table.get(name)
         if row is None:
@@ -124,7 +135,7 @@ def compile_rows(table):
     return rules
 
 
-def degree(pats, mus):
+def degree(pats: tuple[tuple[tuple[int, int], ...], ...], mus: Sequence[Mus5 | None]) -> float:
     """Min-rule over the directions seen (``mus[d]``: memberships of the memorised values, or None)."""
     dg = 1.0
     seen = False
@@ -139,13 +150,25 @@ def degree(pats, mus):
     return dg if seen else 0.0
 
 
-def held(detected, since, n_hold):
+def held(detected: bool, since: int, n_hold: int) -> bool:
     """A detection holds while a symptom was present within the last ``n_hold`` samples
     (``since``: samples since the last one); a latched class holds for good (elsewhere)."""
     return detected and since < n_hold
 
 
-def decide(latched, direct, detected, best, best_deg, second_deg, cand, cand_n, level, margin, dwell):
+def decide(
+    latched: bool,
+    direct: int | None,
+    detected: bool,
+    best: int,
+    best_deg: float,
+    second_deg: float,
+    cand: int,
+    cand_n: int,
+    level: float,
+    margin: float,
+    dwell: int,
+) -> tuple[int | None, bool, int, int]:
     """One sample's second-level decision. Returns (class code or None for "unchanged", latched,
     candidate, samples the candidate has been clear)."""
     if latched:
@@ -166,13 +189,13 @@ def decide(latched, direct, detected, best, best_deg, second_deg, cand, cand_n, 
 class FrozenTest:
     """Per sensor: how many consecutive readings repeated the previous one exactly (stuck)."""
 
-    def __init__(self, n=20, sensors=6):
+    def __init__(self, n: int = 20, sensors: int = 6) -> None:
         self.n = int(n)
-        self.last = [None] * sensors
+        self.last: list[float | None] = [None] * sensors
         self.count = [0] * sensors
         self.frozen = [False] * sensors
 
-    def update(self, values):
+    def update(self, values: Sequence[float]) -> list[bool]:
         for i in range(len(self.last)):
             v = values[i]
             self.count[i] = self.count[i] + 1 if v == self.last[i] else 0
@@ -184,7 +207,16 @@ class FrozenTest:
 class SecondLevel:
     """Residuals, symptoms, memory and decision of the second level (module docstring)."""
 
-    def __init__(self, thresholds, table, W=50, level=0.5, width=0.15, margin=0.3, dwell=20):
+    def __init__(
+        self,
+        thresholds: "Mapping[str, Sequence[float]]",
+        table: "Mapping[str, Any]",
+        W: int = 50,
+        level: float = 0.5,
+        width: float = 0.15,
+        margin: float = 0.3,
+        dwell: int = 20,
+    ) -> None:
         self.W = int(W)
         th = thresholds
         self.c0 = [float(th["r_PS"][0]), float(th["r_AB"][0]), float(th["r_F"][0])]
@@ -196,8 +228,8 @@ class SecondLevel:
         self.k = 0
         self.run = 0  # spool direction and how long it has lasted (+ ext, - ret)
         self.z = [0.0] * N_Q
-        self.mem = [None, None]  # per direction: the most deflected z of each residual
-        self.mus = [None, None]
+        self.mem: list[list[float] | None] = [None, None]  # per direction: the most deflected z of each residual
+        self.mus: list[Mus5 | None] = [None, None]
         self.frozen = FrozenTest()
         self.detected = False
         self.since = 10**9  # samples since the last symptom
@@ -207,7 +239,7 @@ class SecondLevel:
         self.cand = -1
         self.cand_n = 0
 
-    def residuals(self, dc, d_fused, d, r_F, v):
+    def residuals(self, dc: Sequence[float], d_fused: float, d: int, r_F: float, v: float) -> list[float]:
         """Window sums of this sample; returns the normalised residuals z (list of N_Q)."""
         W = self.W
         j = self.k % W
@@ -232,7 +264,18 @@ class SecondLevel:
         z[2] = r_F / (self.c0[2] + self.c1[2] * (v if v >= 0.0 else -v))
         return z
 
-    def step(self, dc, d_fused, y_V, r_F, v, armed, invalid, values, symptom_V):
+    def step(
+        self,
+        dc: Sequence[float],
+        d_fused: float,
+        y_V: float,
+        r_F: float,
+        v: float,
+        armed: bool,
+        invalid: Sequence[bool],
+        values: Sequence[float],
+        symptom_V: int,
+    ) -> int:
         """One sample after the switch; returns the second-level class (0, 99 or a code)."""
         z = self.residuals(dc, d_fused, 0 if y_V > 0.0 else (1 if y_V < 0.0 else -1), r_F, v)
         frozen = self.frozen.update(values)
@@ -261,7 +304,7 @@ class SecondLevel:
             self.fault_class = code
         return self.fault_class
 
-    def _detection(self, now):
+    def _detection(self, now: bool) -> None:
         """Detected while a symptom was present within the last W samples (or a class is latched);
         a detection that clears without a diagnosis forgets its memory."""
         self.since = 0 if now else self.since + 1
@@ -272,7 +315,7 @@ class SecondLevel:
             self.mem = [None, None]
             self.mus = [None, None]
 
-    def _direction_run(self, y_V):
+    def _direction_run(self, y_V: float) -> int:
         run = self.run
         if y_V > 0.0:
             return run + 1 if run > 0 else 1
@@ -280,7 +323,7 @@ class SecondLevel:
             return run - 1 if run < 0 else -1
         return 0
 
-    def _memorise(self, z):
+    def _memorise(self, z: Sequence[float]) -> None:
         run = self.run
         d = 0 if run >= self.W else (1 if -run >= self.W else -1)
         if d < 0:
@@ -296,7 +339,7 @@ class SecondLevel:
         if changed:
             self.mus[d] = [memberships5(x, self.w) for x in mem]
 
-    def _best(self):
+    def _best(self) -> tuple[int, float, float]:
         best, b, second = -1, 0.0, 0.0
         for code, pats in self.rules.items():
             dg = degree(pats, self.mus)

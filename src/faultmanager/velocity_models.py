@@ -59,7 +59,13 @@ are shared by all models); one rank-one update per window, one solve at the
 freeze.
 """
 
+from collections.abc import Iterable, Sequence
+
 from .parity import N_BRANCH
+
+TYPE_CHECKING = False  # typing.TYPE_CHECKING without importing typing at run time
+if TYPE_CHECKING:
+    from .parity import ParityBank
 
 #: knots of the correction's hat functions, as fractions of y_V_max (denser near the overlap,
 #: where the commissioned models err most; 13 knots)
@@ -85,7 +91,7 @@ USES = {
 ALL = frozenset(range(N_MODELS))
 
 
-def latest_increments(bank, out):
+def latest_increments(bank: "ParityBank", out: list[float]) -> list[float]:
     """The increments dyhat_i of the sample just processed by ``bank`` (a ParityBank), into ``out``.
 
     ParityBank keeps them in its rings ``inc[i]`` at index (k - 1) mod W after its step."""
@@ -99,12 +105,12 @@ def latest_increments(bank, out):
     return out
 
 
-def direction(y_V):
+def direction(y_V: float) -> int:
     """0 extending (y_V > 0), 1 retracting (y_V < 0), -1 spool exactly at null."""
     return 0 if y_V > 0.0 else (1 if y_V < 0.0 else -1)
 
 
-def healthy(faulty, d, substitute_y_V=False):
+def healthy(faulty: str | None, d: int, substitute_y_V: bool = False) -> frozenset[int]:
     """The models not reading the sensor ``faulty`` (None: none faulty) in direction ``d``.
 
     ``substitute_y_V``: the valve command's spool model stands in for y_V (then a y_V fault
@@ -116,7 +122,9 @@ def healthy(faulty, d, substitute_y_V=False):
     return ALL - USES[faulty][d]
 
 
-def leak_substitution(theta, y_V, T_0, dp_A, dp_B, out):
+def leak_substitution(
+    theta: Sequence[Sequence[float]], y_V: float, T_0: float, dp_A: float, dp_B: float, out: list[float]
+) -> list[float]:
     """Increments to add when the leakage column reads substituted pressures.
 
     The leakage column of every model is -T_0 (p_A - p_B) with coefficient theta_G (index 4 of
@@ -130,7 +138,7 @@ def leak_substitution(theta, y_V, T_0, dp_A, dp_B, out):
     return out
 
 
-def fuse(d, models):
+def fuse(d: Sequence[float], models: Iterable[int]) -> float:
     """The fused increment: the mean of the increments ``d`` of ``models`` (0.0 if none)."""
     s = 0.0
     n = 0
@@ -143,13 +151,13 @@ def fuse(d, models):
 class HatBasis:
     """Piecewise-linear hat functions on knots (in metres): at most two are non-zero."""
 
-    def __init__(self, knots_m):
+    def __init__(self, knots_m: Iterable[float]) -> None:
         self.knots = [float(x) for x in knots_m]
         if any(b <= a for a, b in zip(self.knots, self.knots[1:])):
             raise ValueError("knots must increase")
         self.n = len(self.knots)
 
-    def weights(self, x):
+    def weights(self, x: float) -> tuple[int, float, float]:
         """(j, phi_j(x), phi_j+1(x)) with x clamped to the outer knots."""
         kn = self.knots
         if x <= kn[0]:
@@ -166,13 +174,13 @@ class HatBasis:
         w = (x - kn[lo]) / (kn[lo + 1] - kn[lo])
         return lo, 1.0 - w, w
 
-    def value(self, coef, x):
+    def value(self, coef: Sequence[float], x: float) -> float:
         """sum_j coef_j phi_j(x)."""
         j, a, b = self.weights(x)
         return coef[j] * a + coef[j + 1] * b
 
 
-def solve_spd(A, b):
+def solve_spd(A: Sequence[Sequence[float]], b: Sequence[float]) -> list[float]:
     """x with A x = b for a symmetric positive definite A (Cholesky; lists of floats)."""
     n = len(A)
     L = [[0.0] * n for _ in range(n)]
@@ -212,7 +220,15 @@ class RidgeLS:
     n is small (13): the normal equations in double precision are far from their limits here,
     and the solve runs once (at the freeze)."""
 
-    def __init__(self, n, n_rhs, lambda_=1.0, rho=RIDGE, rho_abs=RIDGE_ABS, groups=None):
+    def __init__(
+        self,
+        n: int,
+        n_rhs: int,
+        lambda_: float = 1.0,
+        rho: float = RIDGE,
+        rho_abs: float = RIDGE_ABS,
+        groups: Iterable[tuple[int, int]] | None = None,
+    ) -> None:
         self.groups = tuple(groups) if groups else ((0, int(n)),)  # column ranges of one scale
         self.n = int(n)
         self.n_rhs = int(n_rhs)
@@ -223,7 +239,7 @@ class RidgeLS:
         self.b = [[0.0] * self.n for _ in range(self.n_rhs)]
         self.count = 0
 
-    def update(self, psi, z):
+    def update(self, psi: Sequence[float], z: Sequence[float]) -> None:
         """One window: regressor ``psi`` (n floats), targets ``z`` (n_rhs floats)."""
         lam = self.lambda_
         n = self.n
@@ -240,7 +256,7 @@ class RidgeLS:
                 br[i] = lam * br[i] + psi[i] * zr
         self.count += 1
 
-    def solve(self, prior=None):
+    def solve(self, prior: Sequence[float] | None = None) -> list[list[float]]:
         """The n_rhs parameter vectors; the ridge pulls towards ``prior`` (n floats, default zeros),
         which is also the answer before any data."""
         n = self.n
@@ -261,7 +277,7 @@ class RidgeLS:
 class VelocityCorrection:
     """The online correction w_i of the five models (module docstring): learn, freeze, apply."""
 
-    def __init__(self, T_0, y_V_max, W_c=50, memory=60.0, x0=0.0):
+    def __init__(self, T_0: float, y_V_max: float, W_c: int = 50, memory: float = 60.0, x0: float = 0.0) -> None:
         self.T_0 = float(T_0)
         self.x0 = float(x0)  # inside |y_V| <= x0 no correction (at rest)
         self.basis = HatBasis([k * y_V_max for k in KNOTS])
@@ -270,13 +286,15 @@ class VelocityCorrection:
         self.ls = RidgeLS(self.basis.n, N_MODELS, lambda_=max(lam, 0.0))
         self.psi = [0.0] * self.basis.n  # the window being accumulated
         self.dsum = [0.0] * N_MODELS
-        self.y_start = None
+        self.y_start: float | None = None
         self.n = 0
-        self.pending = None  # the last finished window, entered one window later
+        self.pending: tuple[list[float], list[float]] | None = (
+            None  # the last finished window, entered one window later
+        )
         self.frozen = False
         self.w = [[0.0] * self.basis.n for _ in range(N_MODELS)]
 
-    def learn(self, y, y_V, d, detected):
+    def learn(self, y: float, y_V: float, d: Sequence[float], detected: bool) -> None:
         """One sample before the freeze: y measured, y_V, the five increments ``d``; ``detected``:
         a fault is detected (this freezes the correction: :meth:`freeze`)."""
         if self.frozen:
@@ -308,7 +326,7 @@ class VelocityCorrection:
         self.y_start = y
         self.n = 0
 
-    def freeze(self):
+    def freeze(self) -> None:
         """Stop learning (the pending window is dropped: it may hold the fault) and solve."""
         if self.frozen:
             return
@@ -316,7 +334,7 @@ class VelocityCorrection:
         self.pending = None
         self.w = self.ls.solve()
 
-    def correct(self, y_V, d, out):
+    def correct(self, y_V: float, d: Sequence[float], out: list[float]) -> list[float]:
         """The corrected increments dyhat_i' of ``d`` at spool position y_V, into ``out``
         (``d`` itself inside the overlap)."""
         if -self.x0 <= y_V <= self.x0:
