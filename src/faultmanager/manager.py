@@ -198,7 +198,9 @@ class Manager:
         # 2. detection and diagnosis
         k = self._k
         pb = self.parity
-        r = pb.step(p_S, p_P, p_A, p_B, T_P, y_V, y)
+        # after the switch y has failed: the models' chamber volumes V_0 + A y (and their output-error
+        # window) take the soft sensor's position of the last sample, not the faulty reading
+        r = pb.step(p_S, p_P, p_A, p_B, T_P, y_V, self.y_hat if self.soft_sensor_active else y)
         direct = self._direct_class(invalid_class, y_V, u, k)
         # start-up: the plant starts out of equilibrium (pressures not balanced); the
         # residuals are evaluated once their window no longer reaches into that transient
