@@ -515,7 +515,7 @@
       <Boolean/>
     </ScalarVariable>
     <!-- 110 -->
-    <ScalarVariable name="y_hat_sigma" valueReference="89" description="1-sigma uncertainty of y_hat: before the switch that of eq. (13)'s start value, after it the calibrated drift envelope since the switch or the last end-stop contact and the spread of the healthy models" causality="output" variability="discrete">
+    <ScalarVariable name="y_hat_sigma" valueReference="89" description="1-sigma uncertainty of y_hat: before the switch that of eq. (13)'s start value, after it an envelope of the drift since the switch or the last end-stop contact (default constants, not yet calibrated: docs/results/degraded.md gives how often 3 sigma covered the error) and the spread of the healthy models" causality="output" variability="discrete">
       <Real unit="m" displayUnit="mm"/>
     </ScalarVariable>
   </ModelVariables>

@@ -28,8 +28,10 @@ error since the last reference (the switch, an end-stop contact):
 D the fused model's travel since the reference, t the time since it, s the spread (standard
 deviation) of the healthy models' integrated positions since it: the models disagree as
 they drift apart, a live sign of model error that the calibrated terms cannot see (a second
-fault before it is isolated). c_D and c_t: the least values for which 3 sigma covered the
-error of the calibration runs (docs/degraded.md). Before the switch sigma is that of eq.
+fault before it is isolated). c_D and c_t: meant to be the least values for which 3 sigma covers
+the error of calibration runs (``servoaxis drift-envelope``); that calibration has not been run,
+so :data:`C_D` and :data:`C_T` are defaults and the bound is not a calibrated one (its measured
+coverage: docs/results/degraded.md). Before the switch sigma is that of eq.
 (13)'s start value: the sensor's noise and the velocity estimates' error over the last d
 samples, sqrt(sigma_y^2 + (k_v T_0 sum |v_hat|)^2).
 """
@@ -45,7 +47,7 @@ SIGMA_CONTACT = 5e-5
 SIGMA_Y = 3e-6
 #: relative error of the velocity estimates of eq. (13)'s shift register
 K_V = 0.02
-#: calibrated envelope of the drift (docs/degraded.md): per metre of model travel, per second
+#: envelope of the drift, per metre of model travel and per second: defaults, not calibrated (module docstring)
 C_D = 2e-4
 C_T = 5e-6
 

@@ -49,7 +49,7 @@ learning 9 s, then 590 s, mean of the five models): max |error| sine 1.0 / 3.0 /
 0.3 mm, triangle 2.0 / 2.9 / 0.2 mm, multisine 1.0 / 3.7 / 3.4 mm at 40 / 20 /
 60 degC start (uncorrected 8-47 mm); a per-direction gain and offset instead
 gave up to 9 mm, a correction fitted on other trajectories (commissioning-like)
-up to 28 mm (docs/degraded.md).
+up to 28 mm (docs/results/degraded.md).
 
 Inside the spool's overlap the models are replaced by those of :mod:`.rest` (no correction
 applies there).

@@ -150,7 +150,7 @@ def stop_contacts(t, y_true, stroke, after):
 
 
 def degraded_metrics(result, t_sw, second_fault=None, class_names=None, stroke=0.3):
-    """The soft sensor after the switch (docs/degraded.md): the largest error over growing windows,
+    """The soft sensor after the switch (docs/results/degraded.md): the largest error over growing windows,
     the error after end-stop contacts, how often its 3-sigma bound covered the error, and the second
     fault's detection, isolation and effect."""
     t = result["time"]

@@ -1,7 +1,7 @@
 """A second sensor fault, injected by the harness between the plant and the FaultManager.
 
 The plant FMU injects one sensor fault (``fault_sensor`` ...). Faults after the switch to
-the soft sensor (docs/degraded.md) need a second one: the scenario key ``second_fault``
+the soft sensor (docs/results/degraded.md) need a second one: the scenario key ``second_fault``
 alters one measured signal in the row of the sample before the FaultManager reads it,
 with the plant's fault kinds (INTERFACE.md: 1 offset, 2 gain, 3 drift per second,
 4 stuck at the last value, 5 total loss (NaN), 6 added noise)::
