@@ -65,3 +65,17 @@ def test_before_the_switch_the_new_outputs_are_their_start_values(fmu_paths):
     assert np.all(r["second_fault_class"][before] == 0)
     assert np.all(r["soft_sensor_healthy"][before] == 1)
     assert np.all((r["y_hat_sigma"][before] > 0.0) & (r["y_hat_sigma"][before] < 1e-4))
+
+
+@pytest.mark.parametrize("kind", [4, 5])  # y stuck, y lost
+def test_after_a_stuck_or_lost_y_the_models_do_not_read_it(fmu_paths, kind):
+    """The parity bank's chamber volumes take y_hat after the switch, not the frozen reading:
+    10 s after the switch 0.18 / 0.16 mm (as ported, with the frozen y: 1.27 / 1.29 mm; main's
+    eq. (4) soft sensor 0.42 mm)."""
+    from servoaxis.sim.master import Scenario, simulate
+
+    plant = {"fault_sensor": 7, "fault_kind": kind, "fault_magnitude": 0.0, "fault_time": 10.0, "noise_seed": 7}
+    sc = Scenario(stop_time=20.0, trajectory={"kind": "sine", "amplitude": 0.06}, plant=plant, use_fault_manager="core")
+    r = simulate(sc, fmu_dir=fmu_paths["HydraulicServoAxis"].parent)
+    k = int(np.flatnonzero(r["soft_sensor_active"] > 0.5)[0])
+    assert np.max(np.abs(r["y_C"] - r["y_true"])[k:]) < 0.5e-3
