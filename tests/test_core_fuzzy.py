@@ -197,6 +197,23 @@ def test_long_window_patterns_read_against_the_long_table_when_the_short_window_
     assert dg.detected and not dg.use_long and dg.fault_class == 99
 
 
+@pytest.mark.parametrize("held, alarms", [(0.75, False), (1.5, False), (3.0, True)])
+def test_long_window_counts_a_direction_only_with_the_spool_open_beyond_y_V_open(held, alarms):
+    # a spool held near its overlap edge (y_V_open = 2 x0, x0 = 30 um) for longer than the long
+    # window: the long residual alone deflected. Between x0 and 2 x0 it is no direction (the
+    # model's edge may sit on either side of the true one), beyond it it is.
+    x0 = 30e-6
+    rL = [-3.0 * max(THR)] * 5
+    quiet = [0.0] * 5
+    dg = Diagnoser(THR, physics_table(), settle=50, long=_long_cfg(), y_V_open=2.0 * x0)
+    _feed_long(dg, quiet, rL, -held * x0, 150)
+    assert dg.detected is alarms
+    # without y_V_open the direction starts at y_V_min (2e-5 m): every case alarms
+    dg = Diagnoser(THR, physics_table(), settle=50, long=_long_cfg())
+    _feed_long(dg, quiet, rL, -held * x0, 150)
+    assert dg.detected
+
+
 def test_short_window_symptoms_keep_the_short_table_and_a_class_must_fit_both_memories():
     r = [-3.0 * max(THR), 0.0, 0.0, 0.0, 0.0]
     dg = Diagnoser(THR, physics_table(), settle=50, long=_long_cfg(), long_table=_swapped_long_table())

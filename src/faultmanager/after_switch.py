@@ -37,6 +37,7 @@ from .drift_bound import SIGMA_CONTACT, EndStops, Uncertainty, accept, spread, s
 from .force import ForceBalance
 from .parity import P_ATM, ParityBank
 from .rest import N_REST, RestModel, chambers_of, rest_increments
+from .symptoms import OPEN_FACTOR
 from .velocity_models import (
     ALL,
     N_MODELS,
@@ -174,7 +175,7 @@ class AfterSwitch:
         p = self.p
         self.correction = VelocityCorrection(p.T_0, p.y_V_max, x0=bank.x0)
         self.rest = RestModel(bank.x0, p.A_A, p.A_B, p.T_0)
-        self.stops = EndStops(2.0 * bank.x0)
+        self.stops = EndStops(OPEN_FACTOR * bank.x0)
 
     def _start_value(self, v_abs: float) -> None:
         """y_hat_sigma before the switch: eq. (13)'s start value over the last d samples."""

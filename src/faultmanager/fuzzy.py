@@ -158,6 +158,7 @@ class Diagnoser:
         long_table: Table | None = None,
         tie_dwell: int | None = None,
         level_alone: float | None = None,
+        y_V_open: float | None = None,
     ):
         # thresholds thr_i = c0_i + c1_i D of the short window per regime of the window (faultmanager.regimes),
         # and the bound of the residual spread max(r) - min(r) for the position-sensor rules: (s0, s1) of
@@ -173,6 +174,8 @@ class Diagnoser:
         self.settle = int(settle)
         self.latch = bool(latch)
         self.y_V_min = float(y_V_min)
+        # the long window's direction counts only an open spool (symptoms.OPEN_FACTOR); None: y_V_min
+        self.y_V_open = float(y_V_open) if y_V_open is not None else self.y_V_min
         self.margin = float(margin)
         self.dwell = int(dwell)
         self.tie_dwell = int(tie_dwell) if tie_dwell is not None else self.dwell
@@ -206,6 +209,7 @@ class Diagnoser:
         self.candidate = -1  # class index that has been unambiguous ...
         self.cand_n = 0  # ... for this many consecutive samples
         self.run = 0  # spool direction and how long it has lasted (symptoms.spool_run)
+        self.run_open = 0  # ... the same with the spool open beyond y_V_open (the long window's direction)
         self.memory = DirectionMemory(self.w)
         self.use_long = False  # this sample: the patterns were read from the long window alone
         self.both_mem = False  # ... from both windows (each against its table)
@@ -251,7 +255,8 @@ class Diagnoser:
         self.jump = step_ok and all_stepped(r, self._r_prev, thr)
         self._r_prev[:] = r
         self.run = run = spool_run(self.run, y_V, self.y_V_min)
-        zL, one_dir = self._long_deflections(rL, DL, run, regime_long)
+        self.run_open = spool_run(self.run_open, y_V, self.y_V_open)
+        zL, one_dir = self._long_deflections(rL, DL, self.run_open, regime_long)
         any_sym, ff, fused = fuzzify(r, thr, zL, one_dir, self.w, self._z, self._zm, self._mus, self.symptoms)
         self.any_symptom = any_sym
         self.valid = valid

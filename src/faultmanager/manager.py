@@ -40,7 +40,7 @@ from .plausibility import Plausibility
 from .regimes import RegimeTracker
 from .softsensor import SoftSensor
 from .spool import SpoolResidual
-from .symptoms import chambers_vouch
+from .symptoms import OPEN_FACTOR, chambers_vouch
 
 _NAME_OF_CODE = {c: n for c, n in CLASSES}
 _CODE = {n: c for c, n in CLASSES}
@@ -115,6 +115,7 @@ class Manager:
             spread=c.spread,
             long=c.long,
             long_table=table_long,
+            y_V_open=max(p.y_V_min, OPEN_FACTOR * c.overlap),
         )
 
     def _init_outputs(self) -> None:

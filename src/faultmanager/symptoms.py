@@ -99,6 +99,13 @@ def chambers_vouch(samples_physical: int, W: int) -> bool:
     return samples_physical > W
 
 
+#: the spool is clearly open beyond twice its commissioned overlap x0: the commissioned x0 is the
+#: fit's, and on the eight plant variants it came out 6-7 um above the plant's own overlap
+#: (docs/results/commissioning.md), so between x0 and the true edge the model says "closed" while
+#: oil flows. A spool held there (a position held against leakage or a load) is no direction.
+OPEN_FACTOR = 2.0
+
+
 def spool_run(run: int, y_V: float, y_V_min: float) -> int:
     """How long the spool has kept its direction: samples with y_V > y_V_min counted
     positive, y_V < -y_V_min negative, 0 near null (no direction)."""
