@@ -11,7 +11,6 @@ offset on y, and 1 %-of-full-scale offsets on p_A, p_B, p_P, p_S and y, both sig
 """
 
 import argparse
-
 import math
 from pathlib import Path
 
