@@ -46,3 +46,19 @@ def test_no_residual_at_an_end_stop_and_substitutes():
     F = fb.predict()
     assert fb.p_A_substitute(30e5) == pytest.approx((30e5 * AB + F) / AA)
     assert fb.p_B_substitute(40e5) == pytest.approx((40e5 * AA - F) / AB)
+
+
+def test_theta_solved_when_read_is_the_solve_of_every_window_bit_for_bit():
+    # theta is solved lazily (nothing reads it before the switch); reading it after every sample
+    # forces the old eager solve: the two must agree exactly, before and after a freeze
+    lazy, eager = ForceBalance(AA, AB, T0), ForceBalance(AA, AB, T0)
+    for k in range(3000):
+        v = 0.1 * math.sin(2 * math.pi * 0.7 * k * T0)
+        p_A = 40e5 + 2e5 * math.sin(2 * math.pi * 0.3 * k * T0)
+        lazy.step(p_A, 30e5, v * T0, False, True, residual=False)
+        eager.step(p_A, 30e5, v * T0, False, True, residual=False)
+        th = eager.theta
+    assert lazy.ready and lazy.theta == th
+    lazy.freeze()
+    eager.freeze()
+    assert lazy.predict() == eager.predict()

@@ -93,7 +93,8 @@ class ForceBalance:
         self.W = int(W)
         lam = max(0.0, 1.0 - self.W * self.T_0 / float(memory)) if memory > 0.0 else 1.0
         self.ls = RidgeLS(N_PSI, 1, lambda_=lam, groups=tuple((i, i + 1) for i in range(N_PSI)))
-        self.theta = [0.0] * N_PSI
+        self._theta = [0.0] * N_PSI
+        self._solved = True  # _theta is the solution of ls's data (see theta)
         self.ready = False
         self.frozen = False
         self.F = [0.0] * self.W  # ring of F
@@ -153,7 +154,7 @@ class ForceBalance:
         if self.pending is not None:
             self.ls.update(*self.pending)
             if self.ls.count >= 2 * N_PSI:
-                self.theta = self.ls.solve()[0]
+                self._solved = False
                 self.ready = True
         self.pending = (list(self.psi), [self.F_mean]) if clean else None
 
@@ -161,6 +162,16 @@ class ForceBalance:
         """Stop learning (a second fault is detected): the pending window may hold it."""
         self.frozen = True
         self.pending = None
+
+    @property
+    def theta(self) -> list[float]:
+        """The fitted force-balance parameters, solved when first read after new data: before the
+        switch nothing reads them, and a solve every window cost ~5 % of a healthy step. The same
+        numbers as solving at every window (the data change only there)."""
+        if not self._solved:
+            self._theta = self.ls.solve()[0]
+            self._solved = True
+        return self._theta
 
     def predict(self) -> float:
         """The force the model expects for the current window."""

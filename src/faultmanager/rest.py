@@ -181,7 +181,9 @@ class RestModel:
             self.freeze()
             return
         if not at_rest or self.y_start is None:
-            self._start(y if at_rest else None)
+            if at_rest or self.y_start is not None or self.k:
+                self._start(y if at_rest else None)
+            # else: moving with the window already empty (most samples): nothing to restart
             return
         T0 = self.T_0
         for c, (leak, j, a, b) in enumerate(self._rows(y_V, p_sup, p_A, p_B, T_P)):
