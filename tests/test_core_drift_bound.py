@@ -2,7 +2,9 @@
 
 import pytest
 
+from faultmanager.after_switch import AfterSwitch
 from faultmanager.drift_bound import GATE, EndStops, Uncertainty, accept, contact, spread, start_sigma
+from faultmanager.params import Params
 
 
 @pytest.mark.parametrize(
@@ -54,3 +56,18 @@ def test_start_sigma_and_spread():
     assert start_sigma(2.0, 1e-3) > 3e-6  # 20 samples at 0.1 m/s: 40 um of velocity error
     assert spread([1.0]) == 0.0
     assert spread([1.0, 3.0]) == pytest.approx(1.0)
+
+
+@pytest.mark.parametrize("y_hat, healthy", [(0.2995, True), (0.0, False), (0.15, False)])
+def test_a_held_contact_the_estimate_contradicts_leaves_the_soft_sensor_unhealthy(y_hat, healthy):
+    # the pressures hold the piston at the extended stop (at_stop = +1): an estimate within its
+    # 3 sigma + GATE is re-referenced there; one far from it (a wrong second diagnosis ran y_hat to
+    # the other end) cannot steer the axis: soft_sensor_healthy false, and it stays false
+    a = AfterSwitch(Params(stroke=0.3))
+    a.stops, a.sigma = EndStops(4e-5), Uncertainty()
+    a.y_hat, a.y_hat_sigma = y_hat, 1e-4
+    y = a._integrate([0.0] * 5, 0.0, 0, +1)
+    assert a.soft_sensor_healthy is healthy
+    assert (y == 0.3) is healthy
+    a._integrate([0.0] * 5, 0.0, 0, 0)  # the contact ends: a contradiction is not forgotten
+    assert a.soft_sensor_healthy is healthy

@@ -19,7 +19,9 @@ second sensor fault takes it away). From the switch on this component gives ``y_
    a faulty y_V by the spool drive's model of it (needs the valve command u), and y_hat is
    recomputed from before the fault's onset with the healthy models alone (a rewind over the
    stored increments, as eq. 13 does for the first). No healthy model left (y_V faulty without
-   u), or a second fault that stays unknown: ``soft_sensor_healthy`` = false;
+   u), a second fault that stays unknown, or a held end-stop contact that y_hat contradicts by more
+   than its bound (:func:`.drift_bound.accept`: the pressures say the piston is at a stop where
+   the estimate is not): ``soft_sensor_healthy`` = false;
 
 3. **drift bound** (:mod:`.drift_bound`): end-stop contacts re-reference y_hat; ``y_hat_sigma``
    says how far it may be off.
@@ -136,6 +138,7 @@ class AfterSwitch:
         self.n_unknown = 0
         self.second_fault_class = 0
         self.soft_sensor_healthy = True
+        self.contradicted = False  # a held end-stop contact y_hat contradicted (latched)
         self.y_hat_sigma = start_sigma(0.0, p.T_0)
 
     # -- one sample ---------------------------------------------------------------------------
@@ -288,6 +291,12 @@ class AfterSwitch:
             pos[i] += dc[i]
         sig = self.sigma
         y_stop = accept(at_stop, yh, self.y_hat_sigma, s) if at_stop else None
+        if at_stop and y_stop is None:
+            # the pressures hold the piston at a stop y_hat does not believe in: one of the two is
+            # wrong, and neither can be trusted to steer the axis (a misdiagnosed second fault ran
+            # y_hat to the other end of the stroke this way, docs/results/degraded.md)
+            self.contradicted = True
+            self.soft_sensor_healthy = False
         if y_stop is not None:  # re-referenced at an end stop
             yh = y_stop
             sig.reset(SIGMA_CONTACT)
@@ -321,7 +330,7 @@ class AfterSwitch:
         self.second_fault_class = code
         if sl.latched and not was_latched:
             self._isolated(m, code)
-        self.soft_sensor_healthy = self._healthy_left(m) and self.n_unknown < N_UNKNOWN
+        self.soft_sensor_healthy = self._healthy_left(m) and self.n_unknown < N_UNKNOWN and not self.contradicted
 
     def _isolated(self, m: "Manager", code: int) -> None:
         """A second fault diagnosed: the healthy models take over, from before its onset."""
