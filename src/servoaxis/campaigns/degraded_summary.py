@@ -14,6 +14,7 @@ import math
 from pathlib import Path
 
 from .results import read_results
+from .summary import _pct
 
 DRIFT_LIMIT = 3e-3
 STOP_LIMIT = 1e-3
@@ -202,12 +203,10 @@ def criteria(d, s, rows):
     return crit
 
 
+# millimetres to 0.01 and whole milliseconds: the degraded tables' resolution (summary.py's _mm and
+# _ms keep 3 significant digits and 0.1 ms for the detection tables)
 def _mm(v):
     return "-" if v is None else f"{1e3 * v:.2f}"
-
-
-def _pct(v):
-    return "-" if v is None else f"{100 * v:.1f} %"
 
 
 def _ms(v):
