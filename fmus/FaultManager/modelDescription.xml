@@ -511,11 +511,11 @@
       <Integer/>
     </ScalarVariable>
     <!-- 109 -->
-    <ScalarVariable name="soft_sensor_healthy" valueReference="5" description="after the switch: false when no healthy model is left for the soft sensor (y_V faulty without the valve command u, or a second fault that stays unknown): stop the machine safely; true before the switch" causality="output" variability="discrete">
+    <ScalarVariable name="soft_sensor_healthy" valueReference="5" description="after the switch: false when the soft sensor cannot vouch for y_C (no healthy model left: y_V faulty without the valve command u; a second fault that stays unknown; a held end-stop contact y_hat contradicts): stop the machine safely; true before the switch" causality="output" variability="discrete">
       <Boolean/>
     </ScalarVariable>
     <!-- 110 -->
-    <ScalarVariable name="y_hat_sigma" valueReference="89" description="1-sigma uncertainty of y_hat: before the switch that of eq. (13)'s start value, after it an envelope of the drift since the switch or the last end-stop contact (default constants, not yet calibrated: docs/results/degraded.md gives how often 3 sigma covered the error) and the spread of the healthy models" causality="output" variability="discrete">
+    <ScalarVariable name="y_hat_sigma" valueReference="89" description="1-sigma uncertainty of y_hat: before the switch that of eq. (13)'s start value, after it an envelope of the drift since the switch or the last end-stop contact (calibrated on training runs by servoaxis drift-envelope; docs/results/degraded.md gives how often 3 sigma covered the error) and the spread of the healthy models" causality="output" variability="discrete">
       <Real unit="m" displayUnit="mm"/>
     </ScalarVariable>
   </ModelVariables>
