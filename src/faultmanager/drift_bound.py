@@ -28,10 +28,10 @@ error since the last reference (the switch, an end-stop contact):
 D the fused model's travel since the reference, t the time since it, s the spread (standard
 deviation) of the healthy models' integrated positions since it: the models disagree as
 they drift apart, a live sign of model error that the calibrated terms cannot see (a second
-fault before it is isolated). c_D and c_t: meant to be the least values for which 3 sigma covers
-the error of calibration runs (``servoaxis drift-envelope``); that calibration has not been run,
-so :data:`C_D` and :data:`C_T` are defaults and the bound is not a calibrated one (its measured
-coverage: docs/results/degraded.md). Before the switch sigma is that of eq.
+fault before it is isolated). c_D and c_t: the pair with the least mean sigma among those for which
+3 sigma covers 99.5 % of the error of training runs (``servoaxis drift-envelope``, written into
+data/second_level.json: c_D = 0, c_t = 2e-5 m/s); :data:`C_D` and :data:`C_T` are the defaults
+without that file. Measured coverage on other runs: docs/results/degraded.md. Before the switch sigma is that of eq.
 (13)'s start value: the sensor's noise and the velocity estimates' error over the last d
 samples, sqrt(sigma_y^2 + (k_v T_0 sum |v_hat|)^2).
 """
