@@ -100,9 +100,9 @@ def chambers_vouch(samples_physical: int, W: int) -> bool:
 
 
 #: the spool is clearly open beyond twice its commissioned overlap x0: the commissioned x0 is the
-#: fit's, and on the eight plant variants it came out 6-7 um above the plant's own overlap
-#: (docs/results/commissioning.md), so between x0 and the true edge the model says "closed" while
-#: oil flows. A spool held there (a position held against leakage or a load) is no direction.
+#: fit's, and on the project's plant and the four variants checked it came out 5.5-7.3 um above the
+#: plant's own overlap (docs/results/commissioning.md), so between x0 and the true edge the model
+#: says "closed" while oil flows. A spool held there (against leakage or a load) is no direction.
 OPEN_FACTOR = 2.0
 
 
