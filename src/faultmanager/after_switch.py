@@ -39,6 +39,7 @@ from .drift_bound import SIGMA_CONTACT, EndStops, Uncertainty, accept, spread, s
 from .force import ForceBalance
 from .parity import P_ATM, ParityBank
 from .rest import N_REST, RestModel, chambers_of, rest_increments
+from .sums import plain_sum
 from .symptoms import OPEN_FACTOR
 from .velocity_models import (
     ALL,
@@ -187,7 +188,7 @@ class AfterSwitch:
         self._vabs_sum += v_abs - ring[j]
         ring[j] = v_abs
         if j == len(ring) - 1:  # fresh sum once per turn: no round-off drift
-            self._vabs_sum = _sum(ring)
+            self._vabs_sum = plain_sum(ring)
         self.y_hat_sigma = start_sigma(self._vabs_sum, self.p.T_0)
 
     def _start(self, y_hat: float) -> float:
@@ -350,10 +351,3 @@ class AfterSwitch:
     def _healthy_left(self, m: "Manager") -> bool:
         """False when the models left cannot give a position: y_V faulty without the valve command."""
         return not (self.faulty == "y_V" and m.spool is None)
-
-
-def _sum(xs: Sequence[float]) -> float:
-    s = 0.0
-    for x in xs:
-        s += x
-    return s

@@ -38,9 +38,9 @@ of the healthy chamber's models read it):
 """
 
 from collections import deque
-from collections.abc import Sequence
 from math import tanh
 
+from .sums import plain_sum
 from .velocity_models import RidgeLS
 
 V_0 = 5e-3  #: [m/s] velocity scale of the friction's sign (tanh)
@@ -125,8 +125,8 @@ class ForceBalance:
         self.F[j] = F
         self.d[j] = d_fused
         if j == W - 1:  # fresh sums once per turn: no round-off drift
-            self.sF = _sum(self.F)
-            self.sd = _sum(self.d)
+            self.sF = plain_sum(self.F)
+            self.sd = plain_sum(self.d)
         v = self.sd / (W * self.T_0)
         a = (v - self.vw[j]) / (W * self.T_0)
         self.vw[j] = v
@@ -186,10 +186,3 @@ class ForceBalance:
     def p_B_substitute(self, p_A: float) -> float:
         """p_B from the force balance (p_B faulty)."""
         return (p_A * self.A_A - self.predict()) / self.A_B
-
-
-def _sum(xs: Sequence[float]) -> float:
-    s = 0.0
-    for x in xs:
-        s += x
-    return s

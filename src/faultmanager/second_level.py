@@ -36,6 +36,7 @@ from collections.abc import Mapping, Sequence
 
 from .classes import CODE
 from .params import DATA_DIR
+from .sums import plain_sum
 from .symptoms import memberships5
 
 TYPE_CHECKING = False  # typing.TYPE_CHECKING without importing typing at run time
@@ -253,10 +254,7 @@ class SecondLevel:
             ring[j] = x
         if j == W - 1:  # fresh sums once per turn: no round-off drift
             for c in range(3):
-                t = 0.0
-                for x in self.ring[c]:
-                    t += x
-                s[c] = t
+                s[c] = plain_sum(self.ring[c])
         D = s[2]
         z = self.z
         z[0] = s[0] / (self.c0[0] + self.c1[0] * D)

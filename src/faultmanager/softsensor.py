@@ -37,6 +37,8 @@ the stroke [0, stroke] (the piston cannot leave it; the paper resets the
 integrator at the end stops).
 """
 
+from .sums import plain_sum
+
 
 class SoftSensor:
     _held = False  # class default: states pickled before the hold existed
@@ -102,10 +104,7 @@ class SoftSensor:
             self.v[j] = v_hat
             self.vsum += v_hat
             if j == d - 1:  # fresh sum once per turn: no round-off drift
-                s = 0.0
-                for x in self.v:
-                    s += x
-                self.vsum = s
+                self.vsum = plain_sum(self.v)
         self._v_last = v_hat
         return self.y_hat
 

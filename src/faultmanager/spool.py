@@ -22,6 +22,8 @@ compared with y_V(k).
 
 from math import pi
 
+from .sums import plain_sum
+
 TYPE_CHECKING = False  # typing.TYPE_CHECKING without importing typing at run time
 if TYPE_CHECKING:
     from .params import Params
@@ -106,14 +108,8 @@ class SpoolResidual:
         self.ring[j] = e
         self.dring[j] = dy
         if j == self.W - 1:  # fresh sums once per turn: no round-off drift
-            # plain loops, not sum(): Python 3.12's float sum() is compensated (other last bits)
-            s = ds = 0.0
-            for v in self.ring:
-                s += v
-            for v in self.dring:
-                ds += v
-            self.sum = s
-            self.dsum = ds
+            self.sum = plain_sum(self.ring)
+            self.dsum = plain_sum(self.dring)
         self.r = r = self.sum / self.W
         self.thr = thr = self.c0 + self.c1 * self.dsum
         if self.k < self.W:
