@@ -37,7 +37,7 @@ from collections.abc import Mapping, Sequence
 from .classes import CODE
 from .params import DATA_DIR
 from .sums import plain_sum
-from .symptoms import memberships5
+from .symptoms import direction_of, memberships5, spool_run
 
 TYPE_CHECKING = False  # typing.TYPE_CHECKING without importing typing at run time
 if TYPE_CHECKING:
@@ -280,7 +280,7 @@ class SecondLevel:
         direct = direct_class(invalid, frozen, symptom_V) if armed else None
         any_sym = armed and (abs(z[0]) > 1.0 or abs(z[1]) > 1.0 or abs(z[2]) > 1.0)
         self._detection(any_sym or direct is not None)
-        self.run = self._direction_run(y_V)
+        self.run = spool_run(self.run, y_V, 0.0)  # the spool's direction, no dead band
         best, best_deg, second_deg = -1, 0.0, 0.0
         if self.detected and not self.latched and direct is None:
             self._memorise(z)
@@ -313,17 +313,8 @@ class SecondLevel:
             self.mem = [None, None]
             self.mus = [None, None]
 
-    def _direction_run(self, y_V: float) -> int:
-        run = self.run
-        if y_V > 0.0:
-            return run + 1 if run > 0 else 1
-        if y_V < 0.0:
-            return run - 1 if run < 0 else -1
-        return 0
-
     def _memorise(self, z: Sequence[float]) -> None:
-        run = self.run
-        d = 0 if run >= self.W else (1 if -run >= self.W else -1)
+        d = direction_of(self.run, self.W)
         if d < 0:
             return
         mem = self.mem[d]

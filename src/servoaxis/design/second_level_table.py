@@ -28,6 +28,7 @@ import numpy as np
 
 from faultmanager.classes import SENSORS
 from faultmanager.second_level import PHYSICS_TABLE, RESIDUALS, TABLE2_CLASSES
+from faultmanager.symptoms import direction_of
 
 from ..paths import CORE_DATA, DOCS
 from .symptom_table import combine
@@ -181,7 +182,7 @@ def injection_pattern(job):
         z = list(sl.z)
         if first[0] is None and any(abs(v) > 1.0 for v in z):
             first[0] = (k - k2) * 1e-3
-        d = 0 if sl.run >= sl.W else (1 if -sl.run >= sl.W else -1)
+        d = direction_of(sl.run, sl.W)
         if d < 0:
             return
         if ext[d] is None:
