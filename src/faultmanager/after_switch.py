@@ -37,7 +37,7 @@ from collections.abc import Callable, Sequence
 from . import second_level
 from .drift_bound import SIGMA_CONTACT, EndStops, Uncertainty, accept, spread, start_sigma
 from .force import ForceBalance
-from .parity import P_ATM, ParityBank
+from .parity import ParityBank
 from .rest import N_REST, RestModel, chambers_of, rest_increments
 from .sums import plain_sum
 from .symptoms import OPEN_FACTOR
@@ -225,11 +225,13 @@ class AfterSwitch:
         the overlap band for N_REST samples the closed-valve models (:mod:`.rest`), learned here
         before the first detection."""
         d = latest_increments(bank, self._d)
-        p_sup, p_A, p_B = self._p_sup(values), values[_P_A], values[_P_B]
-        qa = 1.0 / max(p_A + P_ATM, 1e4)
-        qb = 1.0 / max(p_B + P_ATM, 1e4)
-        prev = self._prev or (p_A, p_B, qa, qb)
-        self._prev = (p_A, p_B, qa, qb)
+        p_sup = self._p_sup(values)
+        # (p_A, p_B, 1/p_A,abs, 1/p_B,abs) of this sample, as the bank computed them in its step (it
+        # was fed the same plausible values); the rest models' pressure terms need the last sample's too
+        cur = bank.prev
+        prev = self._prev or cur
+        self._prev = cur
+        p_A, p_B, qa, qb = cur
         rest = self.rest
         self.band_run = self.band_run + 1 if -bank.x0 <= y_V <= bank.x0 else 0
         if self.band_run < N_REST:  # moving, or a reversal passing the overlap
