@@ -35,6 +35,7 @@ import os
 from collections.abc import Mapping, Sequence
 
 from .classes import CODE
+from .decision import count_candidate, is_clear
 from .params import DATA_DIR
 from .sums import plain_sum
 from .symptoms import direction_of, memberships5, spool_run
@@ -178,10 +179,11 @@ def decide(
         return direct, True, cand, cand_n
     if not detected:
         return 0, False, -1, 0
-    clear = best_deg >= level and (second_deg < level or best_deg - second_deg >= margin)
+    # the first level's rules 5 and 8 (faultmanager.decision), with both directions counted as seen
+    clear = is_clear(best_deg, second_deg, level, margin, True, False)
     if not clear:
         return UNKNOWN, False, -1, 0
-    cand_n = cand_n + 1 if best == cand else 1
+    _, cand_n = count_candidate(clear, best, cand, cand_n)
     if cand_n >= dwell:
         return best, True, best, cand_n
     return UNKNOWN, False, best, cand_n
