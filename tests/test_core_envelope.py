@@ -75,3 +75,17 @@ def test_no_colder_than_recorded_and_only_the_margin_warmer(env):
     assert not env.inside(T_f=313.15 - 0.11, **at)
     assert env.inside(T_f=313.15 + 1.99 + 1.95, **at)
     assert not env.inside(T_f=313.15 + 1.99 + 2.05, **at)
+
+
+def test_the_manager_holds_validity_over_every_sample_a_window_reads():
+    """The long window's W_long increments read W_long + 1 samples (each its own and the one before:
+    pressure change, 1/p_abs), so a sample outside must keep model_valid false until it has left
+    the earliest of them: one sample longer than the window."""
+    from faultmanager import Manager, Params
+
+    p = Params()
+    m = Manager(p)
+    hold = max(p.W, p.W_long) + 1
+    v = m.validity
+    v.update(False)
+    assert [v.update(True) for _ in range(hold)] == [False] * (hold - 1) + [True]

@@ -30,8 +30,9 @@ exclusion limit) and the temperature: at most ``T_COLD_MARGIN`` below the coldes
 recorded (a start at it), at most ``T_MARGIN`` above the warmest. With the spool near null (|y_V| <= y_V_min) no
 edge carries modelled flow and only the temperature and load pressure count.
 The residuals integrate over their windows, so the model vouches for a residual
-only when every sample of its window was inside: :class:`Validity` holds
-``model_valid`` false for W_long samples after the last sample outside.
+only when every sample its window's increments read was inside: :class:`Validity` holds
+``model_valid`` false for W_long + 1 samples after the last sample outside (an increment reads
+the sample before it too: its pressure change and 1/p_abs).
 """
 
 from collections.abc import Iterable, Sequence

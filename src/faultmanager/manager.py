@@ -80,7 +80,10 @@ class Manager:
         self.envelope = (
             Envelope(c.envelope, p.A_A, p.A_B, p.y_V_max, p.y_V_min) if c.envelope and p.use_envelope else None
         )
-        self.validity = Validity(max(int(p.W), int(p.W_long)))
+        # + 1: a window's first increment reads the sample before the window (its pressure change,
+        # its 1/p_abs): a chamber back from cavitation at 1.0 -> 3.2 bar gave the air term 0.5 mm in
+        # one increment of a window that lay wholly inside (envelope campaign, load steps, 50 degC)
+        self.validity = Validity(max(int(p.W), int(p.W_long)) + 1)
         self.fit = position.FitMonitor(int(round(p.t_fit / p.T_0)), p.fit_travel)
         self.evidence = position.PositionEvidence()
         self.plausibility = Plausibility(p)
