@@ -176,3 +176,31 @@ def test_sensor_invalid_from_the_start_is_diagnosed_after_start_up():
         s[4] = float("nan")
         m.step(*s)
         assert (m.fault_class == CODE["T_P_invalid"]) == (k >= n_startup)
+
+
+def test_fallback_velocity_evaluates_the_parity_curve_in_the_opening_beyond_the_overlap():
+    """Before the estimator is ready, eq. (4) takes the commissioned r_2 model, whose valve polynomial
+    is in the opening x = sign(y_V) max(|y_V| - x0, 0) (parity.py): inside the overlap x = 0 (what
+    is left is the constant a0 and the leakage, as in ParityBank), beyond it the polynomial at x,
+    not at y_V (which gave 4.4 against 0.70 mm/s at half the overlap, 101 against 90 mm/s at x0 + 0.2 mm)."""
+    from faultmanager.parity import opening
+
+    m = Manager(Params())
+    m.step(100e5, 99e5, 40e5, 35e5, 313.15, 0.0, 0.1)  # selects the parity set at T_P
+    assert not (m.estimator.ready_pos or m.estimator.ready_neg)
+    x0, ym = m.parity.x0, m.params.y_V_max
+    assert x0 > 0.0
+    th = m.parity.theta[1]
+    p_S, p_A, p_B, y = 100e5, 40e5, 35e5, 0.1
+    leak = -th[4] * (p_A - p_B)
+    g = math.sqrt(p_S - p_A)
+    assert m._velocity(p_S, p_A, p_B, 0.5 * x0, y, 0.0) == pytest.approx(th[0] * g + leak, rel=1e-12)
+    g_neg = math.sqrt(p_A - m.params.p_T)
+    want_neg = th[7] * g_neg - th[11] * (p_A - p_B)
+    assert m._velocity(p_S, p_A, p_B, -0.5 * x0, y, 0.0) == pytest.approx(want_neg, rel=1e-12)
+    yv = x0 + 2e-4
+    x = opening(yv, x0, ym)
+    assert x == pytest.approx(2e-4)
+    want = (th[0] + x * (th[1] + x * (th[2] + x * th[3]))) * g + leak
+    assert m._velocity(p_S, p_A, p_B, yv, y, 0.0) == pytest.approx(want, rel=1e-12)
+    assert opening(2 * ym, x0, ym) == ym - x0 and opening(-2 * ym, x0, ym) == -(ym - x0)

@@ -74,6 +74,7 @@ from collections.abc import Iterable, Sequence
 from math import ceil, exp, pi, sqrt
 
 from .dsfi import DSFI, _rotate_in
+from .parity import opening
 
 TYPE_CHECKING = False  # typing.TYPE_CHECKING without importing typing at run time
 if TYPE_CHECKING:
@@ -300,13 +301,12 @@ class ValveEstimator:
         self._prior_src = theta
         A = self.A_A
         ym = self.y_V_max
-        xm = ym - x0
         sc = self._prior_scale
         for sign, est, off in ((1.0, self.pos, 0), (-1.0, self.neg, 7)):
             a0, a1, a2, a3 = theta[off : off + 4]
             y = []
             for yv in self._prior_y:
-                x = min(max(yv - x0, 0.0), xm) * sign
+                x = opening(sign * yv, x0, ym)
                 y.append((a0 + x * (a1 + x * (a2 + x * a3))) * A * sc)
             R, c = _triangularise(self._prior[sign], y, 4)
             est.set_prior([r + [0.0, 0.0] for r in R], c)

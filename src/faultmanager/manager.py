@@ -35,7 +35,7 @@ from .estimator import ValveEstimator
 from .fuzzy import Diagnoser
 from .model import ssqrt
 from .params import Params
-from .parity import ParityBank
+from .parity import ParityBank, opening
 from .plausibility import Plausibility
 from .regimes import RegimeTracker
 from .softsensor import SoftSensor
@@ -180,8 +180,9 @@ class Manager:
             off = 0
             g = 0.0
         # parity theta are already divided by A_A; valve and leakage columns carry T_0, the
-        # compressibility column is per sample
-        q = (th[off] + y_V * (th[off + 1] + y_V * (th[off + 2] + y_V * th[off + 3]))) * g
+        # compressibility column is per sample; their polynomial is in the opening beyond x0
+        x = opening(y_V, self.parity.x0, ym)
+        q = (th[off] + x * (th[off + 1] + x * (th[off + 2] + x * th[off + 3]))) * g
         return q - th[off + 4] * (p_A - p_B) - th[off + 5] * (p.V_0A + p.A_A * y) * dp_A / p.T_0
 
     def step(

@@ -89,6 +89,18 @@ N_THETA = 14
 N_BRANCH = 7
 P_ATM = 1.01325e5
 
+
+def opening(y_V: float, x0: float, y_V_max: float) -> float:
+    """x = sign(y_V) max(|y_V| - x0, 0), clamped at the full opening y_V_max - x0: the argument of
+    the valve polynomial (module docstring; ParityBank.step writes it out)."""
+    xm = y_V_max - x0
+    if y_V > 0.0:
+        x = y_V - x0
+        return 0.0 if x < 0.0 else (xm if x > xm else x)
+    x = y_V + x0
+    return 0.0 if x > 0.0 else (-xm if x < -xm else x)
+
+
 # chamber of each residual per branch: "A" or "B"; supply of the P edge: "P" (p_P) or "S" (p_S)
 CHAMBER_POS = ("A", "A", "B", "B", "B")
 CHAMBER_NEG = ("A", "A", "B", "B", "A")
