@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from faultmanager.params import Params
-from faultmanager.parity import N_RES, ParityBank, ParitySet, nominal_theta
-from servoaxis.design.parity_fit import edge_factor, regressors, window_sums
+from faultmanager.parity import N_RES, ParityBank, ParitySet, nominal_theta, opening
+from servoaxis.design.parity_fit import edge_factor, openings, regressors, window_sums
 
 
 def _data(N=3000, seed=0):
@@ -21,21 +21,33 @@ def _data(N=3000, seed=0):
     return y_V, p_S, p_P, p_A, p_B, T, y
 
 
-@pytest.mark.parametrize("dp_lam", [0.0, 1e5, 4e5])
-def test_hot_path_equals_vectorised_window(dp_lam):
-    """The hot path pinned against the array form, for the pure square root and the laminar edge law."""
+@pytest.mark.parametrize("dp_lam, x0", [(0.0, 0.0), (1e5, 0.0), (4e5, 0.0), (1e5, 20e-6)])
+def test_hot_path_equals_vectorised_window(dp_lam, x0):
+    """The hot path pinned against the array form, for the pure square root and the laminar edge law,
+    and with a commissioned overlap x0 (the opening beyond it, clamped at full opening: the spool
+    here passes the overlap and saturates)."""
     p = Params(W=50)
     th = np.array(nominal_theta(p))
     th *= np.random.default_rng(1).uniform(0.8, 1.2, size=th.shape)
-    bank = ParityBank(p, ParitySet([313.15], [th.tolist()]), dp_lam=dp_lam)
+    bank = ParityBank(p, ParitySet([313.15], [th.tolist()]), overlap=x0, dp_lam=dp_lam)
     y_V, p_S, p_P, p_A, p_B, T, y = _data()
+    if x0:
+        y_V = 3.0 * y_V  # +-1.2 mm: beyond y_V_max
     p_B = p_B + 52e5 * (y_V < 0)  # the inlet edge P->B near and through zero drop retracting
     r_hot = np.array([list(bank.step(p_S[k], p_P[k], p_A[k], p_B[k], T[k], y_V[k], y[k])) for k in range(len(y))])
-    R = regressors(y_V, p_S, p_P, p_A, p_B, y, p, dp_lam=dp_lam)
+    R = regressors(y_V, p_S, p_P, p_A, p_B, y, p, x0=x0, dp_lam=dp_lam)
     Rw = window_sums(R, p.W)
     dy = y - np.concatenate([np.full(p.W, y[0]), y[: -p.W]])
     r_vec = dy[:, None] - np.einsum("nij,ij->ni", Rw, th)
     assert np.max(np.abs(r_hot - r_vec)) < 1e-12
+
+
+def test_opening_is_the_hot_paths_and_the_array_forms():
+    """parity.opening (the fallback velocity's and the estimator prior's) equals the opening the array
+    form uses (itself pinned to ParityBank.step above): zero inside the overlap, clamped at full opening."""
+    ym, x0 = 1e-3, 20e-6
+    y_V = np.array([-2e-3, -1e-3, -5e-4, -20e-6, -1e-5, 0.0, 1e-5, 20e-6, 3e-5, 5e-4, 1e-3, 2e-3])
+    assert [opening(v, x0, ym) for v in y_V] == openings(y_V, x0, ym).tolist()
 
 
 def test_zero_for_data_the_model_generates_and_bounded_for_a_wrong_model():

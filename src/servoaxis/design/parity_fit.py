@@ -38,6 +38,14 @@ def _inv_abs(p_gauge):
     return 1.0 / np.where(pa > 1e4, pa, 1e4)
 
 
+def openings(y_V, x0, y_V_max):
+    """faultmanager.parity.opening of every sample: the opening beyond the overlap x0, clamped at
+    full opening."""
+    y_V = np.asarray(y_V, dtype=float)
+    xm = y_V_max - x0
+    return np.where(y_V > 0.0, np.clip(y_V - x0, 0.0, xm), np.clip(y_V + x0, -xm, 0.0))
+
+
 def regressors(y_V, p_S, p_P, p_A, p_B, y, params, x0=0.0, dp_lam=0.0):
     """Per-sample regressor rows R[N, 5, 14] of the increments, ``dyhat_i(m) = R[m, i, :] . theta_i``
     (first sample: zero), exactly the increments of :class:`faultmanager.parity.ParityBank`
@@ -56,8 +64,7 @@ def regressors(y_V, p_S, p_P, p_A, p_B, y, params, x0=0.0, dp_lam=0.0):
     cA, cB = -V_A * dp_A, V_B * dp_B
     qA, qB = -V_A * dq_A, V_B * dq_B
     pos, neg = y_V > 0.0, y_V < 0.0
-    ym = p.y_V_max - x0
-    x = np.where(y_V > 0.0, np.clip(y_V - x0, 0.0, ym), np.clip(y_V + x0, -ym, 0.0))
+    x = openings(y_V, x0, p.y_V_max)
 
     # the valve edge's flow factor g of each residual (chamber, edge and supply sensor per branch)
     def f(dp):
