@@ -74,7 +74,7 @@ from collections.abc import Iterable, Sequence
 from math import ceil, exp, pi, sqrt
 
 from .dsfi import DSFI, _rotate_in
-from .parity import opening
+from .parity import N_BRANCH, opening
 
 TYPE_CHECKING = False  # typing.TYPE_CHECKING without importing typing at run time
 if TYPE_CHECKING:
@@ -302,7 +302,7 @@ class ValveEstimator:
         A = self.A_A
         ym = self.y_V_max
         sc = self._prior_scale
-        for sign, est, off in ((1.0, self.pos, 0), (-1.0, self.neg, 7)):
+        for sign, est, off in ((1.0, self.pos, 0), (-1.0, self.neg, N_BRANCH)):
             a0, a1, a2, a3 = theta[off : off + 4]
             y = []
             for yv in self._prior_y:

@@ -35,7 +35,7 @@ from .estimator import ValveEstimator
 from .fuzzy import Diagnoser
 from .model import ssqrt
 from .params import Params
-from .parity import ParityBank, opening
+from .parity import N_BRANCH, ParityBank, opening
 from .plausibility import Plausibility
 from .regimes import RegimeTracker
 from .softsensor import SoftSensor
@@ -173,7 +173,7 @@ class Manager:
                 q = (a[0] + y_V * (a[1] + y_V * (a[2] + y_V * a[3]))) * ssqrt(p_A - p.p_T)
                 return (q - G * (p_A - p_B)) / p.A_A - kap * (p.V_0A + p.A_A * y) * dp_A / (p.A_A * p.T_0)
             th = self.parity.theta[1]
-            off = 7
+            off = N_BRANCH
             g = ssqrt(p_A - p.p_T)
         else:
             th = self.parity.theta[1]
