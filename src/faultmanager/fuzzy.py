@@ -54,9 +54,13 @@ by ``margin``; and this holds for ``dwell`` consecutive samples. Then the
 class is latched (single-fault assumption). Classes whose rows differ only
 in the direction not yet seen (e.g. p_B offset + and return-line congestion
 while extending) therefore wait for the other direction instead of the first
-of them in table order being reported. The position-sensor classes (equal
-residuals) and invalid sensors are decided in the sample they appear: the
-soft sensor must take over at once.
+of them in table order being reported. Invalid sensors, and a position-sensor
+class whose five residuals stepped together in this sample (a step of y), are
+decided in the sample they appear: the soft sensor must take over at once. A
+position-sensor class without that step (a stuck or drifting y) waits the
+dwell like every other class (faultmanager.decision, rules 2, 4 and 8): on a
+0.45 m/s sine a stuck y switched 8 ms after its onset where the deflection per
+sample exceeded the thresholds, 51 ms (the dwell) where it did not.
 
 Long window (Params.W_long): its direction memory is read against its own derived table
 (``long_table``): alone while the short memory holds no symptom (then both directions seen by the long
