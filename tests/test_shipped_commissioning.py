@@ -13,7 +13,6 @@ because that changes the FaultManager's behaviour and every campaign in docs/res
 
 import json
 import math
-from pathlib import Path
 
 import pytest
 
@@ -63,7 +62,7 @@ def remade(fmu_paths, tmp_path_factory):
 
 
 def _shipped():
-    return json.loads((Path(CORE_DATA) / "commissioning.json").read_text())
+    return json.loads((CORE_DATA / "commissioning.json").read_text())
 
 
 def test_the_shipped_recordings_are_what_the_documented_commands_record(remade):
