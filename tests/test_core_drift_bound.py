@@ -5,6 +5,7 @@ import pytest
 from faultmanager.after_switch import AfterSwitch
 from faultmanager.drift_bound import GATE, EndStops, Uncertainty, accept, contact, spread, start_sigma
 from faultmanager.params import Params
+from faultmanager.velocity_models import ALL
 
 
 @pytest.mark.parametrize(
@@ -66,8 +67,8 @@ def test_a_held_contact_the_estimate_contradicts_leaves_the_soft_sensor_unhealth
     a = AfterSwitch(Params(stroke=0.3))
     a.stops, a.sigma = EndStops(4e-5), Uncertainty()
     a.y_hat, a.y_hat_sigma = y_hat, 1e-4
-    y = a._integrate([0.0] * 5, 0.0, 0, +1)
+    y = a._integrate([0.0] * 5, 0.0, ALL, +1)
     assert a.soft_sensor_healthy is healthy
     assert (y == 0.3) is healthy
-    a._integrate([0.0] * 5, 0.0, 0, 0)  # the contact ends: a contradiction is not forgotten
+    a._integrate([0.0] * 5, 0.0, ALL, 0)  # the contact ends: a contradiction is not forgotten
     assert a.soft_sensor_healthy is healthy

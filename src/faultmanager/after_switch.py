@@ -165,15 +165,21 @@ class AfterSwitch:
             self._start_value(abs(m.v_hat))
             return y_hat
         dc = self.correction.correct(yv, d, self._dc)
-        self._substitute(bank, yv, values, dc)
+        if self.faulty in ("p_A", "p_B"):
+            self._substitute(bank, yv, values, dc)
         dd = direction(yv)
-        d_F = fuse(dc, self._models(dd))
+        models = self._models(dd)
+        d_F = fuse(dc, models)
         r_F = self.force.step(values[_P_A], values[_P_B], d_F, self.stops.since == 0, not self.second.detected)
         if not self.active:
             return self._start(y_hat)
+        faulty, bank2 = self.faulty, self.bank2
         self._second(m, dc, d_F, yv, r_F, values)
         self.history.push(self.y_hat, dc, dd)
-        return self._integrate(dc, fuse(dc, self._models(dd)), dd, at_stop)
+        if self.faulty != faulty or self.bank2 is not bank2:  # a second fault isolated this sample
+            models = self._models(dd)
+            d_F = fuse(dc, models)
+        return self._integrate(dc, d_F, models, at_stop)
 
     def _build(self, bank: ParityBank) -> None:
         p = self.p
@@ -265,10 +271,9 @@ class AfterSwitch:
         return values[_P_S] if self.faulty == "p_P" else values[_P_P]
 
     def _substitute(self, bank: ParityBank, y_V: float, values: Sequence[float], dc: list[float]) -> None:
-        """A faulty chamber pressure replaced in the leakage terms by the force balance's value."""
+        """The faulty chamber pressure (``faulty``: p_A or p_B) replaced in the leakage terms by the
+        force balance's value."""
         f = self.faulty
-        if f not in ("p_A", "p_B"):
-            return
         p_A, p_B = values[_P_A], values[_P_B]
         if f == "p_A":
             dA, dB = p_A - self.force.p_A_substitute(p_B), 0.0
@@ -284,12 +289,13 @@ class AfterSwitch:
         f = self.faulty
         return self.stops.update(y_V, self._p_sup(values), values[_P_A], values[_P_B], f != "p_A", f != "p_B")
 
-    def _integrate(self, dc: Sequence[float], d_F: float, d: int, at_stop: int) -> float:
+    def _integrate(self, dc: Sequence[float], d_F: float, models: frozenset[int], at_stop: int) -> float:
+        """y_hat after this sample's fused increment ``d_F`` of the healthy ``models``, re-referenced at
+        a held end-stop contact ``at_stop``; its sigma."""
         s = self.stroke
         yh = self.y_hat + d_F
         yh = 0.0 if yh < 0.0 else (s if yh > s else yh)
         pos = self._pos
-        models = self._models(d)
         for i in range(N_MODELS):
             pos[i] += dc[i]
         sig = self.sigma
@@ -306,7 +312,8 @@ class AfterSwitch:
             for i in range(N_MODELS):
                 pos[i] = 0.0
         self.y_hat = yh
-        self.y_hat_sigma = sig.step(d_F, self.p.T_0, spread([pos[i] for i in models]))
+        # (ALL iterates 0 ... 4 in order: pos itself is the same list)
+        self.y_hat_sigma = sig.step(d_F, self.p.T_0, spread(pos if models is ALL else [pos[i] for i in models]))
         return yh
 
     # -- the second fault ---------------------------------------------------------------------

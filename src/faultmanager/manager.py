@@ -225,7 +225,8 @@ class Manager:
         detected = dg.detected
         fault_class = dg.fault_class
         self.fault_detected = detected
-        if detected and dg.degrees[_I_Y[0]] + dg.degrees[_I_Y[1]] >= dg.level:
+        # the evidence decides the switch (_may_switch): after it nothing reads it
+        if detected and not self.soft.active and dg.degrees[_I_Y[0]] + dg.degrees[_I_Y[1]] >= dg.level:
             self._position_evidence(r, pb.sums[1], valid)
         self.degrees[_I_MODEL] = 0.0 if valid else 1.0
         # 3. estimation on d-delayed data; stops at the first detection
@@ -313,16 +314,20 @@ class Manager:
     ) -> int:
         """The soft sensor's sample; returns the class to report (a refused switch reports the
         position-sensor class as suspect)."""
-        p_A_prev = self._p_A_prev
-        if p_A_prev is None:
-            p_A_prev = p_A
-        dp_A = p_A - p_A_prev
-        self._p_A_prev = p_A
         soft = self.soft
-        y_model = soft.y_hat if k > 0 else y
-        v = self._velocity(p_S, p_A, p_B, y_V, y_model, dp_A)
-        self.v_hat = v
-        soft.step(y, v, detected)  # after a detection, eq. (13) takes no new (suspect) position
+        a = self.after
+        if not a.active:
+            # eq. (4) and the paper's integrator; once the fused soft sensor has taken over (the
+            # sample after the switch) nothing reads them any more, and they cost ~4 % of a step
+            p_A_prev = self._p_A_prev
+            if p_A_prev is None:
+                p_A_prev = p_A
+            dp_A = p_A - p_A_prev
+            self._p_A_prev = p_A
+            y_model = soft.y_hat if k > 0 else y
+            v = self._velocity(p_S, p_A, p_B, y_V, y_model, dp_A)
+            self.v_hat = v
+            soft.step(y, v, detected)  # after a detection, eq. (13) takes no new (suspect) position
         refused = False
         if not soft.active and fault_class in _POSITION_SENSOR_CODES:
             if self._may_switch(fault_class, valid):
@@ -331,7 +336,6 @@ class Manager:
                 refused = True
         self.switch_refused = refused
         active = soft.active
-        a = self.after
         y_hat = a.step(self, y_V, y, detected, active, soft.y_hat)
         self.second_fault_class = a.second_fault_class
         self.soft_sensor_healthy = a.soft_sensor_healthy
