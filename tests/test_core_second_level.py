@@ -1,10 +1,13 @@
 """The second-level diagnosis: residual increments, direct classes, the decision, the memory and rules."""
 
+import random
+
 import pytest
 
-from faultmanager.classes import CODE
+from faultmanager.classes import CODE, SENSORS
 from faultmanager.second_level import (
     PHYSICS_TABLE,
+    SENSORS2,
     UNKNOWN,
     FrozenTest,
     SecondLevel,
@@ -79,6 +82,46 @@ def test_frozen_test_needs_n_exact_repeats():
     for v in ([1.0, 2.0], [1.0, 2.5], [1.0, 2.6], [1.0, 2.7]):
         fr = f.update(v)
     assert fr == [True, False]
+
+
+def test_frozen_test_equals_the_per_sensor_count_with_and_without_repeats():
+    """The bulk path (no reading repeated) and the per-sensor path give the counts of the
+    definition: consecutive exact repeats of each sensor's previous reading, frozen at n."""
+    rng = random.Random(5)
+    f = FrozenTest(n=4, sensors=3)
+    last, count = [None] * 3, [0] * 3
+    paths = {"bulk": 0, "repeat": 0, "frozen": 0}
+    for k in range(3000):
+        # runs of repeats of random length on random sensors, among fresh noisy readings
+        values = [v if (v is not None and rng.random() < 0.7 and k % 97 > 40) else rng.random() for v in last]
+        values.append(rng.random())  # Plausibility.last carries y too: not tested
+        paths["bulk" if all(values[i] != last[i] for i in range(3)) else "repeat"] += 1
+        got = f.update(values)
+        for i in range(3):
+            count[i] = count[i] + 1 if values[i] == last[i] else 0
+            last[i] = values[i]
+        assert f.count == count
+        assert got == [c >= 4 for c in count]
+        paths["frozen"] += any(got)
+    assert min(paths.values()) > 100, paths  # each path, and frozen sensors, were exercised
+    with pytest.raises(ValueError):
+        FrozenTest(n=0)
+
+
+def test_direct_class_reads_the_sensors_in_plausibility_order():
+    # direct_class's shortcut reads invalid[:6] and frozen as the six sensors of SENSORS2
+    assert [i for _, i in SENSORS2] == list(range(len(SENSORS2)))
+    assert [s for s, _ in SENSORS2] == list(SENSORS[: len(SENSORS2)])
+    none = [False] * 7
+    assert direct_class(none, [False] * 6, 0) is None
+    for s, i in SENSORS2:
+        inv = none[:]
+        inv[i] = True
+        fr = [False] * 6
+        assert direct_class(inv, fr, 0) == CODE[s + "_invalid"]
+        fr[i] = True
+        assert direct_class(none, fr, 0) == CODE[s + "_invalid"]
+    assert direct_class(none, [False] * 6, -1) == CODE["y_V_offset_neg"]
 
 
 def test_rules_read_the_memory_of_each_seen_direction():

@@ -22,6 +22,8 @@ def test_hat_weights_partition_unity_and_interpolate():
         j, a, c = b.weights(x)
         assert a + c == pytest.approx(1.0)
         assert 0.0 <= a <= 1.0 and 0.0 <= c <= 1.0
+    for j, x in enumerate(b.knots[1:-1], start=1):  # on an inner knot: its own hat alone
+        assert b.weights(x) == (j, 1.0, 0.0)
     coef = [1.0, 3.0, -1.0, 2.0]
     assert b.value(coef, 0.25) == pytest.approx(1.0)  # halfway between 3 and -1
     assert b.value(coef, -5.0) == 1.0 and b.value(coef, 9.0) == 2.0  # clamped at the outer knots

@@ -33,6 +33,7 @@ by ``margin``, for ``dwell`` samples; then it is latched (one second fault).
 import json
 import os
 from collections.abc import Mapping, Sequence
+from operator import eq
 
 from .classes import CODE
 from .decision import count_candidate, is_clear
@@ -114,9 +115,10 @@ def direct_class(invalid: Sequence[bool], frozen: Sequence[bool], symptom_V: int
     """The class decided without the table: an invalid or frozen reading of p_S, p_P, p_A, p_B,
     T_P or y_V (in that order; ``<sensor>_invalid``), else the spool residual's symptom
     (``y_V_offset_pos/neg``); None."""
-    for s, i in SENSORS2:
-        if invalid[i] or frozen[i]:
-            return CODE[s + "_invalid"]
+    if any(frozen) or any(invalid[: len(SENSORS2)]):  # (SENSORS2's indices are 0 ... 5, in order)
+        for s, i in SENSORS2:
+            if invalid[i] or frozen[i]:
+                return CODE[s + "_invalid"]
     if symptom_V:
         return CODE["y_V_offset_pos"] if symptom_V > 0 else CODE["y_V_offset_neg"]
     return None
@@ -192,19 +194,37 @@ def decide(
 class FrozenTest:
     """Per sensor: how many consecutive readings repeated the previous one exactly (stuck)."""
 
+    _counting = True  # some count may be non-zero (class default: states pickled before it existed)
+
     def __init__(self, n: int = 20, sensors: int = 6) -> None:
+        if int(n) < 1:
+            raise ValueError("n must be >= 1: a reading that never repeated is not frozen")
         self.n = int(n)
         self.last: list[float | None] = [None] * sensors
         self.count = [0] * sensors
         self.frozen = [False] * sensors
 
     def update(self, values: Sequence[float]) -> list[bool]:
-        for i in range(len(self.last)):
+        last, count, frozen, n = self.last, self.count, self.frozen, self.n
+        m = len(last)
+        if True not in map(eq, values, last):  # the usual sample, no reading repeated: in bulk
+            last[:] = values[:m]
+            if self._counting:
+                count[:] = [0] * m
+                frozen[:] = [False] * m
+                self._counting = False
+            return frozen
+        self._counting = True
+        for i in range(m):
             v = values[i]
-            self.count[i] = self.count[i] + 1 if v == self.last[i] else 0
-            self.last[i] = v
-            self.frozen[i] = self.count[i] >= self.n
-        return self.frozen
+            if v == last[i]:  # (last[i] holds an equal value: no store)
+                c = count[i] = count[i] + 1
+                frozen[i] = c >= n
+            else:
+                last[i] = v
+                count[i] = 0
+                frozen[i] = False
+        return frozen
 
 
 class SecondLevel:
@@ -250,10 +270,13 @@ class SecondLevel:
         qps, qab = pair_increments(dc, d)
         trav = d_fused if d_fused >= 0.0 else -d_fused
         s = self.sums
-        for c, x in enumerate((qps, qab, trav)):
-            ring = self.ring[c]
-            s[c] += x - ring[j]
-            ring[j] = x
+        ring_PS, ring_AB, ring_D = self.ring
+        s[0] += qps - ring_PS[j]
+        ring_PS[j] = qps
+        s[1] += qab - ring_AB[j]
+        ring_AB[j] = qab
+        s[2] += trav - ring_D[j]
+        ring_D[j] = trav
         if j == W - 1:  # fresh sums once per turn: no round-off drift
             for c in range(3):
                 s[c] = plain_sum(self.ring[c])

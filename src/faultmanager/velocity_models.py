@@ -59,6 +59,7 @@ are shared by all models); one rank-one update per window, one solve at the
 freeze.
 """
 
+from bisect import bisect_right
 from collections.abc import Iterable, Sequence
 
 from .parity import N_BRANCH
@@ -164,13 +165,7 @@ class HatBasis:
             return 0, 1.0, 0.0
         if x >= kn[-1]:
             return self.n - 2, 0.0, 1.0
-        lo, hi = 0, self.n - 1
-        while hi - lo > 1:  # bisection: 13 knots, 4 steps
-            mid = (lo + hi) // 2
-            if kn[mid] <= x:
-                lo = mid
-            else:
-                hi = mid
+        lo = bisect_right(kn, x) - 1  # kn[lo] <= x < kn[lo + 1] (x is inside: above)
         w = (x - kn[lo]) / (kn[lo + 1] - kn[lo])
         return lo, 1.0 - w, w
 
@@ -341,9 +336,12 @@ class VelocityCorrection:
             out[:] = d
             return out
         j, a, b = self.basis.weights(y_V)
+        k = j + 1
         T0 = self.T_0
-        w = self.w
-        for i in range(N_MODELS):
-            wi = w[i]
-            out[i] = d[i] + T0 * (wi[j] * a + wi[j + 1] * b)
+        w0, w1, w2, w3, w4 = self.w  # N_MODELS, written out: a quarter of the soft sensor's step as a loop
+        out[0] = d[0] + T0 * (w0[j] * a + w0[k] * b)
+        out[1] = d[1] + T0 * (w1[j] * a + w1[k] * b)
+        out[2] = d[2] + T0 * (w2[j] * a + w2[k] * b)
+        out[3] = d[3] + T0 * (w3[j] * a + w3[k] * b)
+        out[4] = d[4] + T0 * (w4[j] * a + w4[k] * b)
         return out
