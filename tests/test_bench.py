@@ -1,6 +1,7 @@
 """Smoke test of the benchmark functions with tiny sizes (not a timed test)."""
 
 import math
+from pathlib import Path
 
 import pytest
 from fmpy.fmi1 import FMICallException
@@ -153,3 +154,38 @@ def test_reused_run_times_runs_on_kept_instances():
     INSTANCES.clear()
     assert 0 < bench.reused_run_s(FMU_DIR, 0.2, repeats=2) < 60
     assert sorted(k[2] for k in INSTANCES._idle) == ["controller", "fault_manager", "plant"]
+
+
+def test_old_packaging_today_core_swaps_the_core_and_renames_the_module(tmp_path):
+    """The same-core comparison's FMU: the old packaging (entry module, facade, pythonfmu) kept, its
+    core and interface today's, its private module renamed everywhere it is named."""
+    import zipfile
+
+    import faultmanager
+
+    mod = "FaultManager_0123abcd"
+    old = tmp_path / "old.fmu"
+    with zipfile.ZipFile(old, "w") as z:
+        z.writestr("binaries/linux64/FaultManager.so", b"\x7fELF" + mod.encode())
+        z.writestr(f"resources/{mod}.py", f"from {mod}_pkg.facade import Slave\n")
+        z.writestr(f"resources/{mod}_pkg/facade.py", "from .faultmanager import Manager\n")
+        z.writestr(f"resources/{mod}_pkg/faultmanager/manager.py", "OLD CORE\n")
+        z.writestr(f"resources/{mod}_pkg/faultmanager/gone.py", "a module today's core no longer has\n")
+        z.writestr("resources/slavemodule.txt", mod)
+        z.writestr("resources/modelDescription.xml", "<old/>")
+        z.writestr("modelDescription.xml", "<old/>")
+    sc = tmp_path / "sc.fmu"
+    with zipfile.ZipFile(sc, "w") as z:
+        z.writestr("modelDescription.xml", "<today/>")
+    out = bench_fmu.old_packaging_today_core(old, sc, tmp_path / "x" / "FaultManager.fmu")
+    with zipfile.ZipFile(out) as z:
+        files = {n: z.read(n) for n in z.namelist()}
+    new = mod + "_today"
+    core = Path(faultmanager.__file__).parent
+    assert files[f"resources/{new}_pkg/faultmanager/manager.py"] == (core / "manager.py").read_bytes()
+    assert not any(n.endswith("gone.py") for n in files)
+    assert files["resources/slavemodule.txt"] == new.encode()
+    assert files[f"resources/{new}.py"] == f"from {new}_pkg.facade import Slave\n".encode()
+    assert files["binaries/linux64/FaultManager.so"] == b"\x7fELF" + mod.encode()  # binaries untouched
+    assert files["modelDescription.xml"] == files["resources/modelDescription.xml"] == b"<today/>"
+    assert not any("__pycache__" in n for n in files)

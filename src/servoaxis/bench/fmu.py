@@ -402,6 +402,41 @@ def build_old_fmu(work_dir, commit=OLD_COMMIT):
     return fmu
 
 
+def old_packaging_today_core(old_fmu, sc_fmu, out):
+    """``old_fmu`` (the build-environment packaging of :func:`build_old_fmu`) carrying today's core
+    and the interface of ``sc_fmu``: the round trip of the old packaging with the same work per step
+    as the self-contained FMU, so that their ratio is the packaging's alone (the old FMU's own core
+    does less per sample). Its private module is renamed (one process imports both old FMUs, and
+    Python's module cache would hand the second the first one's package). Returns ``out``."""
+    import re
+    import zipfile
+
+    import faultmanager
+
+    out = Path(out)
+    with zipfile.ZipFile(old_fmu) as z:
+        names = z.namelist()
+        files = {n: z.read(n) for n in names}
+    (module,) = {m.group(1) for n in names if (m := re.match(r"resources/(\w+)_pkg/", n))}
+    renamed = module + "_today"
+    with zipfile.ZipFile(sc_fmu) as z:
+        xml = z.read("modelDescription.xml")
+    core = Path(faultmanager.__file__).parent
+    core_prefix = f"resources/{module}_pkg/faultmanager/"
+    result = {n: b for n, b in files.items() if not n.startswith(core_prefix)}
+    for f in sorted(core.rglob("*")):
+        if f.is_file() and "__pycache__" not in f.parts:
+            result[core_prefix + f.relative_to(core).as_posix()] = f.read_bytes()
+    result["modelDescription.xml"] = result["resources/modelDescription.xml"] = xml
+    out.parent.mkdir(parents=True, exist_ok=True)
+    with zipfile.ZipFile(out, "w", zipfile.ZIP_DEFLATED) as z:
+        for n, b in result.items():
+            if n.startswith("resources/") and not n.startswith(core_prefix) and not n.endswith(".xml"):
+                b = b.replace(module.encode(), renamed.encode())
+            z.writestr(n.replace(module, renamed), b)
+    return out
+
+
 def compile_c_host(exe, src=None, flags=(), libs=(), cc=None):
     """Compile a plain C FMU host (default: fmus/pyruntime/fmu_c_host.c) into ``exe``; returns it.
 

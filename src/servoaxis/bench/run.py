@@ -194,6 +194,7 @@ def selfcontained_vs_old(out, fm_path, sensors, rows, repeats, record, figures):
     work = BUILD_DIR / "bench"
     work.mkdir(parents=True, exist_ok=True)
     old = bench_fmu.build_old_fmu(work / "old")
+    old_today = bench_fmu.old_packaging_today_core(old, fm_path, work / "old_today" / "FaultManager.fmu")
     floor = bench_fmu.build_interface_floor(out / "floor")
     ins = bench_fmu.INPUTS
     record(
@@ -205,7 +206,7 @@ def selfcontained_vs_old(out, fm_path, sensors, rows, repeats, record, figures):
         "MB",
         f"build-environment FaultManager.fmu ({bench_fmu.OLD_COMMIT}), file size (needs the .venv beside it)",
     )
-    keys = ("sc_cold_c", "old_cold_c", "sc_cold_py", "old_cold_py", "sc_rt", "old_rt", "core", "floor")
+    keys = ("sc_cold_c", "old_cold_c", "sc_cold_py", "old_cold_py", "sc_rt", "old_rt", "old_today_rt", "core", "floor")
     series = {k: [] for k in keys}
     for _ in range(repeats):
         series["sc_cold_c"].append(bench_fmu.cold_instantiate_ms(fm_path, "c", work))
@@ -214,6 +215,7 @@ def selfcontained_vs_old(out, fm_path, sensors, rows, repeats, record, figures):
         series["old_cold_py"].append(bench_fmu.cold_instantiate_ms(old, "python", work))
         series["sc_rt"].append(bench_fmu.round_trip(fm_path, ins, rows, "raw"))
         series["old_rt"].append(bench_fmu.round_trip(old, ins, rows, "raw"))
+        series["old_today_rt"].append(bench_fmu.round_trip(old_today, ins, rows, "raw"))
         series["core"].append(core_step_us(sensors))
         series["floor"].append(bench_fmu.round_trip(floor, ins, rows, "raw"))
     m = {k: statistics.median(v) for k, v in series.items()}
@@ -224,12 +226,19 @@ def selfcontained_vs_old(out, fm_path, sensors, rows, repeats, record, figures):
         "old_cold_py": ("ms", "old FMU: the same"),
         "sc_rt": ("us", "self-contained FMU round trip: set 7 + doStep + get all outputs, raw ctypes"),
         "old_rt": ("us", "old FMU round trip, the same calls"),
+        "old_today_rt": ("us", "old FMU's packaging carrying today's core and interface, the same calls"),
         "core": ("us", "the core's Manager.step, called directly"),
         "floor": ("us", "floor: FaultManager's interface, inputs copied to outputs, same packaging, same calls"),
     }
     for k, (unit, text) in what.items():
         record(f"{k}_{unit}", m[k], unit, text, series[k])
     record("sc_rt_over_old_rt", m["sc_rt"] / m["old_rt"], "x", "self-contained / old round trip (target <= 1.10)")
+    record(
+        "sc_rt_over_old_today_rt",
+        m["sc_rt"] / m["old_today_rt"],
+        "x",
+        "self-contained / old packaging with today's core: the packaging's share of sc_rt_over_old_rt",
+    )
     record(
         "sc_rt_layer_over_floor",
         (m["sc_rt"] - m["core"]) / m["floor"],
@@ -262,6 +271,7 @@ def selfcontained_vs_old(out, fm_path, sensors, rows, repeats, record, figures):
         ("cold instantiate, Python host [ms]", m["sc_cold_py"], m["old_cold_py"]),
         ("round trip per step [us]", m["sc_rt"], m["old_rt"]),
     ]
+    print(f"old packaging carrying today's core: round trip {m['old_today_rt']:.2f} us")
     print(f"\n{'':36s} {'self-contained':>15s} {'old (' + bench_fmu.OLD_COMMIT + ')':>15s}")
     for label, a, b in rows_:
         print(f"{label:36s} {a:15.2f} {b:15.2f}")
