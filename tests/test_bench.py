@@ -1,6 +1,7 @@
 """Smoke test of the benchmark functions with tiny sizes (not a timed test)."""
 
 import math
+import shutil
 from pathlib import Path
 
 import pytest
@@ -189,3 +190,17 @@ def test_old_packaging_today_core_swaps_the_core_and_renames_the_module(tmp_path
     assert files["binaries/linux64/FaultManager.so"] == b"\x7fELF" + mod.encode()  # binaries untouched
     assert files["modelDescription.xml"] == files["resources/modelDescription.xml"] == b"<today/>"
     assert not any("__pycache__" in n for n in files)
+
+
+def test_core_mode_instructions_checks_the_mode_it_counts():
+    rows = bench.core_mode_replay("healthy", 1.0)
+    with pytest.raises(RuntimeError, match="in mode healthy"):
+        bench_fmu.core_mode_instructions(rows, "switched", skip=500)
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(shutil.which("valgrind") is None, reason="valgrind not installed")
+def test_core_mode_instructions_counts_the_steps_after_the_pickled_state():
+    rows = bench.core_mode_replay("switched", 6.0)
+    n = bench_fmu.core_mode_instructions(rows, "switched", skip=5500, steps=200)
+    assert 5e4 < n < 5e6  # a Manager.step: tens to hundreds of thousands of instructions

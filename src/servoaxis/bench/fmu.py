@@ -531,10 +531,16 @@ def _ir_child():
 
     kind, steps, npy = sys.argv[1], int(sys.argv[2]), sys.argv[3]
     rows = [tuple(float(x) for x in r) for r in np.load(npy)][: max(steps, 1)]
-    if kind == "core":
+    if kind == "core" or kind.startswith("core_state:"):
+        import pickle
+
         from faultmanager import Manager, Params
 
-        step = Manager(Params()).step
+        if kind == "core":
+            step = Manager(Params()).step
+        else:  # a Manager pickled in the operating mode to count (core_mode_instructions)
+            with open(kind.partition(":")[2], "rb") as f:
+                step = pickle.load(f).step
         for r in rows[:steps]:
             step(*r)
         return
@@ -542,12 +548,38 @@ def _ir_child():
     replay(inst.raw(), rows[:steps])
 
 
+def core_mode_instructions(rows, mode, skip=8000, steps=2000, work_dir=None):
+    """Instructions per Manager.step in an operating mode (``servoaxis.bench.run.CORE_MODES``),
+    machine-independent: the Manager (u connected) replays ``rows`` (sensors and u) up to ``skip``,
+    must then be in ``mode``, and is pickled; :func:`instructions_per_step` counts the next ``steps``
+    samples from that state. None without valgrind."""
+    import pickle
+
+    from faultmanager import Manager, Params
+
+    m = Manager(Params(u_available=True))
+    for r in rows[:skip]:
+        m.step(*r)
+    now = "switched" if m.soft_sensor_active else ("detected" if m.fault_detected else "healthy")
+    if now != mode:
+        raise RuntimeError(f"core_mode_instructions: in mode {now} after {skip} samples, not {mode}")
+    d = Path(tempfile.mkdtemp(prefix="ir_mode_", dir=work_dir))
+    try:
+        state = d / "manager.pkl"
+        state.write_bytes(pickle.dumps(m))
+        return instructions_per_step(f"core_state:{state}", rows[skip:], steps=steps, work_dir=d)
+    finally:
+        shutil.rmtree(d, ignore_errors=True)
+
+
 def instructions_per_step(kind, sensors, steps=2000, work_dir=None):
     """Instructions per step executed by this process's CPU (valgrind's callgrind: the same count
-    on a loaded machine as on an idle one), of ``kind``: "core" (Manager.step called directly) or
+    on a loaded machine as on an idle one), of ``kind``: "core" (Manager.step called directly),
+    "core_state:<pickle>" (a pickled Manager's step, :func:`core_mode_instructions`) or
     the path of an FMU (set inputs + doStep + get all outputs, raw calls). Two runs, of 200 and
     200 + ``steps`` steps: their difference is the steps' alone (set-up, warm-up and exit
     subtracted). None if valgrind is not installed."""
+    import os
     import re
     import subprocess
     import sys
@@ -579,6 +611,7 @@ def instructions_per_step(kind, sensors, steps=2000, work_dir=None):
                 check=True,
                 capture_output=True,
                 timeout=1800,
+                env={**os.environ, "PYTHONHASHSEED": "0"},  # set and dict order: the same count every time
             )
             m = re.search(rb"^summary:\s+(\d+)", out.read_bytes(), re.M)
             totals.append(int(m.group(1)))

@@ -536,12 +536,25 @@ def run_bench(out, quick=False, fmu_dir=None):
 
 
 def core_modes(record, figures, stop_time, fmu_dir):
-    """The core per operating mode over a ``stop_time`` replay, and its growth (last / first minute)."""
+    """The core per operating mode over a ``stop_time`` replay, and its growth (last / first minute);
+    the healthy and switched modes also in instructions (callgrind, if installed)."""
+    from .fmu import core_mode_instructions
+
+    ir = {}
     for mode in CORE_MODES:
         rows = core_mode_replay(mode, stop_time, fmu_dir)
         med, first, last = core_mode_us(rows, mode)
         record(f"core_{mode}_us", med, "us", f"Manager.step while {mode} ({stop_time:g} s replay, u connected)")
         record(f"core_{mode}_growth", last / first, "x", f"{mode}: median of the last minute / the first")
+        if mode in ("healthy", "switched"):
+            ir[mode] = core_mode_instructions(rows, mode)
+    if None not in ir.values():
+        record(
+            "core_switched_over_healthy_instructions",
+            ir["switched"] / ir["healthy"],
+            "x",
+            f"the same in instructions (callgrind; {ir['switched'] / 1e3:.0f} k against {ir['healthy'] / 1e3:.0f} k)",
+        )
     record(
         "core_detected_over_healthy",
         figures["core_detected_us"]["value"] / figures["core_healthy_us"]["value"],
