@@ -3,7 +3,16 @@
 import pytest
 
 from faultmanager.after_switch import AfterSwitch
-from faultmanager.drift_bound import GATE, EndStops, Uncertainty, accept, contact, spread, start_sigma
+from faultmanager.drift_bound import (
+    GATE,
+    EndStops,
+    Uncertainty,
+    accept,
+    contact,
+    spread,
+    start_sigma,
+    unknown_sigma,
+)
 from faultmanager.params import Params
 from faultmanager.velocity_models import ALL
 
@@ -72,3 +81,14 @@ def test_a_held_contact_the_estimate_contradicts_leaves_the_soft_sensor_unhealth
     assert (y == 0.3) is healthy
     a._integrate([0.0] * 5, 0.0, ALL, 0)  # the contact ends: a contradiction is not forgotten
     assert a.soft_sensor_healthy is healthy
+    # an unhealthy soft sensor knows the position only within the stroke: 3 sigma spans it
+    assert (a.y_hat_sigma >= 0.3 / 3.0) is not healthy
+    assert a.sigma_model < 0.01  # the models' own sigma, which judges the next contact
+    if not healthy:
+        y_before = a.y_hat
+        assert a._integrate([0.0] * 5, 0.0, ALL, +1) == y_before  # still no contact y_hat believes in
+        assert abs(a.y_hat - 0.3) <= 3.0 * a.y_hat_sigma
+
+
+def test_unknown_sigma_covers_the_stroke():
+    assert 3.0 * unknown_sigma(0.3) == pytest.approx(0.3)

@@ -35,7 +35,7 @@ soft-sensor step.
 from collections.abc import Callable, Sequence
 
 from . import second_level
-from .drift_bound import SIGMA_CONTACT, EndStops, Uncertainty, accept, spread, start_sigma
+from .drift_bound import SIGMA_CONTACT, EndStops, Uncertainty, accept, spread, start_sigma, unknown_sigma
 from .force import ForceBalance
 from .parity import ParityBank
 from .rest import N_REST, RestModel, chambers_of, rest_increments
@@ -141,6 +141,7 @@ class AfterSwitch:
         self.soft_sensor_healthy = True
         self.contradicted = False  # a held end-stop contact y_hat contradicted (latched)
         self.y_hat_sigma = start_sigma(0.0, p.T_0)
+        self.sigma_model = self.y_hat_sigma  # the drift envelope's sigma, before "no healthy model" widens it
 
     # -- one sample ---------------------------------------------------------------------------
     def step(self, m: "Manager", y_V: float, y: float, detected: bool, switched: bool, y_hat: float) -> float:
@@ -203,6 +204,7 @@ class AfterSwitch:
         self.k_switch = self.k
         self.y_hat = y_hat
         self.sigma.reset(self.y_hat_sigma)
+        self.sigma_model = self.y_hat_sigma
         return y_hat
 
     def _models(self, d: int) -> frozenset[int]:
@@ -299,7 +301,9 @@ class AfterSwitch:
         for i in range(N_MODELS):
             pos[i] += dc[i]
         sig = self.sigma
-        y_stop = accept(at_stop, yh, self.y_hat_sigma, s) if at_stop else None
+        # the contact is judged by the models' own sigma: the stroke-wide one of an unhealthy soft
+        # sensor would accept any contact and move y_hat to a stop nothing vouches for
+        y_stop = accept(at_stop, yh, self.sigma_model, s) if at_stop else None
         if at_stop and y_stop is None:
             # the pressures hold the piston at a stop y_hat does not believe in: one of the two is
             # wrong, and neither can be trusted to steer the axis (a misdiagnosed second fault ran
@@ -313,7 +317,10 @@ class AfterSwitch:
                 pos[i] = 0.0
         self.y_hat = yh
         # (ALL iterates 0 ... 4 in order: pos itself is the same list)
-        self.y_hat_sigma = sig.step(d_F, self.p.T_0, spread(pos if models is ALL else [pos[i] for i in models]))
+        sigma = self.sigma_model = sig.step(d_F, self.p.T_0, spread(pos if models is ALL else [pos[i] for i in models]))
+        if not self.soft_sensor_healthy:  # nothing bounds y_hat but the stroke (drift_bound docstring)
+            sigma = max(sigma, unknown_sigma(s))
+        self.y_hat_sigma = sigma
         return yh
 
     # -- the second fault ---------------------------------------------------------------------

@@ -34,6 +34,12 @@ data/second_level.json: c_D = 0, c_t = 2e-5 m/s); :data:`C_D` and :data:`C_T` ar
 without that file. Measured coverage on other runs: docs/results/degraded.md. Before the switch sigma is that of eq.
 (13)'s start value: the sensor's noise and the velocity estimates' error over the last d
 samples, sqrt(sigma_y^2 + (k_v T_0 sum |v_hat|)^2).
+
+**No healthy model** (``soft_sensor_healthy`` false: no model left, a second fault that stays
+unknown, a held contact y_hat contradicts): nothing bounds the error but the stroke, so sigma is at
+least :func:`unknown_sigma` = stroke / 3, whose 3 sigma covers any y_hat in [0, stroke] (the value a
+host that gates on y_hat_sigma needs; a sigma of the drift envelope claimed 0.1-1 mm there while
+y_hat ran up to 300 mm off, docs/results/degraded.md).
 """
 
 from collections.abc import Sequence
@@ -129,6 +135,11 @@ def start_sigma(v_abs_sum: float, T_0: float) -> float:
     """sigma of eq. (13)'s start value: sqrt(sigma_y^2 + (k_v T_0 sum |v_hat|)^2) over the last d samples."""
     e = K_V * T_0 * v_abs_sum
     return sqrt(SIGMA_Y * SIGMA_Y + e * e)
+
+
+def unknown_sigma(stroke: float) -> float:
+    """sigma of a position known only to lie in [0, stroke]: 3 sigma spans the stroke."""
+    return stroke / 3.0
 
 
 def spread(x: Sequence[float]) -> float:
