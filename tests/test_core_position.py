@@ -2,7 +2,18 @@
 
 import pytest
 
-from faultmanager.position import DRIFT, GROSS, SCALE, STEP, FitMonitor, PositionEvidence, kind, may_switch
+from faultmanager.position import (
+    D_GROSS,
+    DRIFT,
+    GROSS,
+    SCALE,
+    STEP,
+    FitMonitor,
+    PositionEvidence,
+    dead_reading,
+    kind,
+    may_switch,
+)
 
 
 def _evidence(*samples):
@@ -77,3 +88,24 @@ def test_fit_needs_a_quiet_stretch_with_motion():
     assert [f.update(True, True, 0.004) for _ in range(3)] == [False, False, True]
     f = FitMonitor(2, 0.0)
     assert not f.update(False, True, 0.1) and not f.update(False, True, 0.1)  # outside: no evidence
+
+
+@pytest.mark.parametrize(
+    "n_frozen, travel, vouched, dead",
+    [
+        (50, [3e-3] * 5, True, True),  # frozen over the window while every model moved 3 mm
+        (50, [-2.5e-3] * 5, True, True),  # either way
+        (49, [3e-3] * 5, True, False),  # not yet the whole window
+        (50, [3e-3, 3e-3, 3e-3, 3e-3, 1e-3], True, False),  # one model saw too little travel
+        (50, [3e-3, 3e-3, -3e-3, 3e-3, 3e-3], True, False),  # the models disagree on the direction
+        (50, [1e-4] * 5, True, False),  # at rest (a quantized healthy y repeats there)
+        (500, [3e-3] * 5, False, False),  # the spool sensor not vouched for: a y_V offset moves the models
+    ],
+)
+def test_a_reading_is_dead_when_it_froze_while_every_model_travelled(n_frozen, travel, vouched, dead):
+    assert dead_reading(n_frozen, 50, travel, vouched) is dead
+
+
+def test_dead_reading_needs_the_gross_travel():
+    assert dead_reading(50, 50, [D_GROSS] * 5, True)
+    assert not dead_reading(50, 50, [0.99 * D_GROSS] * 5, True)

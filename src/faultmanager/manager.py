@@ -93,6 +93,7 @@ class Manager:
         self._since_unphysical = 1 << 30  # samples since a chamber was below the fit's pressures (step test)
         self._y_prev: float | None = None
         self._y_frozen = 0  # samples the reading of y has repeated exactly (a stuck sensor)
+        self._y_dead = False  # this sample: y frozen while the models travel (position.dead_reading)
         self._k = 0
         self._n_startup = int(round(p.t_startup / p.T_0))
         # the long window is evaluated once it no longer reaches into the start transient
@@ -264,6 +265,11 @@ class Manager:
         self.symptom_V = sym_V
         if sym_V and invalid_class is None and k >= self._n_startup:
             return "y_V_offset_pos" if sym_V > 0 else "y_V_offset_neg"
+        self._y_dead = k >= self._n_startup and position.dead_reading(
+            self._y_frozen, self.parity.W, self.parity.sums, not sym_V
+        )
+        if invalid_class is None and self._y_dead and not self.soft.active:
+            return "y_invalid"  # stuck: dead like a lost reading (position.dead_reading)
         return invalid_class
 
     def _estimate(self, detected: bool, p_S: float, p_A: float, p_B: float, y_V: float, y: float, k: int) -> None:
@@ -292,7 +298,9 @@ class Manager:
         inputs_ok = not any(inv[i] for i in _SOFT_INPUTS) and not (self.spool is not None and self.symptom_V)
         return position.may_switch(
             position.kind(ev.sign, ev.rho_max, ev.step),
-            fault_class == _Y_INVALID,
+            # a reading found dead after a position class was latched (its offset-like start)
+            # is as gone as an invalid one
+            fault_class == _Y_INVALID or self._y_dead,
             self.fit.fits,
             valid,
             self.spool is not None,

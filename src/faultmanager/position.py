@@ -91,6 +91,27 @@ def kind(sign: dict[int, int], rho_max: float, step: bool, rho_gross: float = RH
     return None
 
 
+def dead_reading(n_frozen: int, W: int, travel: "list[float]", spool_vouched: bool) -> bool:
+    """Whether the reading of y is dead without any model fit: it repeated exactly for the window's
+    W samples (``n_frozen``; a live sensor shows its noise) while every one of the five models
+    travelled at least D_GROSS the same way in that window (``travel``: their signed travels; a
+    piston at rest or held at an end stop gives the models no flow). ``spool_vouched``: the spool
+    residual vouches for y_V (u connected, no symptom): an offset of y_V makes the models travel
+    while the piston rests, where a quantized healthy y repeats its reading.
+
+    A stuck y is then ``y_invalid`` like a lost one, also where the model does not vouch for the
+    residuals (outside the envelope, cold oil before the fit): there the GROSS rule waits for
+    ``valid`` and ``fits`` while the loop drives the axis on the frozen reading (77-163 mm RMS off
+    in 15 of 20 operating states, docs/results/envelope.md)."""
+    if n_frozen < W or not spool_vouched:
+        return False
+    if travel[0] >= D_GROSS:
+        return all(t >= D_GROSS for t in travel)
+    if travel[0] <= -D_GROSS:
+        return all(t <= -D_GROSS for t in travel)
+    return False
+
+
 def may_switch(
     evidence: str | None,
     invalid_y: bool,
