@@ -263,11 +263,12 @@ class Manager:
         sym_V = sp.update(y_V, u)
         self.r_V = sp.r
         self.symptom_V = sym_V
-        if sym_V and invalid_class is None and k >= self._n_startup:
-            return "y_V_offset_pos" if sym_V > 0 else "y_V_offset_neg"
+        # this sample's, before any return: _may_switch reads it too
         self._y_dead = k >= self._n_startup and position.dead_reading(
             self._y_frozen, self.parity.W, self.parity.sums, not sym_V
         )
+        if sym_V and invalid_class is None and k >= self._n_startup:
+            return "y_V_offset_pos" if sym_V > 0 else "y_V_offset_neg"
         if invalid_class is None and self._y_dead and not self.soft.active:
             return "y_invalid"  # stuck: dead like a lost reading (position.dead_reading)
         return invalid_class
