@@ -548,6 +548,12 @@ def _ir_child():
     replay(inst.raw(), rows[:steps])
 
 
+def mode_of(m):
+    """The operating mode of the Manager ``m`` after its last step (``servoaxis.bench.run.CORE_MODES``):
+    switched once the soft sensor drives y_C, detected while a fault is, else healthy."""
+    return "switched" if m.soft_sensor_active else ("detected" if m.fault_detected else "healthy")
+
+
 def core_mode_instructions(rows, mode, skip=8000, steps=2000, work_dir=None):
     """Instructions per Manager.step in an operating mode (``servoaxis.bench.run.CORE_MODES``),
     machine-independent: the Manager (u connected) replays ``rows`` (sensors and u) up to ``skip``,
@@ -560,7 +566,7 @@ def core_mode_instructions(rows, mode, skip=8000, steps=2000, work_dir=None):
     m = Manager(Params(u_available=True))
     for r in rows[:skip]:
         m.step(*r)
-    now = "switched" if m.soft_sensor_active else ("detected" if m.fault_detected else "healthy")
+    now = mode_of(m)
     if now != mode:
         raise RuntimeError(f"core_mode_instructions: in mode {now} after {skip} samples, not {mode}")
     d = Path(tempfile.mkdtemp(prefix="ir_mode_", dir=work_dir))

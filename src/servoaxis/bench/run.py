@@ -93,6 +93,8 @@ def core_mode_us(rows, mode, minute=60000):
     detected: detected, not switched; switched: after the switch)."""
     from faultmanager import Manager, Params
 
+    from .fmu import mode_of
+
     m = Manager(Params(u_available=True))
     step, clock = m.step, time.perf_counter
     times = []
@@ -100,8 +102,7 @@ def core_mode_us(rows, mode, minute=60000):
         t0 = clock()
         step(*row)
         t1 = clock()
-        now = "switched" if m.soft_sensor_active else ("detected" if m.fault_detected else "healthy")
-        if now == mode:
+        if mode_of(m) == mode:
             times.append(t1 - t0)
     if len(times) < 1000:
         raise RuntimeError(f"core_mode_us: only {len(times)} samples in mode {mode}")
