@@ -183,6 +183,30 @@ def test_the_fmu_carries_its_interpreter_and_nothing_of_the_build_machine(fmu):
     assert found == set()
 
 
+def test_every_module_of_the_private_package_has_its_checked_pyc(fmu):
+    # the bundled interpreter writes no bytecode: without these, every instance compiles the
+    # package again; checked-hash, so an edited source is compiled rather than trusted
+    import importlib.util
+    import marshal
+    import sys
+
+    tag = sys.implementation.cache_tag
+    with zipfile.ZipFile(fmu) as z:
+        names = set(z.namelist())
+        info = json.loads(z.read("resources/build_info.json"))
+        sources = [n for n in names if n.startswith(f"resources/{info['package']}/") and n.endswith(".py")]
+        assert len(sources) > 20
+        for src in sources:
+            folder, _, name = src.rpartition("/")
+            data = z.read(f"{folder}/__pycache__/{name[:-3]}.{tag}.pyc")
+            assert data[:4] == importlib.util.MAGIC_NUMBER
+            assert int.from_bytes(data[4:8], "little") == 0b11
+            assert data[8:16] == importlib.util.source_hash(z.read(src))
+            assert marshal.loads(data[16:]).co_filename == src
+        pycs = {n for n in names if n.endswith(".pyc")}
+        assert len(pycs) == len(sources)
+
+
 def test_shim_declares_every_library_it_links(fmu, tmp_path):
     import shutil
     import subprocess

@@ -9,7 +9,8 @@ The FMU (FMI 2.0 Co-Simulation, linux64) is self-contained:
   whole FMI 2.0 CS API, calling the facade through CPython's stable ABI;
 * ``resources/<Model>_<hash>_pkg/`` - the private package: the generic facade
   ``xmlslave.py``, the model's facade, the core, and ``_interface.py`` (the variables of the
-  modelDescription, generated here from the XML);
+  modelDescription, generated here from the XML), each with its checked-hash pyc for the
+  carried interpreter (:func:`.pyruntime.package_pycs`);
 * ``resources/python/`` - the interpreter it carries (:mod:`.pyruntime`): a stripped
   libpython, the standard library it imports (a zip) and those of lib-dynload;
 * ``resources/pyfmu.cfg`` (package, facade class, interpreter files, all relative) and
@@ -195,6 +196,7 @@ def build_python_fmu(
     }
     for k, v in {**facade, **pkg_files}.items():
         entries[f"{res}/{package}/{k}"] = v
+    entries.update(pyruntime.package_pycs({k: v for k, v in entries.items() if k.startswith(f"{res}/{package}/")}))
     # copies of the modelDescription: the facade reads the GUID from resources/ (placeholder for the trace)
     entries[f"{res}/modelDescription.xml"] = xml.encode()
 

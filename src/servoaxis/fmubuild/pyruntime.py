@@ -208,6 +208,33 @@ def _pyc(source_path, arcname):
     return bytes(data)
 
 
+def package_pycs(sources):
+    """{arcname of its pyc: bytes} for the modules of ``sources`` ({arcname: source bytes}):
+    checked-hash pycs for the interpreter the FMU carries (this one), in ``__pycache__/``.
+
+    The bundled interpreter writes no bytecode (the FMU's folder may be read-only), so without
+    these every instance compiled the whole package again (~45 ms of a cold instantiation).
+    Checked-hash: the import system compares the source's hash, so an edited source is compiled
+    rather than trusted. Compiled with the arcname as file name (no build path in the FMU); the
+    import system puts the extracted path in its place. A host of another Python version
+    ignores them (its cache tag differs)."""
+    tag = sys.implementation.cache_tag
+    out = {}
+    for arc, src in sorted(sources.items()):
+        if not arc.endswith(".py"):
+            continue
+        folder, _, name = arc.rpartition("/")
+        code = compile(src, arc, "exec", dont_inherit=True, optimize=0)
+        data = bytearray(importlib.util.MAGIC_NUMBER)
+        data += (0b11).to_bytes(4, "little")  # flags: hash-based, checked
+        data += importlib.util.source_hash(src)
+        data += marshal.dumps(code)
+        out[f"{folder}/__pycache__/{name[:-3]}.{tag}.pyc" if folder else f"__pycache__/{name[:-3]}.{tag}.pyc"] = bytes(
+            data
+        )
+    return out
+
+
 def stdlib_zip(py_files):
     buf = io.BytesIO()
     with zipfile.ZipFile(buf, "w", zipfile.ZIP_STORED) as z:
