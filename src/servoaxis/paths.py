@@ -5,10 +5,9 @@ file. The root is the checkout this package was installed from (editable
 install, ``src/servoaxis/paths.py`` -> two levels up), or ``$SERVOAXIS_ROOT``.
 """
 
+import importlib.util
 import os
 from pathlib import Path
-
-import faultmanager
 
 ROOT = Path(os.environ.get("SERVOAXIS_ROOT") or Path(__file__).resolve().parents[2])
 
@@ -23,7 +22,9 @@ BUILD_DIR = ROOT / "build"
 FMU_DIR = Path(os.environ.get("SERVOAXIS_FMU_DIR") or BUILD_DIR / "fmus")
 
 #: the fault-management core and the data it ships (commissioning, symptom table)
-CORE_DIR = Path(faultmanager.__file__).resolve().parent
+# found, not imported: a campaign worker running the FMU never loads the core of this checkout
+# (~60 ms of every worker's start)
+CORE_DIR = Path(importlib.util.find_spec("faultmanager").origin).resolve().parent
 CORE_DATA = CORE_DIR / "data"
 
 SCENARIOS = ROOT / "scenarios"
