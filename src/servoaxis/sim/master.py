@@ -27,33 +27,29 @@ import atexit
 import ctypes
 import functools
 import math
-import shutil
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from fmpy import extract, read_model_description
+from fmpy import read_model_description
 from fmpy.fmi2 import FMU2Slave
 
 from faultmanager.classes import SENSORS
 
 from ..paths import FMU_DIR
-from . import loads, trajectories
+from . import extraction, loads, trajectories
 
 _extracted = {}
 
 
 def _unzip(path):
-    """Extract an FMU once per process (campaign workers run many simulations)."""
+    """An FMU unzipped (shared by all processes, :mod:`.extraction`) and its model description,
+    read once per process (campaign workers run many simulations)."""
     path = Path(path).resolve()
     key = (str(path), path.stat().st_mtime_ns)
     if key not in _extracted:
-        unzipdir = extract(str(path), tempfile.mkdtemp(prefix=path.stem + "_"))
-        # Every campaign worker extracts each FMU once; without this, a day of
-        # campaigns leaves gigabytes of copies in /tmp.
-        atexit.register(shutil.rmtree, unzipdir, ignore_errors=True)
-        _extracted[key] = (unzipdir, read_model_description(str(path)))
+        # one extraction per FMU content for all workers and campaigns (extraction.py)
+        _extracted[key] = (str(extraction.unzipped(path)), read_model_description(str(path)))
     return _extracted[key]
 
 
