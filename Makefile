@@ -11,7 +11,7 @@ FMU_SOURCES := $(shell find fmus src/faultmanager src/servoaxis/fmubuild -type f
 FMUSIM_SH := $(wildcard ../shared/tools/fmusim/build.sh)
 TOOLS := $(if $(FMUSIM_SH),build/tools/fmusim)
 
-.PHONY: all venv fmus tools demo test test-fast lint bench clean
+.PHONY: all venv bytecode fmus tools demo test test-fast lint bench clean
 
 all: fmus
 
@@ -24,6 +24,12 @@ $(STAMP): pyproject.toml requirements.lock
 	touch $(STAMP)
 
 venv: $(STAMP)
+
+# the project's bytecode, written once: an editable install compiles nothing, and where
+# PYTHONDONTWRITEBYTECODE is set (this CI machine) every process - each campaign worker among
+# them - compiled the sources again (~0.1 s of a worker's start); up-to-date files are skipped
+bytecode: $(STAMP)
+	$(PY) -m compileall -q src
 
 build/fmus/.stamp: $(STAMP) $(FMU_SOURCES)
 	$(PY) build_fmu.py --out build/fmus
@@ -39,11 +45,11 @@ tools: $(TOOLS)
 demo: fmus
 	$(VENV)/bin/servoaxis demo --out out/demo
 
-test: fmus tools
+test: fmus tools bytecode
 	$(PY) -m pytest -q
 
 # the quick tests only (under a minute): no campaigns, long closed loops, builds or installs
-test-fast: fmus
+test-fast: fmus bytecode
 	$(PY) -m pytest -q -m "not slow"
 
 # the guardrails, first in CI: lint and format (ruff, with a complexity cap), types (mypy, strict on
@@ -53,7 +59,7 @@ lint: venv
 	$(VENV)/bin/ruff format --check src tests fmus campaigns build_fmu.py
 	$(VENV)/bin/mypy
 
-bench: fmus
+bench: fmus bytecode
 	$(VENV)/bin/servoaxis bench --out out/bench
 
 clean:
