@@ -3,7 +3,18 @@
 import numpy as np
 import pytest
 
-from faultmanager.envelope import N_BINS, P_MARGIN, Envelope, Validity, edge_drops, opening_bin, record, widen
+from faultmanager.envelope import (
+    END_ZONE,
+    N_BINS,
+    P_MARGIN,
+    Envelope,
+    Validity,
+    at_end,
+    edge_drops,
+    opening_bin,
+    record,
+    widen,
+)
 from faultmanager.regimes import RegimeTracker, opening_class, window_regimes
 
 A_A, A_B, YMAX, YMIN = 1.9635e-3, 1.1592e-3, 1e-3, 2e-5
@@ -89,3 +100,31 @@ def test_the_manager_holds_validity_over_every_sample_a_window_reads():
     v = m.validity
     v.update(False)
     assert [v.update(True) for _ in range(hold)] == [False] * (hold - 1) + [True]
+
+
+def test_no_model_holds_at_an_end_stop():
+    assert at_end(0.0, 0.3) and at_end(END_ZONE, 0.3) and at_end(0.3 - END_ZONE, 0.3) and at_end(0.31, 0.3)
+    assert not at_end(END_ZONE + 1e-6, 0.3) and not at_end(0.3 - END_ZONE - 1e-6, 0.3) and not at_end(0.15, 0.3)
+
+
+@pytest.mark.slow
+def test_an_impact_at_the_extended_stop_is_no_fault(fmu_paths):
+    """A full-stroke cycle into both stops, fault-free (20 degC, 30 mm/s, seed 501): the impact at
+    the extended stop at 5.5 s bounced the piston, r_1 showed a symptom for 2 samples before the
+    envelope's pressures fell out of range, and the detection latched for the rest of the run
+    (docs/results/envelope.md, "End-stop impacts")."""
+    from servoaxis.sim.master import Scenario, simulate
+
+    sc = Scenario.from_dict(
+        {
+            "stop_time": 7.0,
+            "T_0": 1e-3,
+            "trajectory": {"kind": "trapezoid", "offset": 0.15, "amplitude": 0.156, "speed": 0.03, "dwell": 2.0},
+            "use_fault_manager": "core",
+            "plant": {"noise_seed": 501, "T_P_start": 273.15 + 20.0},
+        }
+    )
+    r = simulate(sc, fmu_dir=fmu_paths["HydraulicServoAxis"].parent)
+    assert r["y_true"].max() > 0.2999  # the piston did reach the stop
+    assert not (r["fault_detected"] > 0.5).any()
+    assert not (r["model_valid"][r["y_true"] > 0.3 - 1e-4] > 0.5).any()

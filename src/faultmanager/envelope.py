@@ -24,6 +24,12 @@ by ``servoaxis commission``) holds, for the region covered:
   dominates the compressibility and an overrunning load cavitates the chamber, where
   no flow balance holds (the commissioning leaves such windows out of the fit).
 
+Beyond the recordings, and whatever they covered: no sample with the piston within
+:data:`END_ZONE` of an end stop is inside (:func:`at_end`). No model has the stop's force: an impact
+decelerates the piston within a few samples and bounces it, a shock the flow balance reads as a
+fault (an impact at 20-30 mm/s latched a detection in 2 of 50 fault-free full-stroke cycles,
+docs/results/envelope.md, "End-stop impacts"), and a held contact is no operating point of the fit.
+
 A sample is *inside* when each of its features lies within its range widened
 by the margins of :func:`widen`; but the lowest chamber pressure (the fit's own
 exclusion limit) and the temperature: at most ``T_COLD_MARGIN`` below the coldest
@@ -140,6 +146,17 @@ class Envelope:
             return False
         d_in, d_out = (p_S - p_A, p_B) if y_V > 0.0 else (p_S - p_B, p_A)
         return cell[0] <= d_in <= cell[1] and cell[2] <= d_out <= cell[3] and D <= cell[4]
+
+
+#: the band at each end of the stroke where no model holds [m]: the stop's position tolerance (the
+#: sensor's zero and the cylinder's stroke, ~1 mm) and the approach of the last samples before the
+#: impact (0.5 mm at 0.5 m/s over one ms)
+END_ZONE = 2e-3
+
+
+def at_end(y: float, stroke: float, zone: float = END_ZONE) -> bool:
+    """Whether the piston position ``y`` lies within ``zone`` of an end stop (0 or ``stroke``)."""
+    return y <= zone or y >= stroke - zone
 
 
 class Validity:

@@ -30,7 +30,7 @@ bit-identically (the FMU's get/set FMU state relies on this).
 from . import commissioning, position, tables
 from .after_switch import AfterSwitch
 from .classes import CLASSES, INDEX, POSITION_SENSOR_CLASSES, SUSPECT_CLASS
-from .envelope import Envelope, Validity
+from .envelope import Envelope, Validity, at_end
 from .estimator import ValveEstimator
 from .fuzzy import Diagnoser
 from .model import ssqrt
@@ -201,7 +201,8 @@ class Manager:
         pb = self.parity
         # after the switch y has failed: the models' chamber volumes V_0 + A y (and their output-error
         # window) take the soft sensor's position of the last sample, not the faulty reading
-        r = pb.step(p_S, p_P, p_A, p_B, T_P, y_V, self.y_hat if self.soft_sensor_active else y)
+        y_m = self.y_hat if self.soft_sensor_active else y
+        r = pb.step(p_S, p_P, p_A, p_B, T_P, y_V, y_m)
         direct = self._direct_class(invalid_class, y_V, u, k)
         # start-up: the plant starts out of equilibrium (pressures not balanced); the
         # residuals are evaluated once their window no longer reaches into that transient
@@ -210,6 +211,8 @@ class Manager:
         env = self.envelope
         # pb.step has set T_f (None only before the first sample)
         inside = env.inside(p_S, p_A, p_B, pb.T_f, y_V, pb.D) if env is not None else True  # type: ignore[arg-type]
+        if at_end(y_m, self.params.stroke):  # no model has the stop's force (envelope docstring)
+            inside = False
         env_valid = self.validity.update(inside)
         valid = env_valid and self.fit.fits
         step_ok = self._step_test(p_A, p_B)
