@@ -211,7 +211,9 @@ class Manager:
         env = self.envelope
         # pb.step has set T_f (None only before the first sample)
         inside = env.inside(p_S, p_A, p_B, pb.T_f, y_V, pb.D) if env is not None else True  # type: ignore[arg-type]
-        if at_end(y_m, self.params.stroke):  # no model has the stop's force (envelope docstring)
+        # no model has the stop's force (envelope docstring); not before the start-up's end, where a
+        # host's placeholder 0.0 is no position (as for the invalid sensors, _direct_class)
+        if k >= self._n_startup and at_end(y_m, self.params.stroke):
             inside = False
         env_valid = self.validity.update(inside)
         valid = env_valid and self.fit.fits
