@@ -48,7 +48,7 @@ def test_end_stops_need_the_contact_held():
 
 
 def test_uncertainty_grows_with_travel_and_time_and_resets():
-    u = Uncertainty(c_D=1e-3, c_t=1e-4)
+    u = Uncertainty(c_D=1e-3, c_t=1e-4, c_Y=0.0)
     u.reset(1e-5)
     s = 0.0
     for _ in range(1000):
@@ -59,6 +59,16 @@ def test_uncertainty_grows_with_travel_and_time_and_resets():
     assert u.step(0.0, 0.0, 0.0) == pytest.approx(5e-5)
     u.add(1.2e-4)
     assert u.step(0.0, 0.0, 0.0) == pytest.approx(1.3e-4)
+
+
+def test_the_gain_term_follows_the_net_displacement():
+    # eps Y: 0.1 m out gives 1e-3 at c_Y = 1e-2, the way back takes it back; travel and time do not
+    u = Uncertainty(c_D=0.0, c_t=0.0, c_Y=1e-2)
+    u.reset(0.0)
+    out = [u.step(1e-4, 1e-3, 0.0) for _ in range(1000)]
+    back = [u.step(-1e-4, 1e-3, 0.0) for _ in range(1000)]
+    assert out[-1] == pytest.approx(1e-3) and back[-1] == pytest.approx(0.0, abs=1e-12)
+    assert max(back) <= out[-1]
 
 
 def test_start_sigma_and_spread():

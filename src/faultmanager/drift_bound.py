@@ -23,14 +23,18 @@ uncertainty to :data:`SIGMA_CONTACT` (the stop's compliance under the supply for
 **Uncertainty** (:class:`Uncertainty`). 1-sigma of y_hat, a calibrated envelope of the
 error since the last reference (the switch, an end-stop contact):
 
-    sigma(k) = sqrt(sigma_0^2 + (c_D D(k) + c_t t(k))^2 + s(k)^2),
+    sigma(k) = sqrt(sigma_0^2 + (c_D D(k) + c_t t(k) + c_Y |Y(k)|)^2 + s(k)^2),
 
-D the fused model's travel since the reference, t the time since it, s the spread (standard
-deviation) of the healthy models' integrated positions since it: the models disagree as
-they drift apart, a live sign of model error that the calibrated terms cannot see (a second
-fault before it is isolated). c_D and c_t: the pair with the least mean sigma among those for which
-3 sigma covers 99.5 % of the error of training runs (``servoaxis drift-envelope``, written into
-data/second_level.json: c_D = 0, c_t = 2e-5 m/s); :data:`C_D` and :data:`C_T` are the defaults
+D the fused model's travel since the reference, t the time since it, Y its net displacement
+since it (signed sum of the increments), s the spread (standard deviation) of the healthy
+models' integrated positions since it: the models disagree as they drift apart, a live sign of
+model error that the calibrated terms cannot see (a second fault before it is isolated).
+c_Y is the models' gain error: a velocity (1 + eps) v integrates to an error eps Y, which a
+return stroke takes back, so it is bounded by eps times the stroke where the travel term would
+grow without bound. c_D, c_t and c_Y: the set with the least mean sigma among those for which
+3 sigma covers 99.5 % of the error of every training run (``servoaxis drift-envelope``, written
+into data/second_level.json: c_D = 0, c_t = 2e-5 m/s, c_Y = 0 from 15 runs of 610 s, a full-stroke
+cycle into both stops among them); :data:`C_D`, :data:`C_T` and :data:`C_Y` are the defaults
 without that file. Measured coverage on other runs: docs/results/degraded.md. Before the switch sigma is that of eq.
 (13)'s start value: the sensor's noise and the velocity estimates' error over the last d
 samples, sqrt(sigma_y^2 + (k_v T_0 sum |v_hat|)^2).
@@ -56,6 +60,8 @@ K_V = 0.02
 #: envelope of the drift, per metre of model travel and per second: defaults, not calibrated (module docstring)
 C_D = 2e-4
 C_T = 5e-6
+#: ... and per metre of net displacement (a 1 % gain error of the models)
+C_Y = 1e-2
 
 
 def contact(
@@ -109,9 +115,10 @@ class EndStops:
 class Uncertainty:
     """sigma of y_hat after the switch (module docstring)."""
 
-    def __init__(self, c_D: float = C_D, c_t: float = C_T) -> None:
+    def __init__(self, c_D: float = C_D, c_t: float = C_T, c_Y: float = C_Y) -> None:
         self.c_D = float(c_D)
         self.c_t = float(c_t)
+        self.c_Y = float(c_Y)
         self.reset(0.0)
 
     def reset(self, sigma_0: float) -> None:
@@ -119,6 +126,7 @@ class Uncertainty:
         self.sigma_0 = float(sigma_0)
         self.D = 0.0
         self.t = 0.0
+        self.Y = 0.0
 
     def add(self, sigma_add: float) -> None:
         """An extra, independent error (e.g. the part of a second fault's onset a rewind cannot undo)."""
@@ -126,8 +134,10 @@ class Uncertainty:
 
     def step(self, d_fused: float, T_0: float, spread: float) -> float:
         self.D += d_fused if d_fused >= 0.0 else -d_fused
+        self.Y += d_fused
         self.t += T_0
-        g = self.c_D * self.D + self.c_t * self.t
+        Y = self.Y
+        g = self.c_D * self.D + self.c_t * self.t + self.c_Y * (Y if Y >= 0.0 else -Y)
         return sqrt(self.sigma_0 * self.sigma_0 + g * g + spread * spread)
 
 
