@@ -25,6 +25,7 @@ import io
 import json
 import marshal
 import os
+import posixpath
 import shutil
 import subprocess
 import sys
@@ -200,12 +201,13 @@ def _pyc(source_path, arcname):
     """Timestamp-less pyc (zipimport checks a source only if the zip has one): the code object
     compiled with the file name ``<stdlib>/<arcname>``."""
     code = compile(source_path.read_bytes(), f"<stdlib>/{arcname}", "exec", dont_inherit=True, optimize=0)
-    data = bytearray(importlib.util.MAGIC_NUMBER)
-    data += (0).to_bytes(4, "little")  # flags: timestamp-based
-    data += (0).to_bytes(4, "little")  # mtime
-    data += (0).to_bytes(4, "little")  # source size
-    data += marshal.dumps(code)
-    return bytes(data)
+    return _pyc_bytes(code, 0, bytes(8))  # timestamp-based, mtime and source size 0
+
+
+def _pyc_bytes(code, flags, check):
+    """A pyc (PEP 552): magic, ``flags`` (0 timestamp-based, 0b11 checked hash), the 8 bytes of
+    ``check`` (mtime and source size, or the source's hash), the marshalled ``code``."""
+    return importlib.util.MAGIC_NUMBER + flags.to_bytes(4, "little") + check + marshal.dumps(code)
 
 
 def package_pycs(sources):
@@ -223,14 +225,10 @@ def package_pycs(sources):
     for arc, src in sorted(sources.items()):
         if not arc.endswith(".py"):
             continue
-        folder, _, name = arc.rpartition("/")
+        folder, name = posixpath.split(arc)
         code = compile(src, arc, "exec", dont_inherit=True, optimize=0)
-        data = bytearray(importlib.util.MAGIC_NUMBER)
-        data += (0b11).to_bytes(4, "little")  # flags: hash-based, checked
-        data += importlib.util.source_hash(src)
-        data += marshal.dumps(code)
-        out[f"{folder}/__pycache__/{name[:-3]}.{tag}.pyc" if folder else f"__pycache__/{name[:-3]}.{tag}.pyc"] = bytes(
-            data
+        out[posixpath.join(folder, "__pycache__", f"{name[:-3]}.{tag}.pyc")] = _pyc_bytes(
+            code, 0b11, importlib.util.source_hash(src)
         )
     return out
 
