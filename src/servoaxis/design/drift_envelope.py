@@ -52,8 +52,7 @@ def samples(job):
     from ..sim.master import Scenario
     from ..sim.master import simulate as master_simulate
 
-    sc = scenario("sine", T_C, seed, stop)
-    sc["trajectory"] = dict(TRAINING[traj])
+    sc = scenario(traj, T_C, seed, stop, trajectories=TRAINING)
     res = master_simulate(Scenario.from_dict(sc), fmu_dir=fmu_dir, record=list(SENSORS) + ["u", "y_true"])
     y_true = np.asarray(res["y_true"])
     out = []
@@ -121,7 +120,6 @@ def run(a):
     jobs = [(tr, T, s, stop, a.fmu_dir) for tr in trajs for T in temps for s in SEEDS]
     with ProcessPoolExecutor(a.workers) as ex:
         runs = list(ex.map(samples, jobs))
-    S = [x for r in runs for x in r["samples"]]
     c_D, c_t, c_Y, mean_sigma = calibrate([r["samples"] for r in runs])
     for r in runs:
         R = np.asarray(r["samples"])
@@ -132,7 +130,7 @@ def run(a):
         )
     print(
         f"c_D = {c_D:.4g} /m, c_t = {c_t:.4g} m/s, c_Y = {c_Y:.4g} /m, mean sigma {mean_sigma * 1e3:.3f} mm "
-        f"({len(S)} samples, coverage {COVERAGE:g})"
+        f"({sum(len(r['samples']) for r in runs)} samples, coverage {COVERAGE:g})"
     )
     out = Path(a.out)
     data = json.loads(out.read_text()) if out.exists() else {}

@@ -48,8 +48,9 @@ FS = 160e5
 MARGIN = 1.5
 
 
-def scenario(traj, T_C, seed, stop, second=None):
-    """The scenario dict of one run (y offset +2 cm at T1, optionally a second fault)."""
+def scenario(traj, T_C, seed, stop, second=None, trajectories=TRAJECTORIES):
+    """The scenario dict of one run (y offset +2 cm at T1, optionally a second fault) on the
+    trajectory named ``traj`` of ``trajectories``."""
     plant = {
         "fault_sensor": 7,
         "fault_kind": 1,
@@ -61,7 +62,7 @@ def scenario(traj, T_C, seed, stop, second=None):
     return {
         "name": "second-level",
         "stop_time": stop,
-        "trajectory": dict(TRAJECTORIES[traj]),
+        "trajectory": dict(trajectories[traj]),
         "plant": plant,
         "use_fault_manager": "core",
         "second_fault": second,
