@@ -4,17 +4,23 @@ import pytest
 
 from faultmanager.after_switch import AfterSwitch
 from faultmanager.drift_bound import (
+    D_PIN,
     GATE,
     EndStops,
+    Pin,
     Uncertainty,
     accept,
     contact,
+    pinned,
     spread,
     start_sigma,
     unknown_sigma,
 )
 from faultmanager.params import Params
 from faultmanager.velocity_models import ALL
+
+#: sensor values (p_S, p_P, p_A, p_B, T_P, y_V) of a piston at rest, no net force
+REST = [80e5, 80e5, 20e5, 20e5 * 0.001963495408493621 / 0.001159247689174634, 313.15, 0.0]
 
 
 @pytest.mark.parametrize(
@@ -86,19 +92,86 @@ def test_a_held_contact_the_estimate_contradicts_leaves_the_soft_sensor_unhealth
     a = AfterSwitch(Params(stroke=0.3))
     a.stops, a.sigma = EndStops(4e-5), Uncertainty()
     a.y_hat, a.y_hat_sigma = y_hat, 1e-4
-    y = a._integrate([0.0] * 5, 0.0, ALL, +1)
+    y = a._integrate([0.0] * 5, 0.0, ALL, +1, REST)
     assert a.soft_sensor_healthy is healthy
     assert (y == 0.3) is healthy
-    a._integrate([0.0] * 5, 0.0, ALL, 0)  # the contact ends: a contradiction is not forgotten
+    a._integrate([0.0] * 5, 0.0, ALL, 0, REST)  # the contact ends: a contradiction is not forgotten
     assert a.soft_sensor_healthy is healthy
     # an unhealthy soft sensor knows the position only within the stroke: 3 sigma spans it
     assert (a.y_hat_sigma >= 0.3 / 3.0) is not healthy
     assert a.sigma_model < 0.01  # the models' own sigma, which judges the next contact
     if not healthy:
         y_before = a.y_hat
-        assert a._integrate([0.0] * 5, 0.0, ALL, +1) == y_before  # still no contact y_hat believes in
+        assert a._integrate([0.0] * 5, 0.0, ALL, +1, REST) == y_before  # still no contact y_hat believes in
         assert abs(a.y_hat - 0.3) <= 3.0 * a.y_hat_sigma
 
 
 def test_unknown_sigma_covers_the_stroke():
     assert 3.0 * unknown_sigma(0.3) == pytest.approx(0.3)
+
+
+@pytest.mark.parametrize(
+    "stop, F, F_load, F_C, expect",
+    [
+        (1, 15e3, 0.0, 150.0, True),  # A at supply against the extended stop
+        (1, 100.0, 0.0, 150.0, False),  # the force has turned: friction cannot hold it any more
+        (1, 100.0, 0.0, -150.0, False),  # the friction's sign as fitted does not matter
+        (1, 2e3, 2.5e3, 150.0, False),  # a load pushing in by more than the pressures press out
+        (-1, -15e3, 0.0, 150.0, True),  # B pressing it into the retracted stop
+        (-1, 15e3, 0.0, 150.0, False),
+        (-1, -1e3, -2e3, 150.0, False),  # a load pulling out by more than the pressures press in
+    ],
+)
+def test_pinned(stop, F, F_load, F_C, expect):
+    assert pinned(stop, F, F_load, F_C) is expect
+
+
+def test_a_pin_holds_while_pressed_and_gives_back_the_travel_it_outgrows():
+    p = Pin(d_max=2e-4)
+    p.start(1)
+    assert [p.hold(-2e-5, True) for _ in range(4)] == [None] * 4  # 80 um of compressibility, no motion
+    assert p.hold(-3e-5, False) == -3e-5 and p.stop == 0  # released: this sample's increment only
+    p.start(-1)
+    out = [p.hold(1e-5, True) for _ in range(21)]
+    # still "pressed" while the models run on: beyond d_max the piston was moving, all of it counts
+    assert out[:20] == [None] * 20 and out[20] == pytest.approx(2.1e-4) and p.stop == 0
+
+
+def _after_contact(theta):
+    """An AfterSwitch just re-referenced at the extended stop, with a fitted force balance."""
+    a = AfterSwitch(Params(stroke=0.3))
+    a.stops, a.sigma = EndStops(4e-5), Uncertainty()
+    a.force.ready, a.force._theta, a.force._solved = True, list(theta), True
+    a.y_hat, a.y_hat_sigma = 0.2996, 1e-4
+    assert a._integrate([0.0] * 5, 0.0, ALL, +1, REST) == 0.3
+    return a
+
+
+def _pressing(F):
+    v = list(REST)
+    v[2], v[3] = (F + 10e5 * 0.001159247689174634) / 0.001963495408493621, 10e5
+    return v
+
+
+def test_the_soft_sensor_stays_at_the_stop_until_the_force_turns():
+    a = _after_contact([0.0, 150.0, 0.0, 0.0])
+    for F in (15e3, 10e3, 5e3, 1e3):  # the pressures swing, the models integrate their error
+        assert a._integrate([-3e-5] * 5, -3e-5, ALL, 0, _pressing(F)) == 0.3
+        assert a.y_hat_sigma == pytest.approx(5e-5, rel=1e-3)
+    assert a._integrate([-3e-5] * 5, -3e-5, ALL, 0, _pressing(-200.0)) == pytest.approx(0.3 - 3e-5)
+    assert a._integrate([-3e-5] * 5, -3e-5, ALL, 0, _pressing(15e3)) == pytest.approx(0.3 - 6e-5)  # no second pin
+
+
+def test_a_wrong_load_estimate_costs_no_motion_beyond_d_pin():
+    # the balance thinks a load of -5 kN pulls out; the real piston leaves at F = 0 and moves
+    a = _after_contact([-5e3, 150.0, 0.0, 0.0])
+    n = int(D_PIN / 1e-4) + 1
+    ys = [a._integrate([-1e-4] * 5, -1e-4, ALL, 0, _pressing(-100.0)) for _ in range(n + 3)]
+    assert ys[n - 2] == 0.3 and ys[n - 1] == pytest.approx(0.3 - n * 1e-4)  # every increment counted
+    assert ys[-1] == pytest.approx(0.3 - (n + 3) * 1e-4)
+
+
+def test_no_pin_without_the_force_balance():
+    a = _after_contact([0.0, 150.0, 0.0, 0.0])
+    a.force.ready = False
+    assert a._integrate([-3e-5] * 5, -3e-5, ALL, 0, _pressing(15e3)) == pytest.approx(0.3 - 3e-5)

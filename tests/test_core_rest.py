@@ -54,3 +54,38 @@ def test_rest_model_windows_restart_outside_rest():
         rm.learn(0.1, True, 0.0, 80e5, 30e5, 50e5)
     rm.learn(0.1, False)
     assert rm.k == 0 and rm.y_start is None
+
+
+@pytest.mark.parametrize("faulty, idx, other", [("p_A", 2, "B"), ("p_B", 3, "A")])
+def test_at_rest_a_faulty_chamber_pressure_does_not_reach_the_other_chambers_models(faulty, idx, other):
+    """After a second fault on p_A (p_B) the closed-valve models of chamber B (A) read the force
+    balance's value for it in their internal-leakage term, as the parity models' leakage column
+    does outside the band: an offset of the faulty sensor must not move them."""
+    from faultmanager import Manager, Params
+    from faultmanager.after_switch import N_REST
+
+    m = Manager(Params(u_available=True))
+    row = [80e5, 80e5, 30e5, 45e5, 313.15, 0.0, 0.1]  # p_S p_P p_A p_B T_P y_V y: at rest, spool at null
+    for _ in range(N_REST + 5):
+        m.step(*row, 0.0)
+    a, bank = m.after, m.parity
+    assert a.band_run >= N_REST
+    a.faulty = faulty
+    a.force.ready, a.force._theta, a.force._solved = True, [200.0, 0.0, 0.0, 0.0], True
+    a.rest.frozen = True
+    a.rest.theta = tuple([1e-12, 3e-12] + [0.0] * len(KNOTS) for _ in range(2))  # G_V, G_AB of each chamber
+    base = list(bank.prev)
+
+    def increments(offset):
+        prev = list(base)
+        prev[idx - 2] += offset
+        bank.prev = a._prev = tuple(prev)
+        values = list(m.plausibility.last)
+        values[idx] += offset
+        return list(a._increments(bank, values, 0.0, 0.1, True))
+
+    lo, hi = increments(0.0), increments(5e5)
+    models = [i for i, c in enumerate(chambers_of(0.0)) if c == other]
+    assert [lo[i] for i in models] == pytest.approx([hi[i] for i in models], rel=0, abs=1e-15)
+    a.faulty = None  # the same offset read as healthy moves them: the test can tell
+    assert [increments(5e5)[i] for i in models] != pytest.approx([lo[i] for i in models], rel=0, abs=1e-12)

@@ -35,7 +35,17 @@ soft-sensor step.
 from collections.abc import Callable, Sequence
 
 from . import second_level
-from .drift_bound import SIGMA_CONTACT, EndStops, Uncertainty, accept, spread, start_sigma, unknown_sigma
+from .drift_bound import (
+    SIGMA_CONTACT,
+    EndStops,
+    Pin,
+    Uncertainty,
+    accept,
+    pinned,
+    spread,
+    start_sigma,
+    unknown_sigma,
+)
 from .force import ForceBalance
 from .parity import ParityBank
 from .rest import N_REST, RestModel, chambers_of, rest_increments
@@ -120,6 +130,7 @@ class AfterSwitch:
         self.second = second_level.SecondLevel(data["thresholds"], data["table"], W=W_SECOND)
         self.sigma = Uncertainty(**data["sigma"]) if data.get("sigma") else Uncertainty()
         self.history = History()
+        self.pin = Pin()
         self._vabs = [0.0] * max(1, int(p.d))  # |v_hat| of the last d samples (eq. 13's start value)
         self._vabs_sum = 0.0
         self._prev: tuple[float, float, float, float] | None = (
@@ -166,7 +177,7 @@ class AfterSwitch:
             self._start_value(abs(m.v_hat))
             return y_hat
         dc = self.correction.correct(yv, d, self._dc)
-        if self.faulty in ("p_A", "p_B"):
+        if self.faulty in ("p_A", "p_B") and self.band_run < N_REST:  # (in the band: _increments)
             self._substitute(bank, yv, values, dc)
         dd = direction(yv)
         models = self._models(dd)
@@ -180,7 +191,7 @@ class AfterSwitch:
         if self.faulty != faulty or self.bank2 is not bank2:  # a second fault isolated this sample
             models = self._models(dd)
             d_F = fuse(dc, models)
-        return self._integrate(dc, d_F, models, at_stop)
+        return self._integrate(dc, d_F, models, at_stop, values)
 
     def _build(self, bank: ParityBank) -> None:
         p = self.p
@@ -263,6 +274,12 @@ class AfterSwitch:
         chambers = chambers_of(y_V)
         if not rest.frozen:
             rest.learn(y, True, y_V, p_sup, p_A, p_B, T_P, d[chambers.index("A")], d[chambers.index("B")], detected)
+        # a faulty chamber pressure: the closed valve's leakage terms read the force balance's value
+        # (as _substitute does for the parity models' leakage column outside the band)
+        if self.faulty == "p_A":
+            p_A = self.force.p_A_substitute(p_B)
+        elif self.faulty == "p_B":
+            p_B = self.force.p_B_substitute(p_A)
         v_A, v_B = rest.velocities(y_V, p_sup, p_A, p_B, T_P)
         T0 = p.T_0
         for i in range(N_MODELS):
@@ -291,10 +308,29 @@ class AfterSwitch:
         f = self.faulty
         return self.stops.update(y_V, self._p_sup(values), values[_P_A], values[_P_B], f != "p_A", f != "p_B")
 
-    def _integrate(self, dc: Sequence[float], d_F: float, models: frozenset[int], at_stop: int) -> float:
+    def _pressed(self, stop: int, values: Sequence[float]) -> bool:
+        """The chamber pressures still press the piston against ``stop`` (:func:`.drift_bound.pinned`),
+        judged with the force balance's load and friction; False without a fitted balance or with a
+        chamber pressure diagnosed faulty (its substitute comes from that balance)."""
+        fb = self.force
+        if not fb.ready or self.faulty in ("p_A", "p_B"):
+            return False
+        th = fb.theta
+        return pinned(stop, values[_P_A] * fb.A_A - values[_P_B] * fb.A_B, th[0], th[1])
+
+    def _integrate(
+        self, dc: Sequence[float], d_F: float, models: frozenset[int], at_stop: int, values: Sequence[float]
+    ) -> float:
         """y_hat after this sample's fused increment ``d_F`` of the healthy ``models``, re-referenced at
-        a held end-stop contact ``at_stop``; its sigma."""
+        a held end-stop contact ``at_stop`` and held there until the force releases the piston; its
+        sigma."""
         s = self.stroke
+        pin = self.pin
+        held = False
+        if pin.stop and not at_stop:
+            step = pin.hold(d_F, self._pressed(pin.stop, values))
+            held = step is None  # still pressed against the stop: the models' travel is no motion
+            d_F = 0.0 if held else step
         yh = self.y_hat + d_F
         yh = 0.0 if yh < 0.0 else (s if yh > s else yh)
         pos = self._pos
@@ -312,6 +348,8 @@ class AfterSwitch:
             self.soft_sensor_healthy = False
         if y_stop is not None:  # re-referenced at an end stop
             yh = y_stop
+            pin.start(at_stop)
+        if y_stop is not None or held:
             sig.reset(SIGMA_CONTACT)
             for i in range(N_MODELS):
                 pos[i] = 0.0

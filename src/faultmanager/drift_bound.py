@@ -20,6 +20,22 @@ a blocked piston elsewhere is no stop). On contact y_hat is set to the stop and 
 uncertainty to :data:`SIGMA_CONTACT` (the stop's compliance under the supply force, 9 kN on
 5e8 N/m: 19 um, and the stop's position tolerance).
 
+**Leaving a stop** (:class:`Pin`). The contact ends when the spool turns back through the
+overlap, but the piston stays where it is until the net force on it turns: while the chamber
+pressures swing (tens of ms) the piston is held by the stop, and what the models integrate then
+is their compressibility error, not motion (a 50 mm/s cycle at 60 degC: 0.15 mm at every
+departure from the extended stop, where V_A is largest, which a sigma of SIGMA_CONTACT did not
+cover). So after a held contact y_hat stays at the stop while
+
+    s (F - F_load) > |F_C|,   F = p_A A_A - p_B A_B,
+
+the hydraulic force still presses the piston against the stop ``s`` by more than the friction
+could hold it back (:func:`pinned`; F_load and F_C are the force balance's load and Coulomb terms,
+learned away from the stops, :mod:`.force`). A piston that moves under a wrong load estimate shows
+model travel: beyond :data:`D_PIN` (three times the departures' error) the pin is taken back and
+y_hat continues from the stop plus all the travel since the contact ended, so a wrong pin costs at
+most D_PIN of motion it did not see.
+
 **Uncertainty** (:class:`Uncertainty`). 1-sigma of y_hat, a calibrated envelope of the
 error since the last reference (the switch, an end-stop contact):
 
@@ -62,6 +78,8 @@ C_D = 2e-4
 C_T = 5e-6
 #: ... and per metre of net displacement (a 1 % gain error of the models)
 C_Y = 1e-2
+#: the most model travel a piston pinned at a stop may show before the pin is taken back [m]
+D_PIN = 5e-4
 
 
 def contact(
@@ -110,6 +128,41 @@ class EndStops:
         self.last = c
         self.since = 0 if c else self.since + 1
         return c if self.n >= self.n_hold else 0
+
+
+def pinned(stop: int, F: float, F_load: float, F_C: float) -> bool:
+    """True while the hydraulic force ``F`` (= p_A A_A - p_B A_B) still presses the piston against
+    ``stop`` (+1 extended, -1 retracted) by more than the Coulomb friction ``F_C`` beyond the load
+    ``F_load`` (module docstring, "Leaving a stop")."""
+    return stop * (F - F_load) > (F_C if F_C >= 0.0 else -F_C)
+
+
+class Pin:
+    """y_hat held at a stop after a held contact until the force releases it (module docstring)."""
+
+    def __init__(self, d_max: float = D_PIN) -> None:
+        self.d_max = float(d_max)
+        self.stop = 0  # +1/-1 while pinned
+        self.travel = 0.0  # the models' travel since the contact ended
+
+    def start(self, stop: int) -> None:
+        """A held contact at ``stop`` re-referenced y_hat this sample."""
+        self.stop = stop
+        self.travel = 0.0
+
+    def hold(self, d_F: float, still_pressed: bool) -> float | None:
+        """One sample after the contact: None while the piston stays pinned; on release the
+        increment y_hat takes from the stop (this sample's ``d_F``; all the travel since the contact
+        ended if it outgrew ``d_max``, a piston that was moving under a wrong pin)."""
+        self.travel += d_F
+        t = self.travel
+        if (t if t >= 0.0 else -t) > self.d_max:
+            self.stop = 0
+            return t
+        if still_pressed:
+            return None
+        self.stop = 0
+        return d_F
 
 
 class Uncertainty:
