@@ -2,7 +2,7 @@
 
 import pytest
 
-from faultmanager.after_switch import AfterSwitch
+from faultmanager.after_switch import N_ARM, AfterSwitch, second_armed
 from faultmanager.drift_bound import (
     D_PIN,
     GATE,
@@ -175,3 +175,17 @@ def test_no_pin_without_the_force_balance():
     a = _after_contact([0.0, 150.0, 0.0, 0.0])
     a.force.ready = False
     assert a._integrate([-3e-5] * 5, -3e-5, ALL, 0, _pressing(15e3)) == pytest.approx(0.3 - 3e-5)
+
+
+@pytest.mark.parametrize(
+    "since_switch, ready, since_contact, since_end, armed",
+    [
+        (N_ARM + 1, True, 401, 401, True),
+        (N_ARM, True, 401, 401, False),  # windows not yet filled after the switch
+        (N_ARM + 1, False, 401, 401, False),  # no force balance to judge r_F by
+        (N_ARM + 1, True, 400, 401, False),  # a held contact within two windows
+        (N_ARM + 1, True, 401, 400, False),  # y_hat near a stop within two windows: an impact
+    ],
+)
+def test_second_level_armed_clear_of_the_stops(since_switch, ready, since_contact, since_end, armed):
+    assert second_armed(since_switch, ready, since_contact, since_end, 200) is armed

@@ -164,3 +164,18 @@ def test_second_level_unarmed_and_cleared_detection():
         vals = [v + 1.0 for v in vals]
         code = sl.step([0.0] * 5, 1e-5, 1e-4, 0.0, 0.0, True, [False] * 7, vals, 0)
     assert code == 0 and not sl.detected and sl.mem == [None, None]
+
+
+def test_outside_the_envelope_the_models_raise_no_symptom_but_a_dead_sensor_does():
+    """``valid`` false (the first level's model outside its envelope: a cavitating chamber, a stop):
+    the p_A pattern of the test above raises nothing; an invalid reading is still diagnosed."""
+    sl = SecondLevel(THR, PHYSICS_TABLE, W=10, dwell=5)
+    values = [float(i) for i in range(7)]
+    dc = [1e-5 - 3e-5] * 2 + [1e-5] * 3
+    for _k in range(60):
+        values = [v + 1.0 for v in values]
+        assert sl.step(dc, 1e-5, 1e-4, 300.0, 0.1, True, [False] * 7, values, 0, False) == 0
+    assert not sl.detected
+    values = [v + 1.0 for v in values]
+    invalid = [False, False, True, False, False, False, False]  # p_A lost
+    assert sl.step(dc, 1e-5, 1e-4, 300.0, 0.1, True, invalid, values, 0, False) == CODE["p_A_invalid"]

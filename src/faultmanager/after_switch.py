@@ -46,6 +46,7 @@ from .drift_bound import (
     start_sigma,
     unknown_sigma,
 )
+from .envelope import at_end
 from .force import ForceBalance
 from .parity import ParityBank
 from .rest import N_REST, RestModel, chambers_of, rest_increments
@@ -81,6 +82,17 @@ N_HISTORY = 2048
 #: (trapezoid and triangle: 8 of 16 such runs not isolated), over 200 samples the travel term
 #: dominates the floor
 W_SECOND = 200
+
+
+def second_armed(since_switch: int, force_ready: bool, since_contact: int, since_end: int, W: int) -> bool:
+    """Whether the second level may raise a symptom: N_ARM samples after the switch (its windows
+    filled), with a fitted force balance, and two windows of ``W`` clear of an end stop, both of a
+    held contact (``since_contact``) and of y_hat within END_ZONE of a stop (``since_end``). The
+    stop carries a force no model has: an impact at 50 mm/s raised class 99 for ~0.2 s at every
+    arrival at the extended stop before the contact's own test held (443 s of alarms in 4 fault-free
+    5-minute cycles, docs/results/degraded.md), as the first level's envelope leaves out the same
+    zone (:func:`.envelope.at_end`)."""
+    return since_switch > N_ARM and force_ready and since_contact > 2 * W and since_end > 2 * W
 
 
 class History:
@@ -131,6 +143,7 @@ class AfterSwitch:
         self.sigma = Uncertainty(**data["sigma"]) if data.get("sigma") else Uncertainty()
         self.history = History()
         self.pin = Pin()
+        self.since_end = 0  # samples since y_hat was last within END_ZONE of a stop
         self._vabs = [0.0] * max(1, int(p.d))  # |v_hat| of the last d samples (eq. 13's start value)
         self._vabs_sum = 0.0
         self._prev: tuple[float, float, float, float] | None = (
@@ -366,7 +379,8 @@ class AfterSwitch:
         self, m: "Manager", dc: Sequence[float], d_F: float, y_V: float, r_F: float, values: Sequence[float]
     ) -> None:
         sl = self.second
-        armed = self.k - self.k_switch > N_ARM and self.force.ready and self.stops.since > 2 * sl.W
+        self.since_end = 0 if at_end(self.y_hat, self.stroke) else self.since_end + 1
+        armed = second_armed(self.k - self.k_switch, self.force.ready, self.stops.since, self.since_end, sl.W)
         was_latched = sl.latched
         code = sl.step(
             dc,
@@ -378,6 +392,10 @@ class AfterSwitch:
             m.plausibility.invalid,
             values,
             m.symptom_V if m.spool is not None else 0,
+            # outside the envelope no fault class may show (as on the first level): a fault-free axis
+            # whose loop cavitated under a pulling load had p_P_offset_pos latched here, the models
+            # then reconfigured for it (campaigns/end_stop_departures.toml)
+            m.model_valid,
         )
         if sl.detected:
             self.force.freeze()

@@ -298,12 +298,15 @@ class SecondLevel:
         invalid: Sequence[bool],
         values: Sequence[float],
         symptom_V: int,
+        valid: bool = True,
     ) -> int:
-        """One sample after the switch; returns the second-level class (0, 99 or a code)."""
+        """One sample after the switch; returns the second-level class (0, 99 or a code).
+        ``valid``: the first level's model is valid (Manager.model_valid); outside its envelope the
+        models' residuals raise no symptom, the direct classes (invalid, frozen, spool) still do."""
         z = self.residuals(dc, d_fused, 0 if y_V > 0.0 else (1 if y_V < 0.0 else -1), r_F, v)
         frozen = self.frozen.update(values)
         direct = direct_class(invalid, frozen, symptom_V) if armed else None
-        any_sym = armed and (abs(z[0]) > 1.0 or abs(z[1]) > 1.0 or abs(z[2]) > 1.0)
+        any_sym = armed and valid and (abs(z[0]) > 1.0 or abs(z[1]) > 1.0 or abs(z[2]) > 1.0)
         self._detection(any_sym or direct is not None)
         self.run = spool_run(self.run, y_V, 0.0)  # the spool's direction, no dead band
         best, best_deg, second_deg = -1, 0.0, 0.0
