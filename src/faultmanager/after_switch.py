@@ -342,8 +342,10 @@ class AfterSwitch:
         held = False
         if pin.stop and not at_stop:
             step = pin.hold(d_F, self._pressed(pin.stop, values))
-            held = step is None  # still pressed against the stop: the models' travel is no motion
-            d_F = 0.0 if held else step
+            if step is None:  # still pressed against the stop: the models' travel is no motion
+                held, d_F = True, 0.0
+            else:
+                d_F = step
         yh = self.y_hat + d_F
         yh = 0.0 if yh < 0.0 else (s if yh > s else yh)
         pos = self._pos
