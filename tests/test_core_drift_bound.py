@@ -19,9 +19,6 @@ from faultmanager.drift_bound import (
 from faultmanager.params import Params
 from faultmanager.velocity_models import ALL
 
-#: sensor values (p_S, p_P, p_A, p_B, T_P, y_V) of a piston at rest, no net force
-REST = [80e5, 80e5, 20e5, 20e5 * 0.001963495408493621 / 0.001159247689174634, 313.15, 0.0]
-
 
 @pytest.mark.parametrize(
     "y_V, p_A, p_B, okA, okB, expect",
@@ -92,17 +89,17 @@ def test_a_held_contact_the_estimate_contradicts_leaves_the_soft_sensor_unhealth
     a = AfterSwitch(Params(stroke=0.3))
     a.stops, a.sigma = EndStops(4e-5), Uncertainty()
     a.y_hat, a.y_hat_sigma = y_hat, 1e-4
-    y = a._integrate([0.0] * 5, 0.0, ALL, +1, REST)
+    y = a._integrate([0.0] * 5, 0.0, ALL, +1)
     assert a.soft_sensor_healthy is healthy
     assert (y == 0.3) is healthy
-    a._integrate([0.0] * 5, 0.0, ALL, 0, REST)  # the contact ends: a contradiction is not forgotten
+    a._integrate([0.0] * 5, 0.0, ALL, 0)  # the contact ends: a contradiction is not forgotten
     assert a.soft_sensor_healthy is healthy
     # an unhealthy soft sensor knows the position only within the stroke: 3 sigma spans it
     assert (a.y_hat_sigma >= 0.3 / 3.0) is not healthy
     assert a.sigma_model < 0.01  # the models' own sigma, which judges the next contact
     if not healthy:
         y_before = a.y_hat
-        assert a._integrate([0.0] * 5, 0.0, ALL, +1, REST) == y_before  # still no contact y_hat believes in
+        assert a._integrate([0.0] * 5, 0.0, ALL, +1) == y_before  # still no contact y_hat believes in
         assert abs(a.y_hat - 0.3) <= 3.0 * a.y_hat_sigma
 
 
@@ -143,30 +140,30 @@ def _after_contact(theta):
     a.stops, a.sigma = EndStops(4e-5), Uncertainty()
     a.force.ready, a.force._theta, a.force._solved = True, list(theta), True
     a.y_hat, a.y_hat_sigma = 0.2996, 1e-4
-    assert a._integrate([0.0] * 5, 0.0, ALL, +1, REST) == 0.3
+    assert a._integrate([0.0] * 5, 0.0, ALL, +1) == 0.3
     return a
 
 
-def _pressing(F):
-    v = list(REST)
-    v[2], v[3] = (F + 10e5 * 0.001159247689174634) / 0.001963495408493621, 10e5
-    return v
+def _pressing(a, F):
+    """``a`` after its force balance's step of a sample with p_A A_A - p_B A_B = F."""
+    a.force.F_now = F
+    return a
 
 
 def test_the_soft_sensor_stays_at_the_stop_until_the_force_turns():
     a = _after_contact([0.0, 150.0, 0.0, 0.0])
     for F in (15e3, 10e3, 5e3, 1e3):  # the pressures swing, the models integrate their error
-        assert a._integrate([-3e-5] * 5, -3e-5, ALL, 0, _pressing(F)) == 0.3
+        assert _pressing(a, F)._integrate([-3e-5] * 5, -3e-5, ALL, 0) == 0.3
         assert a.y_hat_sigma == pytest.approx(5e-5, rel=1e-3)
-    assert a._integrate([-3e-5] * 5, -3e-5, ALL, 0, _pressing(-200.0)) == pytest.approx(0.3 - 3e-5)
-    assert a._integrate([-3e-5] * 5, -3e-5, ALL, 0, _pressing(15e3)) == pytest.approx(0.3 - 6e-5)  # no second pin
+    assert _pressing(a, -200.0)._integrate([-3e-5] * 5, -3e-5, ALL, 0) == pytest.approx(0.3 - 3e-5)
+    assert _pressing(a, 15e3)._integrate([-3e-5] * 5, -3e-5, ALL, 0) == pytest.approx(0.3 - 6e-5)  # no second pin
 
 
 def test_a_wrong_load_estimate_costs_no_motion_beyond_d_pin():
     # the balance thinks a load of -5 kN pulls out; the real piston leaves at F = 0 and moves
     a = _after_contact([-5e3, 150.0, 0.0, 0.0])
     n = int(D_PIN / 1e-4) + 1
-    ys = [a._integrate([-1e-4] * 5, -1e-4, ALL, 0, _pressing(-100.0)) for _ in range(n + 3)]
+    ys = [_pressing(a, -100.0)._integrate([-1e-4] * 5, -1e-4, ALL, 0) for _ in range(n + 3)]
     assert ys[n - 2] == 0.3 and ys[n - 1] == pytest.approx(0.3 - n * 1e-4)  # every increment counted
     assert ys[-1] == pytest.approx(0.3 - (n + 3) * 1e-4)
 
@@ -174,7 +171,7 @@ def test_a_wrong_load_estimate_costs_no_motion_beyond_d_pin():
 def test_no_pin_without_the_force_balance():
     a = _after_contact([0.0, 150.0, 0.0, 0.0])
     a.force.ready = False
-    assert a._integrate([-3e-5] * 5, -3e-5, ALL, 0, _pressing(15e3)) == pytest.approx(0.3 - 3e-5)
+    assert _pressing(a, 15e3)._integrate([-3e-5] * 5, -3e-5, ALL, 0) == pytest.approx(0.3 - 3e-5)
 
 
 @pytest.mark.parametrize(

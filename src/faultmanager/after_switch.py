@@ -190,7 +190,7 @@ class AfterSwitch:
             self._start_value(abs(m.v_hat))
             return y_hat
         dc = self.correction.correct(yv, d, self._dc)
-        if self.faulty in ("p_A", "p_B") and self.band_run < N_REST:  # (in the band: _increments)
+        if self.faulty in ("p_A", "p_B") and not self.at_rest:  # (at rest: _increments)
             self._substitute(bank, yv, values, dc)
         dd = direction(yv)
         models = self._models(dd)
@@ -204,7 +204,7 @@ class AfterSwitch:
         if self.faulty != faulty or self.bank2 is not bank2:  # a second fault isolated this sample
             models = self._models(dd)
             d_F = fuse(dc, models)
-        return self._integrate(dc, d_F, models, at_stop, values)
+        return self._integrate(dc, d_F, models, at_stop)
 
     def _build(self, bank: ParityBank) -> None:
         p = self.p
@@ -250,6 +250,12 @@ class AfterSwitch:
         return b2
 
     # -- the models ---------------------------------------------------------------------------
+    @property
+    def at_rest(self) -> bool:
+        """The closed-valve models (:mod:`.rest`) give this sample's increments: the spool has
+        stayed in the overlap band for N_REST samples."""
+        return self.band_run >= N_REST
+
     def _increments(
         self, bank: ParityBank, values: Sequence[float], y_V: float, y: float, detected: bool
     ) -> list[float]:
@@ -266,7 +272,7 @@ class AfterSwitch:
         p_A, p_B, qa, qb = cur
         rest = self.rest
         self.band_run = self.band_run + 1 if -bank.x0 <= y_V <= bank.x0 else 0
-        if self.band_run < N_REST:  # moving, or a reversal passing the overlap
+        if not self.at_rest:  # moving, or a reversal passing the overlap
             if not rest.frozen:
                 rest.learn(y, False, detected=detected)
             return d
@@ -321,19 +327,18 @@ class AfterSwitch:
         f = self.faulty
         return self.stops.update(y_V, self._p_sup(values), values[_P_A], values[_P_B], f != "p_A", f != "p_B")
 
-    def _pressed(self, stop: int, values: Sequence[float]) -> bool:
-        """The chamber pressures still press the piston against ``stop`` (:func:`.drift_bound.pinned`),
-        judged with the force balance's load and friction; False without a fitted balance or with a
-        chamber pressure diagnosed faulty (its substitute comes from that balance)."""
+    def _pressed(self, stop: int) -> bool:
+        """The chamber pressures still press the piston against ``stop`` (:func:`.drift_bound.pinned`):
+        this sample's p_A A_A - p_B A_B from the force balance, judged with its load and friction;
+        False without a fitted balance or with a chamber pressure diagnosed faulty (its substitute
+        comes from that balance)."""
         fb = self.force
         if not fb.ready or self.faulty in ("p_A", "p_B"):
             return False
         th = fb.theta
-        return pinned(stop, values[_P_A] * fb.A_A - values[_P_B] * fb.A_B, th[0], th[1])
+        return pinned(stop, fb.F_now, th[0], th[1])
 
-    def _integrate(
-        self, dc: Sequence[float], d_F: float, models: frozenset[int], at_stop: int, values: Sequence[float]
-    ) -> float:
+    def _integrate(self, dc: Sequence[float], d_F: float, models: frozenset[int], at_stop: int) -> float:
         """y_hat after this sample's fused increment ``d_F`` of the healthy ``models``, re-referenced at
         a held end-stop contact ``at_stop`` and held there until the force releases the piston; its
         sigma."""
@@ -341,7 +346,7 @@ class AfterSwitch:
         pin = self.pin
         held = False
         if pin.stop and not at_stop:
-            step = pin.hold(d_F, self._pressed(pin.stop, values))
+            step = pin.hold(d_F, self._pressed(pin.stop))
             if step is None:  # still pressed against the stop: the models' travel is no motion
                 held, d_F = True, 0.0
             else:

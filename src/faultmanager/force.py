@@ -98,6 +98,7 @@ class ForceBalance:
         self.ready = False
         self.frozen = False
         self.F = [0.0] * self.W  # ring of F
+        self.F_now = 0.0  # F of the last sample (p_A A_A - p_B A_B)
         self.d = [0.0] * self.W  # ring of the fused increments
         self.vw = [0.0] * self.W  # ring of the window velocities
         self.sF = 0.0
@@ -119,7 +120,7 @@ class ForceBalance:
         W = self.W
         j = self.k % W
         self.k += 1
-        F = p_A * self.A_A - p_B * self.A_B
+        F = self.F_now = p_A * self.A_A - p_B * self.A_B
         self.sF += F - self.F[j]
         self.sd += d_fused - self.d[j]
         self.F[j] = F
