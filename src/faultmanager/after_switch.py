@@ -48,6 +48,7 @@ from .drift_bound import (
 )
 from .envelope import at_end
 from .force import ForceBalance
+from .load_change import sensitivities
 from .parity import ParityBank
 from .rest import N_REST, RestModel, chambers_of, rest_increments
 from .sums import plain_sum
@@ -389,6 +390,7 @@ class AfterSwitch:
         self.since_end = 0 if at_end(self.y_hat, self.stroke) else self.since_end + 1
         armed = second_armed(self.k - self.k_switch, self.force.ready, self.stops.since, self.since_end, sl.W)
         was_latched = sl.latched
+        hyp = None if was_latched else self._hypotheses(dc, y_V, r_F, values)
         code = sl.step(
             dc,
             d_F,
@@ -403,14 +405,27 @@ class AfterSwitch:
             # whose loop cavitated under a pulling load had p_P_offset_pos latched here, the models
             # then reconfigured for it (campaigns/end_stop_departures.toml)
             m.model_valid,
+            hyp,
         )
-        if sl.detected:
+        if sl.load_change:
+            self.force.relearn()
+        elif sl.detected:
             self.force.freeze()
         self.n_unknown = self.n_unknown + 1 if code == second_level.UNKNOWN else 0
         self.second_fault_class = code
         if sl.latched and not was_latched:
             self._isolated(m, code)
         self.soft_sensor_healthy = self._healthy_left(m) and self.n_unknown < N_UNKNOWN and not self.contradicted
+
+    def _hypotheses(self, dc: Sequence[float], y_V: float, r_F: float, values: Sequence[float]) -> tuple[float, float]:
+        """The r_AB increments of this sample that an offset of p_A, and one of p_B, as large as the
+        force balance's residual r_F says would cause (:mod:`.load_change`); none at rest (closed
+        valve: no edge flow)."""
+        if self.at_rest or r_F == 0.0:
+            return 0.0, 0.0
+        p = self.p
+        g_A, g_B = sensitivities(dc, direction(y_V), self._p_sup(values), values[_P_A], values[_P_B], p.p_T)
+        return g_A * r_F / p.A_A, g_B * r_F / p.A_B
 
     def _isolated(self, m: "Manager", code: int) -> None:
         """A second fault diagnosed: the healthy models take over, from before its onset."""

@@ -164,6 +164,16 @@ class ForceBalance:
         self.frozen = True
         self.pending = None
 
+    def relearn(self) -> None:
+        """A detection was a load change (:mod:`.load_change`): the constant term takes this
+        window's residual (the new load, without the data's other terms), and learning resumes."""
+        if self.ready:
+            self.ls.shift(0, self.F_mean - self.predict())
+            self._solved = False
+        self.frozen = False
+        self.pending = None
+        self.persist = Persistence(self.persist.n)
+
     @property
     def theta(self) -> list[float]:
         """The fitted force-balance parameters, solved when first read after new data: before the

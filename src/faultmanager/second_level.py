@@ -37,6 +37,7 @@ from operator import eq
 
 from .classes import CODE
 from .decision import count_candidate, is_clear
+from .load_change import CONFIRMED, CONTRADICTED, OffsetTest
 from .params import DATA_DIR
 from .sums import plain_sum
 from .symptoms import direction_of, memberships5, spool_run
@@ -154,6 +155,17 @@ def degree(pats: tuple[tuple[tuple[int, int], ...], ...], mus: Sequence[Mus5 | N
     return dg if seen else 0.0
 
 
+def confirmed(code: int, verdicts: tuple[int, int]) -> bool:
+    """Whether class ``code`` may be diagnosed: a p_A or p_B class only with its hypothesis
+    confirmed by the flow balances (``verdicts``: p_A, p_B; :mod:`.load_change`), the others always."""
+    s = faulty_sensor(code)
+    if s == "p_A":
+        return verdicts[0] == CONFIRMED
+    if s == "p_B":
+        return verdicts[1] == CONFIRMED
+    return True
+
+
 def held(detected: bool, since: int, n_hold: int) -> bool:
     """A detection holds while a symptom was present within the last ``n_hold`` samples
     (``since``: samples since the last one); a latched class holds for good (elsewhere)."""
@@ -254,6 +266,10 @@ class SecondLevel:
         self.mem: list[list[float] | None] = [None, None]  # per direction: the most deflected z of each residual
         self.mus: list[Mus5 | None] = [None, None]
         self.frozen = FrozenTest()
+        self.q_AB = 0.0  # this sample's r_AB increment
+        self.test = OffsetTest(self.c0[1])  # p_A or p_B offset, or a load change (load_change)
+        self.verdicts = (0, 0)
+        self.load_change = False  # this sample withdrew a detection as a load change
         self.detected = False
         self.since = 10**9  # samples since the last symptom
         self.n_detected = 0  # samples since the detection began
@@ -268,6 +284,7 @@ class SecondLevel:
         j = self.k % W
         self.k += 1
         qps, qab = pair_increments(dc, d)
+        self.q_AB = qab
         trav = d_fused if d_fused >= 0.0 else -d_fused
         s = self.sums
         ring_PS, ring_AB, ring_D = self.ring
@@ -299,10 +316,15 @@ class SecondLevel:
         values: Sequence[float],
         symptom_V: int,
         valid: bool = True,
+        hyp: tuple[float, float] | None = None,
     ) -> int:
         """One sample after the switch; returns the second-level class (0, 99 or a code).
         ``valid``: the first level's model is valid (Manager.model_valid); outside its envelope the
-        models' residuals raise no symptom, the direct classes (invalid, frozen, spool) still do."""
+        models' residuals raise no symptom, the direct classes (invalid, frozen, spool) still do.
+        ``hyp``: the r_AB increments an offset of p_A and of p_B of the force balance's size
+        predict (:mod:`.load_change`); with it a p_A or p_B class latches only once the flow
+        balances confirm it, and a detection both contradict while r_PS and r_AB stay normal is
+        withdrawn as a load change (``load_change`` true for that sample). None: no test."""
         z = self.residuals(dc, d_fused, 0 if y_V > 0.0 else (1 if y_V < 0.0 else -1), r_F, v)
         frozen = self.frozen.update(values)
         direct = direct_class(invalid, frozen, symptom_V) if armed else None
@@ -310,9 +332,18 @@ class SecondLevel:
         self._detection(any_sym or direct is not None)
         self.run = spool_run(self.run, y_V, 0.0)  # the spool's direction, no dead band
         best, best_deg, second_deg = -1, 0.0, 0.0
+        self.load_change = False
         if self.detected and not self.latched and direct is None:
             self._memorise(z)
             best, best_deg, second_deg = self._best()
+            if hyp is not None:
+                self.test.add(self.q_AB, hyp[0], hyp[1], d_fused if d_fused >= 0.0 else -d_fused)
+                self.verdicts = self.test.verdicts()
+                if self.verdicts == (CONTRADICTED, CONTRADICTED) and self._only_F():
+                    self._withdraw()
+                    return self.fault_class
+                if not confirmed(best, self.verdicts):
+                    best_deg = 0.0  # not yet a diagnosis: unknown while the detection lasts
         code, self.latched, self.cand, self.cand_n = decide(
             self.latched,
             direct,
@@ -338,8 +369,27 @@ class SecondLevel:
         self.detected = self.latched or held(True, self.since, self.W)
         self.n_detected = self.n_detected + 1 if self.detected else 0
         if was and not self.detected:
-            self.mem = [None, None]
-            self.mus = [None, None]
+            self._forget()
+
+    def _forget(self) -> None:
+        self.mem = [None, None]
+        self.mus = [None, None]
+        self.test.reset()
+        self.verdicts = (0, 0)
+
+    def _only_F(self) -> bool:
+        """Only the force balance's residual is deflected in the memory (r_PS, r_AB within +-1)."""
+        return all(m is None or (abs(m[0]) <= 1.0 and abs(m[1]) <= 1.0) for m in self.mem)
+
+    def _withdraw(self) -> None:
+        """The detection was a load change: no symptom, no memory (the balance relearns, AfterSwitch)."""
+        self._forget()
+        self.detected = False
+        self.since = 10**9
+        self.n_detected = 0
+        self.cand, self.cand_n = -1, 0
+        self.fault_class = 0
+        self.load_change = True
 
     def _memorise(self, z: Sequence[float]) -> None:
         d = direction_of(self.run, self.W)

@@ -251,6 +251,15 @@ class RidgeLS:
                 br[i] = lam * br[i] + psi[i] * zr
         self.count += 1
 
+    def shift(self, i: int, delta: float, rhs: int = 0) -> None:
+        """Move the solution's parameter ``i`` (of right-hand side ``rhs``) by ``delta`` with the data's
+        weight: b += P e_i delta, so that P^-1 b moves by exactly delta e_i (the ridge, small
+        against P, lets the solution move by slightly less)."""
+        br = self.b[rhs]
+        P = self.P
+        for j in range(self.n):
+            br[j] += P[j][i] * delta
+
     def solve(self, prior: Sequence[float] | None = None) -> list[list[float]]:
         """The n_rhs parameter vectors; the ridge pulls towards ``prior`` (n floats, default zeros),
         which is also the answer before any data."""

@@ -1,0 +1,105 @@
+"""A chamber-pressure offset or a load change: the flow balances judge the force balance (beyond the paper).
+
+After the switch the force balance (:mod:`.force`) is the only residual that tells a p_A
+fault from a p_B fault, and it is blind to the cause of a change of p_A A_A - p_B A_B: a
+load step of 3900 N (25 % of p_S A_A) and an offset of 25 bar on p_A shift it alike. The
+flow balances are not. An offset of a chamber's sensor changes that chamber's edge flow as
+the models compute it, and with it r_AB (:mod:`.second_level`, chamber A minus chamber B);
+a real change of the chamber pressures is what the models' own pressures say, and r_AB
+stays at zero. With the edge law Q ~ sqrt(dp) a reading off by delta changes a model's
+increment by
+
+    d(dyhat_i) = dyhat_i s_i delta / (2 dp_i),
+
+s_i = d(dp_i)/dp the sign of the sensor in the edge's pressure drop (extending: chamber A fed,
+dp = p_sup - p_A, s = -1; chamber B to tank, dp = p_B - p_T, s = +1; retracting the other way
+round). The force balance gives the offset each hypothesis needs, delta_A = r_F / A_A on p_A
+and delta_B = -r_F / A_B on p_B, so each predicts its own r_AB increments
+
+    e_A(k) = g_A(k) delta_A,   e_B(k) = -g_B(k) delta_B,   g = mean_i dyhat_i s_i / (2 dp_i)
+
+over the chamber's models (:func:`sensitivities`; e_B enters r_AB with minus). Summed from
+the detection on and set against the r_AB that was seen (:class:`OffsetTest`), a hypothesis
+is contradicted when the sums disagree by more than a tolerance, and confirmed when r_AB saw
+more than the models' own disagreement and nearer the prediction than zero, the load
+change's prediction (:func:`verdict`). A load step at 30-50 mm/s
+predicts 1.5-2.5 mm within 0.2 s where r_AB saw nothing; a 1 % FS offset of p_A (1.6 bar, 2
+% of the drop of ~50 bar at the edge) is confirmed once about 0.2 mm of the fed chamber's travel
+difference has shown, ~30 mm of stroke. At standstill or at a closed valve nothing is
+decided (the flows are zero whatever the readings).
+
+The linear law is an approximation (the laminar edge near dp = 0 and the compressibility and
+leakage terms are left out; a large delta is not small against dp): the tolerance grows with
+the prediction (:data:`REL_TOL`) and with the travel (:data:`TRAVEL_TOL`); drops below
+:data:`DP_MIN` are read as DP_MIN (a cavitating chamber's sensitivity would be unbounded).
+"""
+
+from collections.abc import Sequence
+
+#: [Pa] the smallest edge pressure drop the sensitivity reads (below it: DP_MIN)
+DP_MIN = 5e5
+#: part of the prediction the sums may miss it by (the linearised edge law, a delta not small)
+REL_TOL = 0.3
+#: [m/m] fault-free disagreement of the two chambers' models per metre of fused travel
+TRAVEL_TOL = 0.01
+#: verdicts of :func:`verdict`
+CONTRADICTED, UNDECIDED, CONFIRMED = -1, 0, 1
+
+
+def sensitivities(
+    dc: Sequence[float], d: int, p_sup: float, p_A: float, p_B: float, p_T: float
+) -> tuple[float, float]:
+    """(g_A, g_B): per pascal of an offset of p_A (of p_B), the change of the mean increment of
+    chamber A's (B's) models in this sample (module docstring); ``d``: 0 extending, 1
+    retracting, -1 at null (0, 0)."""
+    if d == 0:  # A fed (models 0, 1), B to tank (2, 3, 4)
+        dp_A, dp_B = p_sup - p_A, p_B - p_T
+        m_A, m_B = 0.5 * (dc[0] + dc[1]), (dc[2] + dc[3] + dc[4]) / 3.0
+        s_A, s_B = -1.0, 1.0
+    elif d == 1:  # A to tank (0, 1, 4), B fed (2, 3)
+        dp_A, dp_B = p_A - p_T, p_sup - p_B
+        m_A, m_B = (dc[0] + dc[1] + dc[4]) / 3.0, 0.5 * (dc[2] + dc[3])
+        s_A, s_B = 1.0, -1.0
+    else:
+        return 0.0, 0.0
+    dp_A = dp_A if dp_A > DP_MIN else DP_MIN
+    dp_B = dp_B if dp_B > DP_MIN else DP_MIN
+    return s_A * m_A / (2.0 * dp_A), s_B * m_B / (2.0 * dp_B)
+
+
+def verdict(seen: float, predicted: float, base: float) -> int:
+    """The r_AB ``seen`` against the one a hypothesis ``predicted`` (both summed over the same
+    samples), ``base`` the models' own disagreement over them: CONTRADICTED when the two differ by
+    more than ``base`` + REL_TOL |predicted|; CONFIRMED when more than ``base`` was seen and it lies
+    nearer the prediction than zero (zero: what a load change predicts); else UNDECIDED."""
+    miss = abs(seen - predicted)
+    if miss > base + REL_TOL * abs(predicted):
+        return CONTRADICTED
+    return CONFIRMED if abs(seen) > base and miss < abs(seen) else UNDECIDED
+
+
+class OffsetTest:
+    """The sums of :func:`verdict` since a detection began: r_AB seen, r_AB of each hypothesis
+    (p_A, p_B offset of the force balance's size), the fused travel."""
+
+    def __init__(self, c0: float) -> None:
+        self.c0 = float(c0)  # [m] the noise floor of a sum of r_AB increments (its threshold's c0)
+        self.reset()
+
+    def reset(self) -> None:
+        self.seen = 0.0
+        self.pred_A = 0.0
+        self.pred_B = 0.0
+        self.travel = 0.0
+
+    def add(self, q_AB: float, e_A: float, e_B: float, travel: float) -> None:
+        """One sample: its r_AB increment, each hypothesis's predicted increment, |fused increment|."""
+        self.seen += q_AB
+        self.pred_A += e_A
+        self.pred_B += e_B
+        self.travel += travel
+
+    def verdicts(self) -> tuple[int, int]:
+        """(p_A hypothesis, p_B hypothesis), each CONTRADICTED, UNDECIDED or CONFIRMED."""
+        base = self.c0 + TRAVEL_TOL * self.travel
+        return verdict(self.seen, self.pred_A, base), verdict(self.seen, self.pred_B, base)
