@@ -2,7 +2,7 @@
 
 import pytest
 
-from faultmanager.after_switch import N_ARM, AfterSwitch, second_armed
+from faultmanager.after_switch import N_ARM, AfterSwitch, models_armed, second_armed
 from faultmanager.drift_bound import (
     D_PIN,
     GATE,
@@ -185,4 +185,6 @@ def test_no_pin_without_the_force_balance():
     ],
 )
 def test_second_level_armed_clear_of_the_stops(since_switch, ready, since_contact, since_end, armed):
-    assert second_armed(since_switch, ready, since_contact, since_end, 200) is armed
+    assert models_armed(since_switch, ready, since_contact, since_end, 200) is armed
+    # a dead or frozen reading is diagnosed at a stop too, as soon as the windows are filled
+    assert second_armed(since_switch) is (since_switch > N_ARM)

@@ -12,10 +12,12 @@ from faultmanager.classes import CODE
 pytestmark = pytest.mark.slow
 
 
-def _run(fmu_paths, second=None, stop=26.0, trajectory=None, fm=None):
+def _run(fmu_paths, second=None, stop=26.0, trajectory=None, fm=None, y_start=None):
     from servoaxis.sim.master import Scenario, simulate
 
     plant = {"fault_sensor": 7, "fault_kind": 1, "fault_magnitude": 0.02, "fault_time": 10.0, "noise_seed": 7}
+    if y_start is not None:
+        plant["y_start"] = y_start
     sc = Scenario(
         stop_time=stop,
         trajectory=trajectory or {"kind": "sine", "amplitude": 0.06},
@@ -50,6 +52,21 @@ def test_second_offset_detected_isolated_and_y_C_kept(fmu_paths, sensor, magnitu
     assert np.max(np.abs(r["y_C"] - r["y_true"])[after]) < 5e-3
     assert r["soft_sensor_healthy"][-1] > 0.5
     assert r["fault_class"][-1] == CODE["y_offset_pos"]  # the first diagnosis stays readable
+
+
+def test_a_sensor_stuck_while_the_piston_rests_at_a_stop_is_diagnosed_there(fmu_paths):
+    """Full-stroke trapezoid: the piston rests at the extended stop from 22.0 to 24.9 s. A frozen p_B
+    at 23 s is a dead reading the models' quarantine at the stops must not hide (it did, until
+    0.4 s after the piston left the stop)."""
+    trapezoid = {"kind": "trapezoid", "offset": 0.15, "amplitude": 0.154, "speed": 0.05, "dwell": 3.0}
+    second = {"sensor": "p_B", "kind": "stuck", "time": 23.0}
+    r = _run(fmu_paths, second, stop=23.5, trajectory=trapezoid, y_start=0.15)
+    t, c = r["time"], r["second_fault_class"]
+    assert r["y_true"][np.searchsorted(t, 23.0)] > 0.2995  # at the stop
+    assert not np.any(c[t < 23.0])
+    d = _first(t, c != 0, 23.0)
+    assert d is not None and d < 0.05
+    assert c[-1] == CODE["p_B_invalid"]
 
 
 def test_stuck_spool_sensor_without_u_leaves_no_healthy_model(fmu_paths):

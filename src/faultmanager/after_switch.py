@@ -85,15 +85,23 @@ N_HISTORY = 2048
 W_SECOND = 200
 
 
-def second_armed(since_switch: int, force_ready: bool, since_contact: int, since_end: int, W: int) -> bool:
-    """Whether the second level may raise a symptom: N_ARM samples after the switch (its windows
-    filled), with a fitted force balance, and two windows of ``W`` clear of an end stop, both of a
-    held contact (``since_contact``) and of y_hat within END_ZONE of a stop (``since_end``). The
-    stop carries a force no model has: an impact at 50 mm/s raised class 99 for ~0.2 s at every
-    arrival at the extended stop before the contact's own test held (443 s of alarms in 4 fault-free
-    5-minute cycles, docs/results/degraded.md), as the first level's envelope leaves out the same
-    zone (:func:`.envelope.at_end`)."""
-    return since_switch > N_ARM and force_ready and since_contact > 2 * W and since_end > 2 * W
+def second_armed(since_switch: int) -> bool:
+    """Whether the second level may diagnose at all: N_ARM samples after the switch (its windows
+    filled). A dead, frozen or impossible reading and the spool residual need nothing more
+    (:func:`.second_level.direct_class`), at a stop as anywhere."""
+    return since_switch > N_ARM
+
+
+def models_armed(since_switch: int, force_ready: bool, since_contact: int, since_end: int, W: int) -> bool:
+    """Whether the models' residuals may raise a symptom: armed (:func:`second_armed`), with a
+    fitted force balance, and two windows of ``W`` clear of an end stop, both of a held contact
+    (``since_contact``) and of y_hat within END_ZONE of a stop (``since_end``). The stop carries a
+    force no model has: an impact at 50 mm/s raised class 99 for ~0.2 s at every arrival at the
+    extended stop before the contact's own test held (443 s of alarms in 4 fault-free 5-minute
+    cycles, docs/results/degraded.md), as the first level's envelope leaves out the same zone
+    (:func:`.envelope.at_end`). (The first level's validity hold covers the zone too with the
+    default windows, max(W, W_long) + 1 = 401 >= 2 W; not with a shorter W_long.)"""
+    return second_armed(since_switch) and force_ready and since_contact > 2 * W and since_end > 2 * W
 
 
 class History:
@@ -388,7 +396,8 @@ class AfterSwitch:
     ) -> None:
         sl = self.second
         self.since_end = 0 if at_end(self.y_hat, self.stroke) else self.since_end + 1
-        armed = second_armed(self.k - self.k_switch, self.force.ready, self.stops.since, self.since_end, sl.W)
+        since = self.k - self.k_switch
+        models = models_armed(since, self.force.ready, self.stops.since, self.since_end, sl.W)
         was_latched = sl.latched
         hyp = None if was_latched else self._hypotheses(dc, y_V, r_F, values)
         code = sl.step(
@@ -397,14 +406,14 @@ class AfterSwitch:
             y_V,
             r_F,
             self.force.psi[2],
-            armed,
+            second_armed(since),
             m.plausibility.invalid,
             values,
             m.symptom_V if m.spool is not None else 0,
             # outside the envelope no fault class may show (as on the first level): a fault-free axis
             # whose loop cavitated under a pulling load had p_P_offset_pos latched here, the models
             # then reconfigured for it (campaigns/end_stop_departures.toml)
-            m.model_valid,
+            m.model_valid and models,
             hyp,
         )
         if sl.load_change:

@@ -46,9 +46,7 @@ TRAVEL_TOL = 0.01
 CONTRADICTED, UNDECIDED, CONFIRMED = -1, 0, 1
 
 
-def sensitivities(
-    dc: Sequence[float], d: int, p_sup: float, p_A: float, p_B: float, p_T: float
-) -> tuple[float, float]:
+def sensitivities(dc: Sequence[float], d: int, p_sup: float, p_A: float, p_B: float, p_T: float) -> tuple[float, float]:
     """(g_A, g_B): per pascal of an offset of p_A (of p_B), the change of the mean increment of
     chamber A's (B's) models in this sample (module docstring); ``d``: 0 extending, 1
     retracting, -1 at null (0, 0)."""

@@ -27,7 +27,11 @@ sensor with noise never repeats its reading 20 times) is ``<sensor>_invalid`` at
 
 Decision (:func:`decide`, a pure function): a direct class at once; else, while a symptom is
 present, ``unknown`` (99) until one class is at ``level`` with every other below it, or leads
-by ``margin``, for ``dwell`` samples; then it is latched (one second fault).
+by ``margin``, for ``dwell`` samples; then it is latched (one second fault). r_F cannot tell
+a load change from an offset of p_A or p_B: a p_A or p_B class counts only once the flow
+balances confirm the offset r_F implies (:func:`confirmed`, :mod:`.load_change`), and a
+detection they contradict for both chambers while r_PS and r_AB stay normal is withdrawn
+as a load change (the force balance then relearns).
 """
 
 import json
@@ -319,8 +323,9 @@ class SecondLevel:
         hyp: tuple[float, float] | None = None,
     ) -> int:
         """One sample after the switch; returns the second-level class (0, 99 or a code).
-        ``valid``: the first level's model is valid (Manager.model_valid); outside its envelope the
-        models' residuals raise no symptom, the direct classes (invalid, frozen, spool) still do.
+        ``armed``: any diagnosis at all; ``valid``: the models may raise a symptom (the first
+        level's model is valid, Manager.model_valid, and clear of the stops, after_switch); else
+        only the direct classes (invalid, frozen, spool) are diagnosed.
         ``hyp``: the r_AB increments an offset of p_A and of p_B of the force balance's size
         predict (:mod:`.load_change`); with it a p_A or p_B class latches only once the flow
         balances confirm it, and a detection both contradict while r_PS and r_AB stay normal is

@@ -252,13 +252,25 @@ class RidgeLS:
         self.count += 1
 
     def shift(self, i: int, delta: float, rhs: int = 0) -> None:
-        """Move the solution's parameter ``i`` (of right-hand side ``rhs``) by ``delta`` with the data's
-        weight: b += P e_i delta, so that P^-1 b moves by exactly delta e_i (the ridge, small
-        against P, lets the solution move by slightly less)."""
+        """Move the solution's parameter ``i`` (of right-hand side ``rhs``) by ``delta``, the others
+        kept: b += (P + R) e_i delta with R the ridge of :meth:`solve` (which then gives
+        w + delta e_i); the prior's pull is the data's, so the data of before are read as if
+        they had carried the new value."""
         br = self.b[rhs]
         P = self.P
         for j in range(self.n):
             br[j] += P[j][i] * delta
+        br[i] += self._ridge()[i] * delta
+
+    def _ridge(self) -> list[float]:
+        """The ridge's diagonal R (rho diag(P) + rho_abs max(diag P) per group, module docstring)."""
+        P = self.P
+        r = [0.0] * self.n
+        for lo, hi in self.groups:
+            dmax = max(P[i][i] for i in range(lo, hi))
+            for i in range(lo, hi):
+                r[i] = self.rho * P[i][i] + (self.rho_abs + 1e-12) * dmax + 1e-300
+        return r
 
     def solve(self, prior: Sequence[float] | None = None) -> list[list[float]]:
         """The n_rhs parameter vectors; the ridge pulls towards ``prior`` (n floats, default zeros),
@@ -268,11 +280,7 @@ class RidgeLS:
         if not self.count:
             return [w0[:] for _ in range(self.n_rhs)]
         A = [row[:] for row in self.P]
-        r = [0.0] * n
-        for lo, hi in self.groups:
-            dmax = max(A[i][i] for i in range(lo, hi))
-            for i in range(lo, hi):
-                r[i] = self.rho * A[i][i] + (self.rho_abs + 1e-12) * dmax + 1e-300
+        r = self._ridge()
         for i in range(n):
             A[i][i] += r[i]
         return [solve_spd(A, [br[i] + r[i] * w0[i] for i in range(n)]) for br in self.b]
