@@ -62,3 +62,18 @@ def test_theta_solved_when_read_is_the_solve_of_every_window_bit_for_bit():
     lazy.freeze()
     eager.freeze()
     assert lazy.predict() == eager.predict()
+
+
+def test_no_residual_before_both_directions_are_learned():
+    """Learned moving out only, the load and the Coulomb term are one number: moving in, the model
+    would read the friction's change of sign as a force offset; no residual until it has learned in."""
+    fb = ForceBalance(AA, AB, T0)
+    F = lambda v: 100.0 * math.tanh(v / V_0) + 900.0 * v + 20.0  # noqa: E731
+    for _ in range(4000):  # 20 mm/s out
+        fb.step((F(0.02) + 30e5 * AB) / AA, 30e5, 0.02 * T0, False, True)
+    assert fb.ready and fb.n_out >= 8 and fb.n_in == 0 and not fb.both_ways
+    rs = [fb.step((F(-0.02) + 30e5 * AB) / AA, 30e5, -0.02 * T0, False, True) for _ in range(60)]
+    assert rs == [0.0] * 60  # moving in, not yet judged
+    for _ in range(400):
+        r = fb.step((F(-0.02) + 30e5 * AB) / AA, 30e5, -0.02 * T0, False, True)
+    assert fb.both_ways and abs(r) < 100.0

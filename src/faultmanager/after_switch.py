@@ -195,7 +195,8 @@ class AfterSwitch:
             self.correction.learn(y, yv, d, detected)
         at_stop = self._stop(values, yv)
         if not switched:  # learn only: the force balance on the raw models
-            self.force.step(values[_P_A], values[_P_B], fuse(d, ALL), self.stops.since == 0, True, False)
+            at_stop_F = self.stops.since == 0 or at_end(y, self.stroke)
+            self.force.step(values[_P_A], values[_P_B], fuse(d, ALL), at_stop_F, True, False)
             self._start_value(abs(m.v_hat))
             return y_hat
         dc = self.correction.correct(yv, d, self._dc)
@@ -204,7 +205,12 @@ class AfterSwitch:
         dd = direction(yv)
         models = self._models(dd)
         d_F = fuse(dc, models)
-        r_F = self.force.step(values[_P_A], values[_P_B], d_F, self.stops.since == 0, not self.second.detected)
+        # the stop carries a force no balance has: out of its data and its residual both a held
+        # contact and the end zone (a piston pressed into the extended stop by 15.7 kN with the spool
+        # in the overlap, no held contact, taught the balance a viscous term of -38 kN/(m/s))
+        self.since_end = 0 if at_end(self.y_hat, self.stroke) else self.since_end + 1
+        at_stop_F = self.stops.since == 0 or self.since_end == 0
+        r_F = self.force.step(values[_P_A], values[_P_B], d_F, at_stop_F, not self.second.detected)
         if not self.active:
             return self._start(y_hat)
         faulty, bank2 = self.faulty, self.bank2
@@ -395,7 +401,6 @@ class AfterSwitch:
         self, m: "Manager", dc: Sequence[float], d_F: float, y_V: float, r_F: float, values: Sequence[float]
     ) -> None:
         sl = self.second
-        self.since_end = 0 if at_end(self.y_hat, self.stroke) else self.since_end + 1
         since = self.k - self.k_switch
         models = models_armed(since, self.force.ready, self.stops.since, self.since_end, sl.W)
         was_latched = sl.latched

@@ -19,7 +19,8 @@ F against the window means of
 (Coulomb and Stribeck friction through the tanh, viscous friction, inertia, a constant
 load) by least squares with forgetting (memory 30 s) while no second fault is detected
 (:class:`ForceBalance`; windows at an end stop, where the stop carries the force, are left
-out). The residual is the window mean of F minus the prediction,
+out); the residual needs windows of both directions of motion (the load and the Coulomb
+term are one number until then). The residual is the window mean of F minus the prediction,
 
     r_F(k) = mean_W F - psi(k)^T theta,
 
@@ -86,6 +87,11 @@ class Persistence:
 class ForceBalance:
     """Learned force balance and its residual (see the module docstring); :meth:`step` per sample."""
 
+    #: windows learned moving out (tanh(v / v_0) > 0.5) and in (< -0.5) (class defaults: states
+    #: pickled before they existed)
+    n_out = 0
+    n_in = 0
+
     def __init__(self, A_A: float, A_B: float, T_0: float, W: int = 20, memory: float = 30.0) -> None:
         self.A_A = float(A_A)
         self.A_B = float(A_B)
@@ -144,15 +150,28 @@ class ForceBalance:
             self._learn(clean)
         if not residual:
             return 0.0
-        if not (self.ready and clean):
+        if not (self.ready and clean and self.both_ways):
             self.r = self.persist.update(0.0)
             return self.r
         self.r = self.persist.update(self.F_mean - self.predict())
         return self.r
 
+    @property
+    def both_ways(self) -> bool:
+        """The balance has learned windows of motion in both directions (N_PSI each). Before that its
+        load and its friction are one number (a full-stroke cycle at 10 mm/s retracted first 8 s
+        after the switch: a prediction learned moving out only read the friction's change of sign
+        as -540 N, 3.5 thresholds, and the second level stood at class 99 for 46 s)."""
+        return self.n_out >= N_PSI and self.n_in >= N_PSI
+
     def _learn(self, clean: bool) -> None:
         """One window: enter the pending one (the window before), keep this one pending."""
         if self.pending is not None:
+            s = self.pending[0][1]  # tanh(v / v_0) of that window
+            if s > 0.5:
+                self.n_out += 1
+            elif s < -0.5:
+                self.n_in += 1
             self.ls.update(*self.pending)
             if self.ls.count >= 2 * N_PSI:
                 self._solved = False
