@@ -134,11 +134,13 @@ def test_a_pin_holds_while_pressed_and_gives_back_the_travel_it_outgrows():
     assert out[:20] == [None] * 20 and out[20] == pytest.approx(2.1e-4) and p.stop == 0
 
 
-def _after_contact(theta):
+def _after_contact(load, coulomb):
     """An AfterSwitch just re-referenced at the extended stop, with a fitted force balance."""
     a = AfterSwitch(Params(stroke=0.3))
     a.stops, a.sigma = EndStops(4e-5), Uncertainty()
-    a.force.ready, a.force._theta, a.force._solved = True, list(theta), True
+    theta = [load + coulomb, load - coulomb, 0.0, 0.0]  # the levels moving out and in
+    a.force.ready, a.force._theta, a.force._solved = True, theta, True
+    assert (a.force.load, a.force.coulomb) == (load, coulomb)
     a.y_hat, a.y_hat_sigma = 0.2996, 1e-4
     assert a._integrate([0.0] * 5, 0.0, ALL, +1) == 0.3
     return a
@@ -151,7 +153,7 @@ def _pressing(a, F):
 
 
 def test_the_soft_sensor_stays_at_the_stop_until_the_force_turns():
-    a = _after_contact([0.0, 150.0, 0.0, 0.0])
+    a = _after_contact(0.0, 150.0)
     for F in (15e3, 10e3, 5e3, 1e3):  # the pressures swing, the models integrate their error
         assert _pressing(a, F)._integrate([-3e-5] * 5, -3e-5, ALL, 0) == 0.3
         assert a.y_hat_sigma == pytest.approx(5e-5, rel=1e-3)
@@ -161,7 +163,7 @@ def test_the_soft_sensor_stays_at_the_stop_until_the_force_turns():
 
 def test_a_wrong_load_estimate_costs_no_motion_beyond_d_pin():
     # the balance thinks a load of -5 kN pulls out; the real piston leaves at F = 0 and moves
-    a = _after_contact([-5e3, 150.0, 0.0, 0.0])
+    a = _after_contact(-5e3, 150.0)
     n = int(D_PIN / 1e-4) + 1
     ys = [_pressing(a, -100.0)._integrate([-1e-4] * 5, -1e-4, ALL, 0) for _ in range(n + 3)]
     assert ys[n - 2] == 0.3 and ys[n - 1] == pytest.approx(0.3 - n * 1e-4)  # every increment counted
@@ -169,7 +171,7 @@ def test_a_wrong_load_estimate_costs_no_motion_beyond_d_pin():
 
 
 def test_no_pin_without_the_force_balance():
-    a = _after_contact([0.0, 150.0, 0.0, 0.0])
+    a = _after_contact(0.0, 150.0)
     a.force.ready = False
     assert _pressing(a, 15e3)._integrate([-3e-5] * 5, -3e-5, ALL, 0) == pytest.approx(0.3 - 3e-5)
 

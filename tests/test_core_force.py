@@ -4,7 +4,7 @@ import math
 
 import pytest
 
-from faultmanager.force import V_0, ForceBalance
+from faultmanager.force import N_WAY, V_0, ForceBalance
 
 AA, AB, T0 = 1.96e-3, 1.16e-3, 1e-3
 
@@ -71,9 +71,9 @@ def test_no_residual_before_both_directions_are_learned():
     F = lambda v: 100.0 * math.tanh(v / V_0) + 900.0 * v + 20.0  # noqa: E731
     for _ in range(4000):  # 20 mm/s out
         fb.step((F(0.02) + 30e5 * AB) / AA, 30e5, 0.02 * T0, False, True)
-    assert fb.ready and fb.n_out >= 8 and fb.n_in == 0 and not fb.both_ways
-    rs = [fb.step((F(-0.02) + 30e5 * AB) / AA, 30e5, -0.02 * T0, False, True) for _ in range(60)]
-    assert rs == [0.0] * 60  # moving in, not yet judged
-    for _ in range(400):
+    assert fb.ready and fb.n_out >= N_WAY and fb.n_in == 0 and not fb.both_ways
+    rs = [fb.step((F(-0.02) + 30e5 * AB) / AA, 30e5, -0.02 * T0, False, True) for _ in range(N_WAY * 20)]
+    assert rs == [0.0] * (N_WAY * 20)  # moving in, not yet judged
+    for _ in range(1000):
         r = fb.step((F(-0.02) + 30e5 * AB) / AA, 30e5, -0.02 * T0, False, True)
     assert fb.both_ways and abs(r) < 100.0

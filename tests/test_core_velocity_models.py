@@ -6,6 +6,7 @@ import pytest
 
 from faultmanager.velocity_models import (
     ALL,
+    N_LEARNED,
     HatBasis,
     RidgeLS,
     VelocityCorrection,
@@ -129,3 +130,19 @@ def test_correction_learns_an_additive_error_and_drops_the_window_of_the_fault()
         assert out[2] / T0 == pytest.approx(c(yv), abs=3e-4)
     corr.correct(1e-5, [1e-6] * 5, out)  # inside the overlap: no correction
     assert out == [1e-6] * 5
+
+
+def test_learned_only_where_the_spool_has_been():
+    """A correction fed only extending samples at 40-80 um has no data at y_V < 0 nor at 0.5 mm."""
+    T0, ym, x0 = 1e-3, 1e-3, 2e-5
+    corr = VelocityCorrection(T0, ym, W_c=50, memory=1e9, x0=x0)
+    assert not corr.learned(6e-5)  # nothing yet
+    rng = random.Random(5)
+    y = 0.1
+    for _k in range(N_LEARNED * 50 * 4):
+        yv = rng.uniform(4e-5, 8e-5)
+        y += 1e-5
+        corr.learn(y, yv, [1e-5] * 5, False)
+    assert corr.learned(6e-5)
+    assert not corr.learned(-6e-5) and not corr.learned(5e-4)
+    assert corr.learned(1e-5) and corr.learned(-1e-5)  # inside the overlap: no correction to learn

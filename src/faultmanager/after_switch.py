@@ -350,8 +350,7 @@ class AfterSwitch:
         fb = self.force
         if not fb.ready or self.faulty in ("p_A", "p_B"):
             return False
-        th = fb.theta
-        return pinned(stop, fb.F_now, th[0], th[1])
+        return pinned(stop, fb.F_now, fb.load, fb.coulomb)
 
     def _integrate(self, dc: Sequence[float], d_F: float, models: frozenset[int], at_stop: int) -> float:
         """y_hat after this sample's fused increment ``d_F`` of the healthy ``models``, re-referenced at
@@ -420,6 +419,7 @@ class AfterSwitch:
             # then reconfigured for it (campaigns/end_stop_departures.toml)
             m.model_valid and models,
             hyp,
+            self.correction.learned(y_V),
         )
         if sl.load_change:
             self.force.relearn()

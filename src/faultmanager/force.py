@@ -14,13 +14,18 @@ and an offset dp shifts F by +A_A dp (p_A) or by -A_B dp (p_B): opposite signs. 
 right-hand side is learned, not modelled: over windows of ``W`` samples the window mean of
 F against the window means of
 
-    psi = (1, tanh(v / v_0), v, a),   v_0 = 5 mm/s,   a = (v(k) - v(k - W)) / (W T_0)
+    psi = ((1 + s) / 2, (1 - s) / 2, v, a),   s = tanh(v / v_0),   v_0 = 5 mm/s,
+    a = (v(k) - v(k - W)) / (W T_0)
 
-(Coulomb and Stribeck friction through the tanh, viscous friction, inertia, a constant
-load) by least squares with forgetting (memory 30 s) while no second fault is detected
-(:class:`ForceBalance`; windows at an end stop, where the stop carries the force, are left
-out); the residual needs windows of both directions of motion (the load and the Coulomb
-term are one number until then). The residual is the window mean of F minus the prediction,
+(the force moving out and moving in, each the load plus or minus the Coulomb and Stribeck
+friction, through the tanh; viscous friction, inertia) by least squares with forgetting
+(memory 30 s) while no second fault is detected (:class:`ForceBalance`; windows at an end
+stop, where the stop carries the force, are left out); the residual needs windows of both
+directions of motion. The two levels are two columns, not a constant and a tanh (the same
+span): the ridge holds each back by its own data only, and the first strokes of a direction
+not seen before set their own level at once (with (1, tanh) after 8 s moving out only, 52
+windows of retraction left the prediction 230 N short of a 3.9-kN load: the ridge on both
+columns, sized by the 740 windows out). The residual is the window mean of F minus the prediction,
 
     r_F(k) = mean_W F - psi(k)^T theta,
 
@@ -46,6 +51,10 @@ from .velocity_models import RidgeLS
 
 V_0 = 5e-3  #: [m/s] velocity scale of the friction's sign (tanh)
 N_PSI = 4
+#: windows of motion in each direction before the residual is formed (:attr:`ForceBalance.both_ways`):
+#: 1 s at W = 20; after 4 windows (80 ms) of the first retraction the prediction was still 1.1 kN
+#: short of a learned 3.9-kN load (the ridge, sized by 740 windows moving out, held the new level back)
+N_WAY = 50
 #: samples over which the residual must keep its sign (:class:`Persistence`)
 N_PERSIST = 50
 
@@ -111,7 +120,7 @@ class ForceBalance:
         self.sd = 0.0
         self.k = 0
         self.n_clean = 0  # samples since the last one at an end stop
-        self.psi = [1.0, 0.0, 0.0, 0.0]
+        self.psi = [0.5, 0.5, 0.0, 0.0]
         self.F_mean = 0.0
         self.r = 0.0
         self.persist = Persistence()
@@ -142,7 +151,9 @@ class ForceBalance:
             return 0.0
         self.F_mean = self.sF / W
         psi = self.psi
-        psi[1] = tanh(v / V_0)
+        s = tanh(v / V_0)
+        psi[0] = 0.5 + 0.5 * s
+        psi[1] = 0.5 - 0.5 * s
         psi[2] = v
         psi[3] = a
         clean = self.n_clean >= 2 * W and self.k >= 2 * W
@@ -158,16 +169,16 @@ class ForceBalance:
 
     @property
     def both_ways(self) -> bool:
-        """The balance has learned windows of motion in both directions (N_PSI each). Before that its
+        """The balance has learned windows of motion in both directions (N_WAY each). Before that its
         load and its friction are one number (a full-stroke cycle at 10 mm/s retracted first 8 s
         after the switch: a prediction learned moving out only read the friction's change of sign
         as -540 N, 3.5 thresholds, and the second level stood at class 99 for 46 s)."""
-        return self.n_out >= N_PSI and self.n_in >= N_PSI
+        return self.n_out >= N_WAY and self.n_in >= N_WAY
 
     def _learn(self, clean: bool) -> None:
         """One window: enter the pending one (the window before), keep this one pending."""
         if self.pending is not None:
-            s = self.pending[0][1]  # tanh(v / v_0) of that window
+            s = self.pending[0][0] - self.pending[0][1]  # tanh(v / v_0) of that window
             if s > 0.5:
                 self.n_out += 1
             elif s < -0.5:
@@ -187,7 +198,9 @@ class ForceBalance:
         """A detection was a load change (:mod:`.load_change`): the constant term takes this
         window's residual (the new load, without the data's other terms), and learning resumes."""
         if self.ready:
-            self.ls.shift(0, self.F_mean - self.predict())
+            dF = self.F_mean - self.predict()
+            self.ls.shift(0, dF)  # a load: the same on both levels
+            self.ls.shift(1, dF)
             self._solved = False
         self.frozen = False
         self.pending = None
@@ -202,6 +215,18 @@ class ForceBalance:
             self._theta = self.ls.solve()[0]
             self._solved = True
         return self._theta
+
+    @property
+    def load(self) -> float:
+        """The learned load [N] (positive pushing out): the mean of the two levels."""
+        th = self.theta
+        return 0.5 * (th[0] + th[1])
+
+    @property
+    def coulomb(self) -> float:
+        """The learned Coulomb term [N]: half the difference of the two levels."""
+        th = self.theta
+        return 0.5 * (th[0] - th[1])
 
     def predict(self) -> float:
         """The force the model expects for the current window."""

@@ -321,6 +321,7 @@ class SecondLevel:
         symptom_V: int,
         valid: bool = True,
         hyp: tuple[float, float] | None = None,
+        compare: bool = True,
     ) -> int:
         """One sample after the switch; returns the second-level class (0, 99 or a code).
         ``armed``: any diagnosis at all; ``valid``: the models may raise a symptom (the first
@@ -329,8 +330,12 @@ class SecondLevel:
         ``hyp``: the r_AB increments an offset of p_A and of p_B of the force balance's size
         predict (:mod:`.load_change`); with it a p_A or p_B class latches only once the flow
         balances confirm it, and a detection both contradict while r_PS and r_AB stay normal is
-        withdrawn as a load change (``load_change`` true for that sample). None: no test."""
+        withdrawn as a load change (``load_change`` true for that sample). None: no test.
+        ``compare``: the models' velocity correction has learned this spool position; where it has
+        not, their differences are no evidence (r_PS, r_AB read as zero, the test skips the sample)."""
         z = self.residuals(dc, d_fused, 0 if y_V > 0.0 else (1 if y_V < 0.0 else -1), r_F, v)
+        if not compare:
+            z[0] = z[1] = 0.0
         frozen = self.frozen.update(values)
         direct = direct_class(invalid, frozen, symptom_V) if armed else None
         any_sym = armed and valid and (abs(z[0]) > 1.0 or abs(z[1]) > 1.0 or abs(z[2]) > 1.0)
@@ -342,7 +347,8 @@ class SecondLevel:
             self._memorise(z)
             best, best_deg, second_deg = self._best()
             if hyp is not None:
-                self.test.add(self.q_AB, hyp[0], hyp[1], d_fused if d_fused >= 0.0 else -d_fused)
+                if compare:
+                    self.test.add(self.q_AB, hyp[0], hyp[1], d_fused if d_fused >= 0.0 else -d_fused)
                 self.verdicts = self.test.verdicts()
                 if self.verdicts == (CONTRADICTED, CONTRADICTED) and self._only_F():
                     self._withdraw()

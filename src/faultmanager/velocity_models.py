@@ -71,6 +71,8 @@ if TYPE_CHECKING:
 #: knots of the correction's hat functions, as fractions of y_V_max (denser near the overlap,
 #: where the commissioned models err most; 13 knots)
 KNOTS = (-1.0, -0.5, -0.25, -0.12, -0.06, -0.03, 0.0, 0.03, 0.06, 0.12, 0.25, 0.5, 1.0)
+#: windows' worth of data at a knot (W_c samples there each) before the corrected models are compared
+N_LEARNED = 10
 #: ridge of the correction's least squares: RIDGE times the diagonal of P (Jacobi-scaled) plus
 #: RIDGE_ABS times its largest element (a knot the data barely visit stays near zero: on a trapezoid
 #: cycle the spool passes +-60 um only in transit, and without the absolute part their corrections
@@ -337,6 +339,20 @@ class VelocityCorrection:
         self.dsum = [0.0] * N_MODELS
         self.y_start = y
         self.n = 0
+
+    def learned(self, y_V: float) -> bool:
+        """Whether the correction has data at spool position ``y_V``: its knots' information,
+        weighted as the hat functions weigh them, worth N_LEARNED windows spent at one knot (inside
+        the overlap, where no correction applies: True). A run that extended for its first 8 s
+        and retracted only after the detection had no data at any y_V < 0: the uncorrected models
+        of chamber A and B then differed by 11 % of the travel at 10 mm/s, and the second level
+        read it as a p_B offset (campaigns/end_stop_departures.toml)."""
+        if -self.x0 <= y_V <= self.x0:
+            return True
+        j, a, b = self.basis.weights(y_V)
+        P = self.ls.P
+        full = self.W_c * self.T_0  # psi of a window spent at one knot
+        return a * P[j][j] + b * P[j + 1][j + 1] >= N_LEARNED * full * full
 
     def freeze(self) -> None:
         """Stop learning (the pending window is dropped: it may hold the fault) and solve."""
