@@ -404,6 +404,11 @@ class AfterSwitch:
         models = models_armed(since, self.force.ready, self.stops.since, self.since_end, sl.W)
         was_latched = sl.latched
         hyp = None if was_latched else self._hypotheses(dc, y_V, r_F, values)
+        # where the correction has no data the models' differences are no evidence, and a force
+        # change alone can be neither confirmed nor withdrawn: no model symptom at all (a 10 mm/s
+        # cycle whose first retraction came after the detection stood at class 99 for 17 s of
+        # every retraction under load steps; the balance meanwhile learns the new load)
+        learned = self.correction.learned(y_V)
         code = sl.step(
             dc,
             d_F,
@@ -417,9 +422,9 @@ class AfterSwitch:
             # outside the envelope no fault class may show (as on the first level): a fault-free axis
             # whose loop cavitated under a pulling load had p_P_offset_pos latched here, the models
             # then reconfigured for it (campaigns/end_stop_departures.toml)
-            m.model_valid and models,
+            m.model_valid and models and learned,
             hyp,
-            self.correction.learned(y_V),
+            learned,
         )
         if sl.load_change:
             self.force.relearn()
