@@ -165,3 +165,16 @@ def test_confirmed_gates_only_chamber_classes():
     assert confirmed(CODE["p_S_offset_pos"], (CONTRADICTED, CONTRADICTED))
     assert not confirmed(CODE["p_A_offset_neg"], (UNDECIDED, CONFIRMED))
     assert confirmed(CODE["p_B_offset_neg"], (UNDECIDED, CONFIRMED))
+
+
+def test_no_comparison_where_the_correction_has_no_data():
+    """``compare`` false: the models' differences raise nothing and the offset test skips the sample."""
+    sl = SecondLevel(THR, PHYSICS_TABLE, W=10, dwell=5)
+    values = [float(i) for i in range(7)]
+    dc = [1e-5 - 3e-5] * 2 + [1e-5] * 3  # r_AB -3e-5 per sample: z = -3 over the window
+    for _ in range(40):
+        values = [v + 1.0 for v in values]
+        code = sl.step(dc, 1e-5, 1e-4, 0.0, 0.1, True, [False] * 7, values, 0, False, (0.0, 0.0), False)
+    assert code == 0 and not sl.detected and sl.z[1] == 0.0
+    sl.step(dc, 1e-5, 1e-4, 0.0, 0.1, True, [False] * 7, [v + 1.0 for v in values], 0, True, (0.0, 0.0), True)
+    assert sl.detected and sl.z[1] < -1.0  # the same window read where the correction has data
