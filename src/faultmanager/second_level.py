@@ -347,12 +347,8 @@ class SecondLevel:
             self._memorise(z)
             best, best_deg, second_deg = self._best()
             if hyp is not None:
-                if compare:
-                    self.test.add(self.q_AB, hyp[0], hyp[1], d_fused if d_fused >= 0.0 else -d_fused)
-                self.verdicts = self.test.verdicts()
-                if self.verdicts == (CONTRADICTED, CONTRADICTED) and self._only_F():
-                    self._withdraw()
-                    return self.fault_class
+                if self._offset_test(hyp, d_fused, compare):
+                    return self.fault_class  # a load change, withdrawn
                 if not confirmed(best, self.verdicts):
                     best_deg = 0.0  # not yet a diagnosis: unknown while the detection lasts
         code, self.latched, self.cand, self.cand_n = decide(
@@ -387,6 +383,17 @@ class SecondLevel:
         self.mus = [None, None]
         self.test.reset()
         self.verdicts = (0, 0)
+
+    def _offset_test(self, hyp: tuple[float, float], d_fused: float, compare: bool) -> bool:
+        """This sample into the load-change test (:mod:`.load_change`), its verdicts; True when the
+        detection was withdrawn as a load change."""
+        if compare:
+            self.test.add(self.q_AB, hyp[0], hyp[1], d_fused if d_fused >= 0.0 else -d_fused)
+        self.verdicts = self.test.verdicts()
+        if self.verdicts == (CONTRADICTED, CONTRADICTED) and self._only_F():
+            self._withdraw()
+            return True
+        return False
 
     def _only_F(self) -> bool:
         """Only the force balance's residual is deflected in the memory (r_PS, r_AB within +-1)."""
