@@ -36,6 +36,8 @@ the prediction (:data:`REL_TOL`) and with the travel (:data:`TRAVEL_TOL`); drops
 
 from collections.abc import Sequence
 
+from .velocity_models import USES, fuse
+
 #: [Pa] the smallest edge pressure drop the sensitivity reads (below it: DP_MIN)
 DP_MIN = 5e5
 #: part of the prediction the sums may miss it by (the linearised edge law, a delta not small)
@@ -50,16 +52,16 @@ def sensitivities(dc: Sequence[float], d: int, p_sup: float, p_A: float, p_B: fl
     """(g_A, g_B): per pascal of an offset of p_A (of p_B), the change of the mean increment of
     chamber A's (B's) models in this sample (module docstring); ``d``: 0 extending, 1
     retracting, -1 at null (0, 0)."""
-    if d == 0:  # A fed (models 0, 1), B to tank (2, 3, 4)
+    if d == 0:  # A fed, B to tank
         dp_A, dp_B = p_sup - p_A, p_B - p_T
-        m_A, m_B = 0.5 * (dc[0] + dc[1]), (dc[2] + dc[3] + dc[4]) / 3.0
         s_A, s_B = -1.0, 1.0
-    elif d == 1:  # A to tank (0, 1, 4), B fed (2, 3)
+    elif d == 1:  # A to tank, B fed
         dp_A, dp_B = p_A - p_T, p_sup - p_B
-        m_A, m_B = (dc[0] + dc[1] + dc[4]) / 3.0, 0.5 * (dc[2] + dc[3])
         s_A, s_B = 1.0, -1.0
     else:
         return 0.0, 0.0
+    # each chamber's models are the ones that read its pressure (velocity_models.USES)
+    m_A, m_B = fuse(dc, USES["p_A"][d]), fuse(dc, USES["p_B"][d])
     dp_A = dp_A if dp_A > DP_MIN else DP_MIN
     dp_B = dp_B if dp_B > DP_MIN else DP_MIN
     return s_A * m_A / (2.0 * dp_A), s_B * m_B / (2.0 * dp_B)
