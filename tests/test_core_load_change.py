@@ -176,5 +176,11 @@ def test_no_comparison_where_the_correction_has_no_data():
         values = [v + 1.0 for v in values]
         code = sl.step(dc, 1e-5, 1e-4, 0.0, 0.1, True, [False] * 7, values, 0, False, (0.0, 0.0), False)
     assert code == 0 and not sl.detected and sl.z[1] == 0.0
-    sl.step(dc, 1e-5, 1e-4, 0.0, 0.1, True, [False] * 7, [v + 1.0 for v in values], 0, True, (0.0, 0.0), True)
-    assert sl.detected and sl.z[1] < -1.0  # the same window read where the correction has data
+    # the samples without data stay out of the window: it fills only from the first with data on
+    values = [v + 1.0 for v in values]
+    sl.step(dc, 1e-5, 1e-4, 0.0, 0.1, True, [False] * 7, values, 0, True, (0.0, 0.0), True)
+    assert not sl.detected and sl.z[1] == pytest.approx(-0.3)  # one sample of -3e-5 against 1e-4
+    for _ in range(9):
+        values = [v + 1.0 for v in values]
+        sl.step(dc, 1e-5, 1e-4, 0.0, 0.1, True, [False] * 7, values, 0, True, (0.0, 0.0), True)
+    assert sl.detected and sl.z[1] < -1.0  # a full window where the correction has data

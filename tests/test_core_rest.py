@@ -48,6 +48,25 @@ def test_rest_model_fits_leakage_and_keeps_its_slope_where_the_spool_never_was()
     assert len(rm.prior()) == 2 + len(KNOTS)
 
 
+def test_rest_model_is_learned_only_where_its_windows_were():
+    """learned(y_V): a spool position counts once the hat-weighted windows there are worth
+    N_REST_LEARNED windows at one knot; a window is counted only after the next has passed without
+    a detection, and a knot never visited stays unlearned however many windows the others got."""
+    x0, W = 25e-6, 5
+    rm = RestModel(x0, 1.96e-3, 1.16e-3, 1e-3, W=W, memory=1e9)
+    at = -0.4 * x0  # a knot
+    assert not rm.learned(at)
+    for _k in range(2 * W):  # the first window, still pending (its first sample starts it)
+        rm.learn(0.1, True, at, 80e5, 30e5, 50e5)
+    assert rm.ls[0].count == 0 and not rm.learned(at)
+    for _k in range(2 * W):
+        rm.learn(0.1, True, at, 80e5, 30e5, 50e5)
+    assert rm.ls[0].count == 2
+    assert rm.learned(at) and rm.learned(at + 0.02 * x0)  # 2 windows there, weighted 0.8
+    assert not rm.learned(at + 0.1 * x0) and not rm.learned(0.8 * x0)  # the next knot: none
+    assert not RestModel(0.0, 1.96e-3, 1.16e-3, 1e-3).learned(0.0)  # no overlap: no models of rest
+
+
 def test_rest_model_windows_restart_outside_rest():
     rm = RestModel(25e-6, 1.96e-3, 1.16e-3, 1e-3, W=5)
     for _k in range(4):

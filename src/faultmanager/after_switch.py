@@ -407,8 +407,9 @@ class AfterSwitch:
         # where the correction has no data the models' differences are no evidence, and a force
         # change alone can be neither confirmed nor withdrawn: no model symptom at all (a 10 mm/s
         # cycle whose first retraction came after the detection stood at class 99 for 17 s of
-        # every retraction under load steps; the balance meanwhile learns the new load)
-        learned = self.correction.learned(y_V)
+        # every retraction under load steps; the balance meanwhile learns the new load); at rest
+        # the models are those of rest, with data of their own (rest.N_REST_LEARNED)
+        learned = self.rest.learned(y_V) if self.at_rest else self.correction.learned(y_V)
         code = sl.step(
             dc,
             d_F,

@@ -60,6 +60,15 @@ N_LEAK = 2
 #: own compressibility terms describe the decelerating piston (with the models of rest from the
 #: first in-band sample the sine's error after 290 s grew from 0.98 to 2.96 mm)
 N_REST = 50
+#: windows' worth of data (W samples at one knot, hat-weighted as VelocityCorrection.learned weighs
+#: them) the models of rest need at a spool position before the second level may compare them
+#: there. Fewer than the correction's N_LEARNED: they learn only in the dwells before the first
+#: detection (a trapezoid cycle switched at 10 s leaves 2-3 windows at the knots its healthy loop
+#: parks the spool at), and the spool noise splits each window between two knots. Where they have
+#: none, each chamber's model is its prior plus fitted leakage and compressibility terms that
+#: disagree: a dwell at -0.4 x0, where no window had been (60 degC, seed 1002), gave r_AB at
+#: z = -1.12 on a healthy axis, against -0.46 ... -0.71 in the 11 seeds that parked at knots with data.
+N_REST_LEARNED = 1.0
 
 #: one chamber's regressor of a sample: (leak values, knot j, phi_j, phi_j+1)
 _Row = tuple[tuple[float, float], int, float, float]
@@ -212,6 +221,18 @@ class RestModel:
         self.frozen = True
         self.pending = None
         self.theta = (self.ls[0].solve(prior=self.prior())[0], self.ls[1].solve(prior=self.prior())[0])
+
+    def learned(self, y_V: float) -> bool:
+        """Whether the models of rest have data at spool position ``y_V``: the knots' information
+        (the diagonal of P, shared by both chambers' knot columns), weighted as the hat functions
+        weigh them, worth :data:`N_REST_LEARNED` windows spent at one knot. False without a
+        commissioned overlap (no models of rest)."""
+        if self.basis is None:
+            return False
+        j, a, b = self.basis.weights(y_V)
+        P = self.ls[0].P
+        full = self.W * self.T_0  # the knot column of a window spent at one knot
+        return a * P[N_LEAK + j][N_LEAK + j] + b * P[N_LEAK + j + 1][N_LEAK + j + 1] >= N_REST_LEARNED * full * full
 
     def velocities(self, y_V: float, p_sup: float, p_A: float, p_B: float, T_P: float) -> tuple[float, float]:
         """(v_A, v_B): each chamber's closed-valve velocity without its compressibility terms (none

@@ -331,9 +331,10 @@ class SecondLevel:
         predict (:mod:`.load_change`); with it a p_A or p_B class latches only once the flow
         balances confirm it, and a detection both contradict while r_PS and r_AB stay normal is
         withdrawn as a load change (``load_change`` true for that sample). None: no test.
-        ``compare``: the models' velocity correction has learned this spool position; where it has
-        not, their differences are no evidence (r_PS, r_AB read as zero, the test skips the sample)."""
-        z = self.residuals(dc, d_fused, 0 if y_V > 0.0 else (1 if y_V < 0.0 else -1), r_F, v)
+        ``compare``: the models' corrections have data at this spool position; where not, their
+        differences are no evidence: out of r_PS's and r_AB's windows, read as zero, not tested."""
+        d = (0 if y_V > 0.0 else (1 if y_V < 0.0 else -1)) if compare else -1
+        z = self.residuals(dc, d_fused, d, r_F, v)
         if not compare:
             z[0] = z[1] = 0.0
         frozen = self.frozen.update(values)
