@@ -171,6 +171,7 @@ class AfterSwitch:
         self.bank2: ParityBank | None = None  # the models with y_V from the spool drive
         self.n_unknown = 0
         self.second_fault_class = 0
+        self.models_valid = False  # this sample the models' residuals could raise a second-level symptom
         self.soft_sensor_healthy = True
         self.contradicted = False  # a held end-stop contact y_hat contradicted (latched)
         self.y_hat_sigma = start_sigma(0.0, p.T_0)
@@ -410,6 +411,10 @@ class AfterSwitch:
         # every retraction under load steps; the balance meanwhile learns the new load); at rest
         # the models are those of rest, with data of their own (rest.N_REST_LEARNED)
         learned = self.rest.learned(y_V) if self.at_rest else self.correction.learned(y_V)
+        # outside the envelope no fault class may show (as on the first level): a fault-free axis
+        # whose loop cavitated under a pulling load had p_P_offset_pos latched here, the models
+        # then reconfigured for it (campaigns/end_stop_departures.toml)
+        self.models_valid = m.model_valid and models and learned
         code = sl.step(
             dc,
             d_F,
@@ -420,10 +425,7 @@ class AfterSwitch:
             m.plausibility.invalid,
             values,
             m.symptom_V if m.spool is not None else 0,
-            # outside the envelope no fault class may show (as on the first level): a fault-free axis
-            # whose loop cavitated under a pulling load had p_P_offset_pos latched here, the models
-            # then reconfigured for it (campaigns/end_stop_departures.toml)
-            m.model_valid and models and learned,
+            self.models_valid,
             hyp,
             learned,
         )

@@ -6,7 +6,8 @@ of y at ``T1``, the switch to the soft sensor), replays every run through a fres
 reads the second level's residuals (faultmanager.second_level: r_PS, r_AB, r_F) sample by sample:
 
 1. **thresholds**, from fault-free runs after the switch (trajectories x temperatures x seeds of
-   :data:`FREE`): for r_PS and r_AB the least line c0 + c1 D above every |r| of the armed samples
+   :data:`FREE`): for r_PS and r_AB the least line c0 + c1 D above every |r| of the samples where
+   the core would read them (AfterSwitch.models_valid)
    (D: the fused model's travel in the window), for r_F the least line c0 + c1 |v|; each line
    through the largest |r| of 12 bins of its abscissa, times the margin :data:`MARGIN`;
 2. **table**, from second faults at ``T2`` (offsets of p_A, p_B, p_P, p_S, both signs, the
@@ -48,9 +49,9 @@ FS = 160e5
 MARGIN = 1.5
 
 
-def scenario(traj, T_C, seed, stop, second=None, trajectories=TRAJECTORIES):
-    """The scenario dict of one run (y offset +2 cm at T1, optionally a second fault) on the
-    trajectory named ``traj`` of ``trajectories``."""
+def scenario(traj, T_C, seed, stop, second=None, trajectories=TRAJECTORIES, load=None):
+    """The scenario dict of one run (y offset +2 cm at T1, optionally a second fault and a load
+    profile, servoaxis.sim.loads) on the trajectory named ``traj`` of ``trajectories``."""
     plant = {
         "fault_sensor": 7,
         "fault_kind": 1,
@@ -66,6 +67,7 @@ def scenario(traj, T_C, seed, stop, second=None, trajectories=TRAJECTORIES):
         "plant": plant,
         "use_fault_manager": "core",
         "second_fault": second,
+        "load": None if load is None else dict(load),
     }
 
 
@@ -94,9 +96,10 @@ def replay(res, hook, thresholds=None):
 
 
 def _armed(a):
-    from faultmanager.after_switch import N_ARM
-
-    return a.active and a.k - a.k_switch > N_ARM and a.force.ready and a.stops.since > 2 * a.second.W
+    """The samples the thresholds are for: those where the core lets the models' residuals raise
+    a symptom (AfterSwitch.models_valid: armed, clear of the stops, the model valid, the
+    corrections learned at this spool position), read from the core, not restated here."""
+    return a.active and a.models_valid
 
 
 def free_samples(job):
