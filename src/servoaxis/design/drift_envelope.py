@@ -9,8 +9,9 @@ the healthy models' spread s). It then picks, on a grid of c_t and c_Y, the leas
 
     |e| <= 3 sqrt(sigma_0^2 + (c_D D + c_t t + c_Y |Y|)^2 + s^2)
 
-holds in :data:`COVERAGE` of the samples of **every** training run, and of those pairs the one
-with the smallest mean sigma; written into the core's data/second_level.json ("sigma") and printed.
+holds in :data:`COVERAGE` of the samples of **every** training run (those where the soft sensor
+reports itself healthy), and of those pairs the one with the smallest mean sigma; written into the
+core's data/second_level.json ("sigma") and printed. Two of the cycles carry a load (:data:`LOADS`).
 
 Every run, not the pool: the pool's quantile lets the long drift runs, whose error grows with
 time, stand for the short horizons after an end-stop contact, which the training set now has its
@@ -35,6 +36,18 @@ from .second_level_table import TRAJECTORIES, replay, scenario
 TRAINING = {
     **TRAJECTORIES,
     "end_stops": {"kind": "trapezoid", "offset": 0.15, "amplitude": 0.156, "speed": 0.03, "dwell": 2.0},
+    "load_steps": {"kind": "trapezoid", "offset": 0.15, "amplitude": 0.1, "speed": 0.03, "dwell": 1.5},
+    "load_sine": {"kind": "sine", "amplitude": 0.08, "frequency": 0.2},
+}
+#: the load profile of a training cycle (servoaxis.sim.loads; none: no load). The models' error per
+#: travel grows with the load (their parameters carry the commissioned loads' average: under load
+#: steps at 40 mm/s the five fused models were 2.4 mm off over a stroke), and a calibration on
+#: unloaded cycles alone gave no travel term (c_D = 0) and a sigma of 0.1-0.3 mm there (the hold-out
+#: campaigns/end_stop_departures_b.toml covered 44 % of such a run). Levels, periods and shapes
+#: other than those of the campaigns.
+LOADS = {
+    "load_steps": {"kind": "steps", "levels": [0.0, 3300.0, -3300.0], "period": 6.0},
+    "load_sine": {"kind": "sine", "amplitude": 2500.0, "frequency": 0.05},
 }
 SEEDS = (501,)
 TEMPERATURES = (20.0, 40.0, 60.0)
@@ -45,21 +58,24 @@ C_Y_GRID = (0.0, 1e-3, 2e-3, 5e-3, 1e-2, 2e-2, 5e-2)
 
 
 def samples(job):
-    """(|e|, sigma_0, D, t, spread, Y) every 10th sample after the switch of one training run."""
+    """(|e|, sigma_0, D, t, spread, Y) every 10th sample after the switch of one training run
+    while the soft sensor reports itself healthy."""
     traj, T_C, seed, stop, fmu_dir = job
     from faultmanager.classes import SENSORS
 
     from ..sim.master import Scenario
     from ..sim.master import simulate as master_simulate
 
-    sc = scenario(traj, T_C, seed, stop, trajectories=TRAINING)
+    sc = scenario(traj, T_C, seed, stop, trajectories=TRAINING, load=LOADS.get(traj))
     res = master_simulate(Scenario.from_dict(sc), fmu_dir=fmu_dir, record=list(SENSORS) + ["u", "y_true"])
     y_true = np.asarray(res["y_true"])
     out = []
 
     def hook(m, k):
         a = m.after
-        if a.active and k % 10 == 0:
+        # where the soft sensor calls itself unhealthy its sigma is the stroke's (drift_bound.
+        # unknown_sigma), not this envelope's: those samples calibrate nothing
+        if a.active and k % 10 == 0 and a.soft_sensor_healthy:
             sg = a.sigma
             models = a._models(-1)
             pos = [a._pos[i] for i in models]
