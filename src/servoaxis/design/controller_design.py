@@ -290,13 +290,25 @@ def _fit_feedforward(u, v):
 
 
 def _margin(L):
+    """(gm, pm, w_pc, w_gc) as python-control's ``margin``, with gm the *upper* gain margin: the
+    smallest gm > 1 over the phase crossings, at its frequency w_pc, and the smallest phase margin
+    at its w_gc. Near-integrating loops (the spool just beyond its overlap, u0 = +-0.1) have their
+    phase wander about -180 deg at 1e-4 ... 1e-3 rad/s where |L| is ~50-100: python-control's
+    minimum over all crossings then returned gm = 0.011-0.020 (a bound on a gain *reduction*) and
+    the design a K_p of 0.0034 instead of 127 (a fresh checkout on 2026-12-17, where the same code
+    had passed before: the spurious crossings depend on the last bits of the linearisation)."""
     import control as ct
 
     with warnings.catch_warnings():
         # python-control falls back to its frequency-response method for these
         # high-order discrete loops and says so; the result is what we want
         warnings.simplefilter("ignore", UserWarning)
-        return ct.margin(L)
+        gm, pm, _, w_pc, w_gc, _ = ct.stability_margins(L, returnall=True)
+    upper = [(float(g), float(w)) for g, w in zip(np.atleast_1d(gm), np.atleast_1d(w_pc)) if g > 1.0]
+    g_up, w_up = min(upper) if upper else (math.inf, math.nan)
+    pms = list(zip(np.atleast_1d(pm), np.atleast_1d(w_gc)))
+    p_min, w_min = min(pms) if pms else (math.inf, math.nan)
+    return g_up, float(p_min), w_up, float(w_min)
 
 
 def design(plant_fmu: Path = PLANT_FMU, gm_target_dB: float = GM_TARGET_DB, start_values=None) -> Design:
