@@ -32,6 +32,14 @@ def test_hat_weights_partition_unity_and_interpolate():
         HatBasis([0.0, 0.0, 1.0])
 
 
+def test_hat_information_weighs_the_diagonal_of_P():
+    b = HatBasis([-1.0, 0.0, 0.5, 2.0])
+    P = [[float(10 * i + j) for j in range(6)] for i in range(6)]  # diagonal 0, 11, 22, 33, 44, 55
+    assert b.information(P, 0.25) == pytest.approx(0.5 * 11.0 + 0.5 * 22.0)  # knots 1, 2
+    assert b.information(P, 0.25, offset=2) == pytest.approx(0.5 * 33.0 + 0.5 * 44.0)
+    assert b.information(P, 0.0) == 11.0 and b.information(P, 9.0, offset=2) == 55.0
+
+
 def test_solve_spd():
     A = [[4.0, 1.0, 0.5], [1.0, 3.0, 0.2], [0.5, 0.2, 2.0]]
     x = [1.0, -2.0, 0.5]

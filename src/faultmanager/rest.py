@@ -229,10 +229,8 @@ class RestModel:
         commissioned overlap (no models of rest)."""
         if self.basis is None:
             return False
-        j, a, b = self.basis.weights(y_V)
-        P = self.ls[0].P
         full = self.W * self.T_0  # the knot column of a window spent at one knot
-        return a * P[N_LEAK + j][N_LEAK + j] + b * P[N_LEAK + j + 1][N_LEAK + j + 1] >= N_REST_LEARNED * full * full
+        return self.basis.information(self.ls[0].P, y_V, N_LEAK) >= N_REST_LEARNED * full * full
 
     def velocities(self, y_V: float, p_sup: float, p_A: float, p_B: float, T_P: float) -> tuple[float, float]:
         """(v_A, v_B): each chamber's closed-valve velocity without its compressibility terms (none

@@ -176,6 +176,14 @@ class HatBasis:
         j, a, b = self.weights(x)
         return coef[j] * a + coef[j + 1] * b
 
+    def information(self, P: Sequence[Sequence[float]], x: float, offset: int = 0) -> float:
+        """sum_j phi_j(x) P[offset + j][offset + j]: what the data of a least squares on these
+        hat functions (their columns from ``offset`` on) hold at x, the diagonal of its P
+        weighted as the hat functions weigh it (the "learned" tests of the corrections)."""
+        j, a, b = self.weights(x)
+        i = offset + j
+        return a * P[i][i] + b * P[i + 1][i + 1]
+
 
 def solve_spd(A: Sequence[Sequence[float]], b: Sequence[float]) -> list[float]:
     """x with A x = b for a symmetric positive definite A (Cholesky; lists of floats)."""
@@ -349,10 +357,8 @@ class VelocityCorrection:
         read it as a p_B offset (campaigns/end_stop_departures.toml)."""
         if -self.x0 <= y_V <= self.x0:
             return True
-        j, a, b = self.basis.weights(y_V)
-        P = self.ls.P
         full = self.W_c * self.T_0  # psi of a window spent at one knot
-        return a * P[j][j] + b * P[j + 1][j + 1] >= N_LEARNED * full * full
+        return self.basis.information(self.ls.P, y_V) >= N_LEARNED * full * full
 
     def freeze(self) -> None:
         """Stop learning (the pending window is dropped: it may hold the fault) and solve."""
