@@ -361,6 +361,41 @@ def test_timeout_kills_a_hung_run(tmp_path):
     assert status["2"][0] == "failed" and "timeout" in status["2"][1]
 
 
+class SlowToStart:
+    """A run function whose unpickling in the worker takes longer than the runs' timeout, as a
+    spawned worker's imports do on a loaded machine; the run itself is quick."""
+
+    def __init__(self, seconds):
+        self.seconds = seconds
+
+    def __setstate__(self, state):
+        time.sleep(state["seconds"])
+        self.__dict__.update(state)
+
+    def __call__(self, scenario, fmu_dir):
+        return fake_run(scenario, fmu_dir)
+
+
+def test_timeout_counts_from_the_workers_start_not_from_the_send(tmp_path):
+    spec = {"name": "slow", "group": [{"name": "g", "fault_free": True, "noise_seeds": [1, 2]}]}
+    out = tmp_path / "r.csv"
+    c.run_campaign(
+        spec, out=out, run_function=SlowToStart(2.5), workers=2, retries=0, timeout=1.5, progress=False, summary=False
+    )
+    assert [(r["status"], r["error"]) for r in rows(out)] == [("ok", "")] * 2
+
+
+def test_a_worker_that_never_starts_is_overdue_after_the_allowance():
+    from servoaxis.campaigns import pools
+
+    w = {"sent": 0.0, "started": None}
+    assert not pools._overdue(w, 1.5, pools.START_ALLOWANCE_S - 1)
+    assert pools._overdue(w, 1.5, pools.START_ALLOWANCE_S + 1)
+    assert pools._overdue(w, 1e4, 2e4)
+    w["started"] = 100.0
+    assert not pools._overdue(w, 1.5, 101.0) and pools._overdue(w, 1.5, 101.6)
+
+
 @pytest.fixture(scope="module")
 def dask_cluster():
     distributed = pytest.importorskip("distributed")

@@ -7,6 +7,14 @@ from pathlib import Path
 
 from .runs import execute
 
+#: What a worker sends when it holds its task, unpickled: the run's timeout counts from here, so a
+#: worker's start-up and the imports its task's unpickling triggers (the run function's module) are
+#: not charged to the run. A loaded machine otherwise spends a short timeout on them.
+_STARTED = "started"
+#: A worker that has not said it started within this long after its task was sent is hung in its
+#: start-up (an import that never returns): it is killed like a run that timed out.
+START_ALLOWANCE_S = 120.0
+
 
 def _worker_loop(conn):
     """A local worker process: receive (function, run_id, scenario, fmu_dir), send back the row."""
@@ -17,6 +25,10 @@ def _worker_loop(conn):
         except EOFError:
             return
         if task is None:
+            return
+        try:
+            conn.send(_STARTED)
+        except (BrokenPipeError, OSError):
             return
         row = execute(*task)
         try:
@@ -42,7 +54,7 @@ class LocalPool:
         proc = self.ctx.Process(target=_worker_loop, args=(child,), daemon=True)
         proc.start()
         child.close()
-        return {"proc": proc, "conn": parent, "task": None, "started": None}
+        return {"proc": proc, "conn": parent, "task": None, "sent": None, "started": None}
 
     def run(self, tasks, on_result, timeout=None):
         """Run ``tasks`` (list of (key, payload)); call ``on_result(key, row_or_None, error)``.
@@ -62,7 +74,7 @@ class LocalPool:
                         self._replace(i)
                         queue.append((key, payload))
                         continue
-                    w["task"], w["started"] = key, time.monotonic()
+                    w["task"], w["sent"], w["started"] = key, time.monotonic(), None
             busy = [w for w in self.workers if w["task"]]
             handles = [w["conn"] for w in busy] + [w["proc"].sentinel for w in busy]
             ready = set(wait(handles, timeout=1.0))
@@ -71,18 +83,14 @@ class LocalPool:
                     continue
                 key, row, error = w["task"], None, None
                 if w["conn"] in ready or w["proc"].sentinel in ready:
-                    try:
-                        if w["conn"].poll():
-                            row = w["conn"].recv()
-                    except (EOFError, OSError):
-                        row = None
+                    row = self._receive(w)
                     if row is None:
                         if w["proc"].sentinel in ready or not w["proc"].is_alive():
                             w["proc"].join(1.0)
                             error = _death_message(w["proc"].exitcode)
                         else:
                             continue
-                elif timeout and time.monotonic() - w["started"] > timeout:
+                elif timeout and _overdue(w, timeout, time.monotonic()):
                     w["proc"].kill()
                     w["proc"].join(5.0)
                     error = f"timeout after {timeout:g} s (worker killed)"
@@ -94,6 +102,20 @@ class LocalPool:
                 again = on_result(key, row, error)
                 if again:
                     queue.append(again)
+
+    @staticmethod
+    def _receive(w):
+        """The worker's row, or None; a start message starts the run's clock."""
+        try:
+            while w["conn"].poll():
+                message = w["conn"].recv()
+                if message == _STARTED:
+                    w["started"] = time.monotonic()
+                    continue
+                return message
+        except (EOFError, OSError):
+            pass
+        return None
 
     def _replace(self, i):
         w = self.workers[i]
@@ -121,6 +143,13 @@ class LocalPool:
             if w["proc"].is_alive():
                 w["proc"].kill()
                 w["proc"].join()
+
+
+def _overdue(w, timeout, now):
+    """Has worker ``w``'s run exceeded ``timeout`` since it started, or its start the allowance?"""
+    if w["started"] is None:
+        return now - w["sent"] > max(START_ALLOWANCE_S, timeout)
+    return now - w["started"] > timeout
 
 
 def _terminate_as_exit():
