@@ -109,3 +109,46 @@ def test_a_reading_is_dead_when_it_froze_while_every_model_travelled(n_frozen, t
 def test_dead_reading_needs_the_gross_travel():
     assert dead_reading(50, 50, [D_GROSS] * 5, True)
     assert not dead_reading(50, 50, [0.99 * D_GROSS] * 5, True)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("offset", [-3e-3, 0.0])
+def test_a_y_offset_under_a_cavitating_load_is_reported_and_not_switched(fmu_paths, offset):
+    """A pulling load of 3.9 kN (8-12 s of a 4-s cycle of steps 0 / 7.85 / -3.9 kN, multisine, 40 degC)
+    cavitates a chamber, where the residuals' step test of y cannot run; a -1 %-of-FS offset of y
+    starting as the load lets go is seen by the reading's own pulse (symptoms.ReadingPulse) in the
+    next sample and reported as y_suspect_neg: the soft sensor, which integrates the same broken
+    chamber models, does not take over (y_C stays y). Fault-free, the same run diagnoses nothing.
+    (The envelope campaign's y_offset_in_every_state, on another noise seed.)"""
+    import numpy as np
+
+    from faultmanager.classes import CODE
+    from servoaxis.sim.master import Scenario, simulate
+
+    plant = {"T_P_start": 313.15, "noise_seed": 211, "y_start": 0.15}
+    if offset:
+        plant.update(fault_kind=1, fault_magnitude=offset, fault_sensor=7, fault_time=12.0)
+    sc = Scenario.from_dict(
+        {
+            "stop_time": 12.5,
+            "T_0": 1e-3,
+            "load": {"kind": "steps", "levels": [0.0, 7850.0, -3900.0], "period": 4.0},
+            "trajectory": {"kind": "multisine", "amplitude": 0.05, "frequencies": [0.17, 0.41, 0.83, 1.3], "seed": 31},
+            "use_fault_manager": "core",
+            "plant": plant,
+        }
+    )
+    r = simulate(sc, fmu_dir=fmu_paths["HydraulicServoAxis"].parent)
+    t, detected = np.asarray(r["time"]), np.asarray(r["fault_detected"]) > 0.5
+    assert (np.asarray(r["p_A"])[(t > 8.0) & (t < 12.0)].min() < 1e5) or (
+        np.asarray(r["p_B"])[(t > 8.0) & (t < 12.0)].min() < 1e5
+    )  # a chamber did cavitate
+    assert not (np.asarray(r["soft_sensor_active"]) > 0.5).any()
+    np.testing.assert_array_equal(np.asarray(r["y_C"]), np.asarray(r["y"]))
+    if not offset:
+        assert not detected.any()
+        return
+    assert not detected[t < 12.0].any()
+    first = t[detected][0]
+    assert first - 12.0 <= 0.010
+    assert int(np.asarray(r["fault_class"])[-1]) == CODE["y_suspect_neg"]

@@ -1,8 +1,10 @@
 """The pieces of the diagnosis below the decision: symptoms (fuzzification, fusion, step and equality
 tests), the direction memory, the rule degrees."""
 
+import math
 import pickle
 
+import numpy as np
 import pytest
 
 from faultmanager.fuzzy import Diagnoser, physics_table
@@ -21,6 +23,8 @@ from faultmanager.rules import (
     strong,
 )
 from faultmanager.symptoms import (
+    PULSE_HALF_WIDTH,
+    ReadingPulse,
     adaptive_thresholds,
     all_stepped,
     chambers_vouch,
@@ -28,6 +32,7 @@ from faultmanager.symptoms import (
     equality_degree,
     fuzzify,
     memberships5,
+    pulse_of_y,
     spool_run,
 )
 
@@ -63,6 +68,81 @@ def test_no_step_test_while_a_chamber_was_below_the_fit_over_the_window():
     assert all_stepped([200.2e-4] * 5, [0.0] * 5, THR)
     assert not chambers_vouch(0, 50) and not chambers_vouch(50, 50)
     assert chambers_vouch(51, 50)
+
+
+B = 1.2e-3  # [m] the pulse bound (2 x the fastest commissioned travel per sample)
+V = 0.5e-3  # [m] travel per sample at 0.5 m/s
+
+
+@pytest.mark.parametrize(
+    "dy, expected",
+    [
+        ([V] * 4 + [V + 3e-3] + [V] * 4, 1),  # a +3 mm offset at 0.5 m/s: the pulse is the offset
+        ([V] * 4 + [V - 3e-3] + [V] * 4, -1),
+        ([-V] * 4 + [-V + 1.3e-3] + [-V] * 4, 1),  # 1.3 mm: just beyond the bound
+        ([-V] * 4 + [-V + 1.1e-3] + [-V] * 4, 0),  # 1.1 mm: within it
+        ([0.1e-3 * i + (3e-3 if i == 4 else 0.0) for i in range(9)], 1),  # accelerating at 100 m/s^2
+        ([-1.1e-3] * 4 + [-0.1e-3] + [0.9e-3] * 4, 0),  # -1.1 -> +0.9 m/s in two samples (cavitating)
+        ([-1.1e-3] * 4 + [1.3e-3] + [0.9e-3] * 4, 0),  # reversed within one sample (a bounce)
+        ([0.0] * 4 + [2.5e-3] * 5, 0),  # from rest to 2.5 m/s in one sample: one way
+        ([0.3e-3] * 4 + [0.0] * 5, 0),  # the reading stuck in motion
+        ([0.0, 0.8e-3, 0.0, -0.8e-3, 1.5e-3, -0.8e-3, 0.0, 0.8e-3, 0.0], 0),  # a pulse within ringing at f_s / 4
+        ([0.8e-3 * (-1) ** i + (1.5e-3 if i == 4 else 0.0) for i in range(9)], 0),  # ... at f_s / 2
+        ([0.0] * 9, 0),
+        ([0.0] * 4 + [float("nan")] + [0.0] * 4, 0),
+    ],
+)
+def test_pulse_of_y_is_an_isolated_out_and_back_of_the_velocity_beyond_the_bound(dy, expected):
+    """Increments of the reading [m per sample]: only an out-and-back beyond the bound within two
+    samples in a smooth neighbourhood, which an offset of y gives and no motion of the piston, is a
+    step (closed form: e = dy[4] - (dy[3] + dy[5]) / 2, every velocity change beside it < |e| / 4)."""
+    assert pulse_of_y(dy, B) == expected
+
+
+def test_pulse_of_y_on_a_ringing_oil_column_is_no_step():
+    """Sampled oscillations of the velocity are no step however large their pulses get: one at every
+    period of 2-40 samples and phase, and sums of up to three damped ones with a ramp (random draws;
+    PULSE_HALF_WIDTH says why 4 increments on each side)."""
+    m = PULSE_HALF_WIDTH
+    k = np.arange(2 * m + 1)
+    for n in np.arange(2.0, 40.0, 0.05):
+        for phase in np.arange(0.0, 2 * math.pi, math.pi / 18):
+            assert pulse_of_y(list(0.8e-3 * np.cos(2 * math.pi * k / n + phase)), 0.1e-3) == 0
+    rng = np.random.default_rng(7)
+    for _ in range(20000):
+        dy = rng.uniform(-1, 1) * k / len(k)
+        for _ in range(rng.integers(1, 4)):
+            n, phase, amp, decay = (
+                rng.uniform(2, 40),
+                rng.uniform(0, 2 * math.pi),
+                rng.uniform(0, 1),
+                rng.uniform(0, 0.5),
+            )
+            dy = dy + amp * np.exp(-decay * k) * np.cos(2 * math.pi * k / n + phase)
+        assert pulse_of_y(list(1e-3 * dy), 0.1e-3) == 0
+
+
+def test_the_reading_pulse_judges_the_sample_two_back_where_the_residuals_could_not():
+    stroke, zone = 0.3, 2e-3
+
+    def run(readings, step_ok):
+        pt = ReadingPulse(B, stroke, zone)
+        return [pt.update(y, ok) for y, ok in zip(readings, step_ok)]
+
+    ys = [0.1 + k * V for k in range(14)]
+    stepped = [y + (3e-3 if k >= 5 else 0.0) for k, y in enumerate(ys)]
+    # the step at sample 5 is judged at sample 9, only if sample 5's step test could not run
+    assert run(stepped, [False] * 14) == [0] * 9 + [1] + [0] * 4
+    assert run(stepped, [True] * 14) == [0] * 14
+    assert run(stepped, [False] * 5 + [True] + [False] * 8) == [0] * 14
+    assert run(stepped, [True] * 5 + [False] + [True] * 8) == [0] * 9 + [1] + [0] * 4
+    assert run(ys, [False] * 14) == [0] * 14  # no step, no pulse
+    # five readings before the jump are needed: a step in the fifth sample is not judged
+    early = [y + (3e-3 if k >= 4 else 0.0) for k, y in enumerate(ys)]
+    assert run(early, [False] * 14) == [0] * 14
+    # within the end zone a stop's contact could ring at the sampling rate: no judgement
+    near_end = [stroke - 1.5e-3 - k * 1e-5 - (3e-3 if k >= 5 else 0.0) for k in range(14)]
+    assert run(near_end, [False] * 14) == [0] * 14
 
 
 def test_spool_run_counts_each_direction_and_stops_near_null():

@@ -30,7 +30,7 @@ bit-identically (the FMU's get/set FMU state relies on this).
 from . import commissioning, position, tables
 from .after_switch import AfterSwitch
 from .classes import CLASSES, INDEX, POSITION_SENSOR_CLASSES, SUSPECT_CLASS
-from .envelope import Envelope, Validity, at_end
+from .envelope import END_ZONE, Envelope, Validity, at_end
 from .estimator import ValveEstimator
 from .fuzzy import Diagnoser
 from .model import ssqrt
@@ -40,7 +40,7 @@ from .plausibility import Plausibility
 from .regimes import RegimeTracker
 from .softsensor import SoftSensor
 from .spool import SpoolResidual
-from .symptoms import OPEN_FACTOR, chambers_vouch
+from .symptoms import OPEN_FACTOR, PULSE_FACTOR, ReadingPulse, chambers_vouch
 
 _NAME_OF_CODE = {c: n for c, n in CLASSES}
 _CODE = {n: c for c, n in CLASSES}
@@ -91,6 +91,12 @@ class Manager:
         self.invalid = self.plausibility.invalid
         self._p_A_prev: float | None = None
         self._since_unphysical = 1 << 30  # samples since a chamber was below the fit's pressures (step test)
+        # the reading's own step test where the residuals' cannot run (a cavitating chamber): its
+        # bound is the envelope's fastest travel per sample, so only with a commissioned envelope
+        env = self.envelope
+        self.pulse = (
+            ReadingPulse(PULSE_FACTOR * env.D_max / self.parity.W, p.stroke, END_ZONE) if env is not None else None
+        )
         self._y_prev: float | None = None
         self._y_frozen = 0  # samples the reading of y has repeated exactly (a stuck sensor)
         self._y_dead = False  # this sample: y frozen while the models travel (position.dead_reading)
@@ -219,6 +225,8 @@ class Manager:
         valid = env_valid and self.fit.fits
         step_ok = self._step_test(p_A, p_B)
         dg = self.diagnoser
+        if direct is None:
+            direct = self._pulse_class(y_m, step_ok, k, dg.detected)
         r_eval = r if k >= self._n_startup else self._zeros
         dg.step(r_eval, y_V, direct, pb.D, rL, pb.DL, reg, reg_long, valid, step_ok)
         if k == self._n_startup - 1:
@@ -251,6 +259,20 @@ class Manager:
         physical = p_A >= env.p_min and p_B >= env.p_min
         self._since_unphysical = self._since_unphysical + 1 if physical else 0
         return chambers_vouch(self._since_unphysical, self.parity.W)
+
+    def _pulse_class(self, y: float, step_ok: bool, k: int, detected: bool) -> str | None:
+        """y_offset_pos/neg when the reading stepped in the last sample while the chambers could not
+        vouch for the residuals' step test (:class:`.symptoms.ReadingPulse`), else None. Before the
+        first detection only: a step is the onset of a fault. As a class without the rules it
+        switches only where :func:`.position.may_switch` finds evidence for the soft sensor, which a
+        cavitating chamber never gives (``valid`` false): reported as ``y_suspect_pos/neg``."""
+        pt = self.pulse
+        if pt is None:
+            return None
+        sign = pt.update(y, step_ok)
+        if sign == 0 or detected or k < self._n_startup:
+            return None
+        return "y_offset_pos" if sign > 0 else "y_offset_neg"
 
     def _direct_class(self, invalid_class: str | None, y_V: float, u: float, k: int) -> str | None:
         """The class diagnosed without the parity rules this sample, or None: an invalid sensor, or

@@ -26,6 +26,7 @@ lists do so in place (the diagnoser's preallocated lists, no allocation per
 sample).
 """
 
+from collections.abc import Sequence
 from math import exp
 
 N_RES = 5
@@ -97,6 +98,84 @@ def chambers_vouch(samples_physical: int, W: int) -> bool:
     r_4 by 0.6-0.8 mm, all beyond their thresholds. A y offset that starts while a chamber cavitates
     is diagnosed once the chambers are physical again, by the symptoms, not by the step."""
     return samples_physical > W
+
+
+#: A pulse of the reading counts as a step of y beyond this many times the fastest commissioned
+#: travel per sample (:func:`pulse_of_y`; 1.23 mm on the shipped commissioning): the per-chamber
+#: rule's bound on the reading's own jump, which a cavitating variant exceeded, now on an isolated
+#: pulse, which no motion of the piston makes.
+PULSE_FACTOR = 2.0
+#: increments on each side of the pulse that must be smooth against it. Sampled sums of up to three
+#: damped oscillations (periods 2-40 samples, random phases, amplitudes and decays) on a ramp: with 3,
+#: 2 of 5e5 draws passed as a step (with pulses up to 0.23 x their amplitude); with 4, none of 5e5
+#: (tests/test_core_symptoms.py draws 2e4 of them and every single period and phase).
+PULSE_HALF_WIDTH = 4
+
+
+def pulse_of_y(dy: Sequence[float], bound: float) -> int:
+    """The sign of a step of y seen in the reading alone, or 0: ``dy``, the 2 m + 1 increments of
+    the reading, y(j + 1) - y(j), around a sample k (its own, y(k) - y(k-1), in the middle, dy[m]).
+
+    An offset A of y that starts at sample k adds A to dy[m] alone: the pulse
+    e = dy[m] - (dy[m-1] + dy[m+1]) / 2 is A, and with it taken out the increments are the
+    piston's, whose velocity changes smoothly. So a step is a pulse |e| > bound in a neighbourhood
+    that is smooth against it: every change of the velocity in it (dy[m+1] - dy[m-1]) / 2 and
+    dy[i] - dy[i-1] beside the pulse below |e| / 4. A single out-and-back of the velocity by more
+    than ``bound`` within two samples, and nowhere else in 2 m + 1: no force on a mass does that. A
+    load step or a cavitating chamber changes the velocity one way (the pulling-load variant's
+    -1.1 to +0.9 m/s within two samples: |e| <= 1 mm with (dy[m+1] - dy[m-1]) / 2 = 1 mm); an oil
+    column ringing after a load step does it at every period (a light variant at a quarter of the
+    sampling rate, 0.8 m/s: out and back by 0.6 mm in two samples, 0.6-1 mm changes beside it;
+    :data:`PULSE_HALF_WIDTH` covers aliased periods); an end-stop impact bounces it, and the caller
+    keeps the test out of the end zones, where a stop could ring.
+
+    The test needs no model: the step test of the residuals (:func:`all_stepped`) cannot run while
+    a chamber cavitates (:func:`chambers_vouch`), this one can."""
+    m = len(dy) // 2
+    e = dy[m] - 0.5 * (dy[m - 1] + dy[m + 1])
+    if not abs(e) > bound:
+        return 0
+    smooth = 0.25 * abs(e)
+    if not abs(dy[m + 1] - dy[m - 1]) < 2.0 * smooth:
+        return 0
+    for i in range(1, len(dy)):
+        if i != m and i != m + 1 and not abs(dy[i] - dy[i - 1]) < smooth:
+            return 0
+    return 1 if e > 0.0 else -1
+
+
+class ReadingPulse:
+    """The pulse test of :func:`pulse_of_y` over the stream of readings of y: each sample it judges
+    the one ``half_width`` samples back (it needs the increments after it), if the step test of
+    the residuals could not there (``step_ok`` false) and no reading of the window lies within
+    ``zone`` of an end stop."""
+
+    def __init__(self, bound: float, stroke: float, zone: float, half_width: int = PULSE_HALF_WIDTH) -> None:
+        self.bound = float(bound)
+        self.lo, self.hi = float(zone), float(stroke) - float(zone)
+        self.m = int(half_width)
+        n = 2 * self.m + 2
+        self._y = [0.0] * n  # readings, oldest first
+        self._ok = [True] * self.m  # step_ok of the last m samples, oldest first
+        self._n = 0  # readings taken (up to n)
+
+    def update(self, y: float, step_ok: bool) -> int:
+        """Take this sample's reading; returns the sign of a step of y ``half_width`` samples back, or 0."""
+        ys, ok = self._y, self._ok
+        del ys[0]
+        ys.append(y)
+        if self._n < len(ys):
+            self._n += 1
+        judge = not ok[0] and self._n == len(ys)  # ok[0]: the step test of k - m
+        del ok[0]
+        ok.append(step_ok)
+        if not judge:
+            return 0
+        lo, hi = self.lo, self.hi
+        for v in ys:
+            if not lo < v < hi:
+                return 0
+        return pulse_of_y([b - a for a, b in zip(ys, ys[1:])], self.bound)
 
 
 #: the spool is clearly open beyond twice its commissioned overlap x0: the commissioned x0 is the
