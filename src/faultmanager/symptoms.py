@@ -26,6 +26,7 @@ lists do so in place (the diagnoser's preallocated lists, no allocation per
 sample).
 """
 
+from collections import deque
 from collections.abc import Sequence
 from math import exp
 
@@ -154,28 +155,25 @@ class ReadingPulse:
         self.bound = float(bound)
         self.lo, self.hi = float(zone), float(stroke) - float(zone)
         self.m = int(half_width)
-        n = 2 * self.m + 2
-        self._y = [0.0] * n  # readings, oldest first
-        self._ok = [True] * self.m  # step_ok of the last m samples, oldest first
-        self._n = 0  # readings taken (up to n)
+        self._y: deque[float] = deque(maxlen=2 * self.m + 2)  # the last readings, oldest first
+        # bit i: the step test could not run in sample k - 1 - i (of the last m samples before this)
+        self._flags = 0
+        self._mask = (1 << self.m) - 1
 
     def update(self, y: float, step_ok: bool) -> int:
         """Take this sample's reading; returns the sign of a step of y ``half_width`` samples back, or 0."""
-        ys, ok = self._y, self._ok
-        del ys[0]
+        ys = self._y
         ys.append(y)
-        if self._n < len(ys):
-            self._n += 1
-        judge = not ok[0] and self._n == len(ys)  # ok[0]: the step test of k - m
-        del ok[0]
-        ok.append(step_ok)
-        if not judge:
+        flags = self._flags
+        self._flags = ((flags << 1) | (not step_ok)) & self._mask
+        if not (flags >> (self.m - 1)) & 1 or len(ys) < 2 * self.m + 2:  # bit m - 1: sample k - m
             return 0
         lo, hi = self.lo, self.hi
         for v in ys:
             if not lo < v < hi:
                 return 0
-        return pulse_of_y([b - a for a, b in zip(ys, ys[1:])], self.bound)
+        y_list = list(ys)
+        return pulse_of_y([b - a for a, b in zip(y_list, y_list[1:])], self.bound)
 
 
 #: the spool is clearly open beyond twice its commissioned overlap x0: the commissioned x0 is the
