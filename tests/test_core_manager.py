@@ -204,3 +204,41 @@ def test_fallback_velocity_evaluates_the_parity_curve_in_the_opening_beyond_the_
     want = (th[0] + x * (th[1] + x * (th[2] + x * th[3]))) * g + leak
     assert m._velocity(p_S, p_A, p_B, yv, y, 0.0) == pytest.approx(want, rel=1e-12)
     assert opening(2 * ym, x0, ym) == ym - x0 and opening(-2 * ym, x0, ym) == -(ym - x0)
+
+
+def test_the_pulse_of_y_gives_a_position_class_only_before_a_detection_and_where_the_model_is_not_valid():
+    """Manager._pulse_class on a reading that steps +3 mm at sample j of a 0.2 m/s move, with the
+    chambers' step test off: the class (sign of the step) comes m samples later, and only after the
+    start-up, before a detection, with the model not valid and the soft sensor inactive. Its window
+    survives a pickle."""
+    m = Manager(Params())
+    pt = m.pulse
+    assert pt is not None and pt.bound > 1e-3  # twice the shipped envelope's fastest travel per sample
+
+    def run(mgr, j, sign=1.0, k0=None, valid=False, detected=False, n=40):
+        k0 = mgr._n_startup if k0 is None else k0
+        out = {}
+        for i in range(n):
+            y = 0.1 + 0.2e-3 * i + (sign * 3e-3 if i >= j else 0.0)
+            c = mgr._pulse_class(y, False, k0 + i, detected, valid)
+            if c is not None:
+                out[i] = c
+        return out
+
+    half = pt.m
+    assert run(Manager(Params()), 20) == {20 + half: "y_offset_pos"}
+    assert run(Manager(Params()), 20, sign=-1.0) == {20 + half: "y_offset_neg"}
+    assert run(Manager(Params()), 20, valid=True) == {}
+    assert run(Manager(Params()), 20, detected=True) == {}
+    # a step within the start-up is not judged, though the sample that would judge it lies after it
+    assert run(Manager(Params()), 20, k0=Manager(Params())._n_startup - 20 - half + 1) == {}
+    assert run(Manager(Params()), 20, k0=Manager(Params())._n_startup - 20) == {20 + half: "y_offset_pos"}
+    # mid-window through a pickle
+    a = Manager(Params())
+    run(a, 99, n=22)
+    b = pickle.loads(pickle.dumps(a))
+    k0 = a._n_startup + 22
+    ys = [0.1 + 0.2e-3 * (22 + i) + (3e-3 if i >= 2 else 0.0) for i in range(10)]
+    got_a = [a._pulse_class(y, False, k0 + i, False, False) for i, y in enumerate(ys)]
+    got_b = [b._pulse_class(y, False, k0 + i, False, False) for i, y in enumerate(ys)]
+    assert got_a == got_b and got_a.count("y_offset_pos") == 1

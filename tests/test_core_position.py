@@ -116,8 +116,8 @@ def test_dead_reading_needs_the_gross_travel():
 def test_a_y_offset_under_a_cavitating_load_is_reported_and_not_switched(fmu_paths, offset):
     """A pulling load of 3.9 kN (8-12 s of a 4-s cycle of steps 0 / 7.85 / -3.9 kN, multisine, 40 degC)
     cavitates a chamber, where the residuals' step test of y cannot run; a -1 %-of-FS offset of y
-    starting as the load lets go is seen by the reading's own pulse (symptoms.ReadingPulse) in the
-    next sample and reported as y_suspect_neg: the soft sensor, which integrates the same broken
+    starting as the load lets go is seen by the reading's own pulse (symptoms.ReadingPulse) four
+    samples later and reported as y_suspect_neg: the soft sensor, which integrates the same broken
     chamber models, does not take over (y_C stays y). Fault-free, the same run diagnoses nothing.
     (The envelope campaign's y_offset_in_every_state, on another noise seed.)"""
     import numpy as np

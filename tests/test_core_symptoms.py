@@ -88,6 +88,8 @@ V = 0.5e-3  # [m] travel per sample at 0.5 m/s
         ([0.3e-3] * 4 + [0.0] * 5, 0),  # the reading stuck in motion
         ([0.0, 0.8e-3, 0.0, -0.8e-3, 1.5e-3, -0.8e-3, 0.0, 0.8e-3, 0.0], 0),  # a pulse within ringing at f_s / 4
         ([0.8e-3 * (-1) ** i + (1.5e-3 if i == 4 else 0.0) for i in range(9)], 0),  # ... at f_s / 2
+        ([V + 1e-3] + [V] * 3 + [V + 3e-3] + [V] * 4, 0),  # rough at the window's first increment only
+        ([V] * 4 + [V + 3e-3] + [V] * 3 + [V + 1e-3], 0),  # ... at its last only
         ([0.0] * 9, 0),
         ([0.0] * 4 + [float("nan")] + [0.0] * 4, 0),
     ],
@@ -122,7 +124,16 @@ def test_pulse_of_y_on_a_ringing_oil_column_is_no_step():
         assert pulse_of_y(list(1e-3 * dy), 0.1e-3) == 0
 
 
-def test_the_reading_pulse_judges_the_sample_two_back_where_the_residuals_could_not():
+def test_four_increments_on_each_side_where_three_let_a_ringing_pass():
+    """A sum of three damped oscillations on a ramp (periods 2.5, 21 and 4.5 samples; a random draw):
+    its seven central increments pass as a step of -1.1 mm with three on each side, the nine with
+    four do not (PULSE_HALF_WIDTH)."""
+    dy = [1e-3 * v for v in (0.0159, 0.7313, 0.6743, 0.8493, -0.667, 0.3557, 0.1569, -0.0211, 0.3084)]
+    assert pulse_of_y(dy[1:8], 0.1e-3) == -1
+    assert len(dy) == 2 * PULSE_HALF_WIDTH + 1 and pulse_of_y(dy, 0.1e-3) == 0
+
+
+def test_the_reading_pulse_judges_the_sample_four_back_where_the_residuals_could_not():
     stroke, zone = 0.3, 2e-3
 
     def run(readings, step_ok):

@@ -65,7 +65,9 @@ TABLE_CLASSES = NAMES[1:14]
 SENSORS = ("p_S", "p_P", "p_A", "p_B", "T_P", "y_V", "y")
 INVALID_CLASS = {s: s + "_invalid" for s in SENSORS}
 
-#: Classes decided without the fault-symptom rules (Diagnoser.step's ``direct_class``).
+#: Classes only decided without the fault-symptom rules (Diagnoser.step's ``direct_class``; that
+#: also carries y_offset_pos/neg from a pulse of the reading, Manager._pulse_class, which the rules
+#: decide too and which therefore are not among these).
 DIRECT_CLASSES = tuple(n for n in NAMES if n.endswith("_invalid") or n.startswith("y_V_offset_"))
 
 #: The position-sensor classes reported instead while the switch is refused (ambiguous evidence).

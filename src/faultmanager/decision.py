@@ -7,8 +7,8 @@ class ``best_i`` with degree ``best`` and the runner-up degree ``second``
 (the best class's ambiguity partner apart). The decision, in order:
 
 1. latched: nothing changes (single-fault assumption);
-2. a class diagnosed without the rules (an invalid sensor, the spool residual):
-   reported at once and latched;
+2. a class diagnosed without the rules (an invalid sensor, the spool residual,
+   a pulse of the reading of y where the chambers cavitate): reported at once and latched;
 3. no symptom: ``fault_free`` (0), or ``model_not_valid`` (98) while the
    commissioned model does not vouch for the operating point (``valid`` false:
    outside the commissioned envelope, or the model has not fitted this axis);

@@ -246,7 +246,7 @@ class Diagnoser:
         step_ok: bool = True,
     ) -> None:
         """One sample: residuals r, spool travel y_V, a class diagnosed without the rules (an
-        invalid sensor, the spool sensor's own residual; None: none),
+        invalid sensor, the spool sensor's own residual, a pulse of the reading of y; None: none),
         and D, the distance travelled in the residual window (adaptive thresholds); rL, DL: the
         long window's residuals and travel (None: not evaluated this sample); the regimes of the
         two windows (their thresholds, faultmanager.regimes); ``valid``: the commissioned model

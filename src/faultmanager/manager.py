@@ -59,6 +59,9 @@ _SOFT_INPUTS = (0, 2, 3, 4, 5)
 class Manager:
     """Fault management of one hydraulic servo axis (see the module docstring)."""
 
+    # a state pickled before the pulse test existed restores without one (as the other late additions)
+    pulse: ReadingPulse | None = None
+
     def __init__(self, params: Params | None = None) -> None:
         p = params if params is not None else Params()
         self.params = p
@@ -92,7 +95,7 @@ class Manager:
         self._p_A_prev: float | None = None
         self._since_unphysical = 1 << 30  # samples since a chamber was below the fit's pressures (step test)
         # the reading's own step test where the residuals' cannot run (a cavitating chamber): its
-        # bound is the envelope's fastest travel per sample, so only with a commissioned envelope
+        # bound is twice the envelope's fastest travel per sample, so only with a commissioned envelope
         env = self.envelope
         self.pulse = (
             ReadingPulse(PULSE_FACTOR * env.D_max / self.parity.W, p.stroke, END_ZONE) if env is not None else None
@@ -225,8 +228,8 @@ class Manager:
         valid = env_valid and self.fit.fits
         step_ok = self._step_test(p_A, p_B)
         dg = self.diagnoser
-        if direct is None:
-            direct = self._pulse_class(y_m, step_ok, k, dg.detected)
+        pulse = self._pulse_class(y, step_ok, k, dg.detected, valid)
+        direct = direct if direct is not None else pulse
         r_eval = r if k >= self._n_startup else self._zeros
         dg.step(r_eval, y_V, direct, pb.D, rL, pb.DL, reg, reg_long, valid, step_ok)
         if k == self._n_startup - 1:
@@ -239,8 +242,9 @@ class Manager:
         detected = dg.detected
         fault_class = dg.fault_class
         self.fault_detected = detected
-        # the evidence decides the switch (_may_switch): after it nothing reads it
-        if detected and not self.soft.active and dg.degrees[_I_Y[0]] + dg.degrees[_I_Y[1]] >= dg.level:
+        # the evidence decides the switch (_may_switch); not from a pulse's sample (its residuals are
+        # the cavitating chamber's, its own step test judged another sample)
+        if detected and pulse is None:
             self._position_evidence(r, pb.sums[1], valid)
         self.degrees[_I_MODEL] = 0.0 if valid else 1.0
         # 3. estimation on d-delayed data; stops at the first detection
@@ -260,17 +264,19 @@ class Manager:
         self._since_unphysical = self._since_unphysical + 1 if physical else 0
         return chambers_vouch(self._since_unphysical, self.parity.W)
 
-    def _pulse_class(self, y: float, step_ok: bool, k: int, detected: bool) -> str | None:
-        """y_offset_pos/neg when the reading stepped in the last sample while the chambers could not
-        vouch for the residuals' step test (:class:`.symptoms.ReadingPulse`), else None. Before the
-        first detection only: a step is the onset of a fault. As a class without the rules it
-        switches only where :func:`.position.may_switch` finds evidence for the soft sensor, which a
-        cavitating chamber never gives (``valid`` false): reported as ``y_suspect_pos/neg``."""
+    def _pulse_class(self, y: float, step_ok: bool, k: int, detected: bool, valid: bool) -> str | None:
+        """y_offset_pos/neg when the reading stepped m samples back (:class:`.symptoms.ReadingPulse`,
+        m = its half-width) where the chambers could not vouch for the residuals' step test, else
+        None. Fed every sample (its window is the reading's, whatever is diagnosed); a class only
+        before the first detection (a step is the onset of a fault), for a stepped sample after the
+        start-up, and while the model is not valid: the never-harm rules then refuse the switch
+        (:func:`.position.may_switch`; the soft sensor would integrate the models the cavitation
+        broke), so it is reported as ``y_suspect_pos/neg`` and y_C stays y."""
         pt = self.pulse
         if pt is None:
             return None
         sign = pt.update(y, step_ok)
-        if sign == 0 or detected or k < self._n_startup:
+        if sign == 0 or detected or valid or self.soft.active or k - pt.m < self._n_startup:
             return None
         return "y_offset_pos" if sign > 0 else "y_offset_neg"
 
@@ -312,8 +318,11 @@ class Manager:
 
     def _position_evidence(self, r: list[float], D_signed: float, valid: bool) -> None:
         """A sample with the equal deflection of a position-sensor pattern: what it shows (a step is
-        evidence everywhere; the direction and size of the deflection only where the model vouches)."""
+        evidence everywhere; the direction and size of the deflection only where the model vouches).
+        After the switch nothing reads it."""
         dg = self.diagnoser
+        if self.soft.active or not dg.degrees[_I_Y[0]] + dg.degrees[_I_Y[1]] >= dg.level:
+            return
         if valid:
             self.evidence.update((r[0] + r[1] + r[2] + r[3] + r[4]) / 5.0, D_signed, min(dg.thr), dg.jump)
         elif dg.jump:
