@@ -30,6 +30,8 @@ from collections import deque
 from collections.abc import Sequence
 from math import exp
 
+from .envelope import at_end
+
 N_RES = 5
 
 #: indices of the five memberships of a residual (the table entries -1, 0, +1, +0.5, -0.5)
@@ -153,7 +155,7 @@ class ReadingPulse:
 
     def __init__(self, bound: float, stroke: float, zone: float, half_width: int = PULSE_HALF_WIDTH) -> None:
         self.bound = float(bound)
-        self.lo, self.hi = float(zone), float(stroke) - float(zone)
+        self.stroke, self.zone = float(stroke), float(zone)
         self.m = int(half_width)
         self._y: deque[float] = deque(maxlen=2 * self.m + 2)  # the last readings, oldest first
         # bit i: the step test could not run in sample k - 1 - i (of the last m samples before this)
@@ -168,9 +170,9 @@ class ReadingPulse:
         self._flags = ((flags << 1) | (not step_ok)) & self._mask
         if not (flags >> (self.m - 1)) & 1 or len(ys) < 2 * self.m + 2:  # bit m - 1: sample k - m
             return 0
-        lo, hi = self.lo, self.hi
+        stroke, zone = self.stroke, self.zone
         for v in ys:
-            if not lo < v < hi:
+            if at_end(v, stroke, zone):
                 return 0
         y_list = list(ys)
         return pulse_of_y([b - a for a, b in zip(y_list, y_list[1:])], self.bound)
