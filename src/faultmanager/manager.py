@@ -267,13 +267,15 @@ class Manager:
     def _pulse_class(self, y: float, step_ok: bool, k: int, detected: bool, valid: bool) -> str | None:
         """y_offset_pos/neg when the reading stepped m samples back (:class:`.symptoms.ReadingPulse`,
         m = its half-width) where the chambers could not vouch for the residuals' step test, else
-        None. Fed every sample (its window is the reading's, whatever is diagnosed); a class only
-        before the first detection (a step is the onset of a fault), for a stepped sample after the
-        start-up, and while the model is not valid: the never-harm rules then refuse the switch
+        None. Fed every sample until a latched detection (its window is the reading's, whatever is
+        diagnosed); a class only before the first detection (a step is the onset of a fault), for a
+        stepped sample after the start-up, and while the model is not valid: the never-harm rules then refuse the switch
         (:func:`.position.may_switch`; the soft sensor would integrate the models the cavitation
         broke), so it is reported as ``y_suspect_pos/neg`` and y_C stays y."""
         pt = self.pulse
-        if pt is None:
+        # after a latched detection no pulse can give a class again (nothing resets the latch): its
+        # window is not kept up any more
+        if pt is None or (detected and self.diagnoser.latch):
             return None
         sign = pt.update(y, step_ok)
         if sign == 0 or detected or valid or self.soft.active or k - pt.m < self._n_startup:
