@@ -16,6 +16,8 @@ from pathlib import Path
 
 import numpy as np
 
+from servoaxis.design.variants import sensor_range
+
 SEED = 2026
 N = 8
 
@@ -39,6 +41,9 @@ def draw(rng):
         "d_piston": d,
         "d_rod": 0.625 * d,
         "stroke": float(rng.uniform(0.2, 0.5)),
+        # not drawn: sized from the others as a designer would (draws no random number, so the
+        # variants' other parameters stay those of the seed)
+        "p_sensor_range": sensor_range(p_S, d, 0.625 * d),
     }
 
 

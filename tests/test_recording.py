@@ -45,6 +45,18 @@ def test_units_and_ranges(change, message):
         R.check(_rec(**change))
 
 
+def test_a_pressure_beyond_the_plausible_readings_is_refused():
+    """A chamber reading the FaultManager would diagnose as a sensor fault (above p_max_factor x
+    the range) is no fault-free data: a 160-bar sensor on a rod side that intensifies to 190 bar."""
+    p_B = 50e5 + 5e5 * np.cos(np.arange(31000) * 1e-3)
+    p_B[20000] = 177e5
+    with pytest.raises(R.RecordingError, match=r"p_B reaches 177.0 bar at t = 20 s.*larger range"):
+        R.check(_rec(p_B=p_B))
+    R.check(_rec(p_B=p_B), p_sensor_range=250e5)  # the same axis with 250-bar sensors
+    p_B[20000] = 175e5  # within 1.1 x 160 bar
+    R.check(_rec(p_B=p_B))
+
+
 def test_time_must_increase_uniformly_at_T_0():
     r = _rec()
     r.time[100] = r.time[99]

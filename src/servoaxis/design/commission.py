@@ -207,7 +207,7 @@ def commission(recordings, geometry=None, out=None, report=None, margin=None, ve
         raise RecordingError("no recordings given")
     probe = params_for(geometry)
     for r in recs:
-        recording.check(r, probe.T_0, probe.stroke, probe.y_V_max, probe.p_sensor_range)
+        recording.check(r, probe.T_0, probe.stroke, probe.y_V_max, probe.p_sensor_range, probe.p_max_factor)
     recording.check_excitation(recs, probe.y_V_max, probe.y_V_min)
     p_S_nom = float(np.median(np.concatenate([r["p_S"] for r in recs])))
     params = params_for(geometry, probe.T_0, p_S_nom)

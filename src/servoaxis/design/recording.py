@@ -138,13 +138,14 @@ def write(path, data, names=(*REQUIRED, *OPTIONAL)) -> Path:
 # --------------------------------------------------------------------------- checks
 
 
-def check(rec: Recording, T_0=1e-3, stroke=0.3, y_V_max=1e-3, p_sensor_range=160e5):
+def check(rec: Recording, T_0=1e-3, stroke=0.3, y_V_max=1e-3, p_sensor_range=160e5, p_max_factor=1.1):
     """Refuse a recording the commissioning cannot use (RecordingError with what to do).
 
     Checked, in this order: enough samples, time increasing and uniform at ``T_0``, every value
-    finite, units (pressures in Pa not bar, T_P in K not degC, positions in m not mm), the position
-    within the stroke, the length. Motion and excitation are checked over all recordings together
-    (:func:`check_excitation`)."""
+    finite, units (pressures in Pa not bar, T_P in K not degC, positions in m not mm), pressures
+    within the highest reading the FaultManager takes as plausible (``p_max_factor`` x
+    ``p_sensor_range``, its Params), the position within the stroke, the length. Motion and
+    excitation are checked over all recordings together (:func:`check_excitation`)."""
     src = rec.source
     t = rec.time
     if len(t) < 3:
@@ -152,7 +153,7 @@ def check(rec: Recording, T_0=1e-3, stroke=0.3, y_V_max=1e-3, p_sensor_range=160
     _check_time(src, t, T_0)
     for name in rec.signals:
         _check_finite(src, name, rec[name], t)
-    _check_units(src, rec, stroke, y_V_max, p_sensor_range)
+    _check_units(src, rec, stroke, y_V_max, p_sensor_range, p_max_factor)
     if rec.duration < MIN_SECONDS_EACH:
         raise RecordingError(
             f"{src}: {rec.duration:.1f} s of operation; each recording needs at least "
@@ -196,7 +197,7 @@ def _check_finite(src, name, x, t):
         )
 
 
-def _check_units(src, rec, stroke, y_V_max, p_sensor_range):
+def _check_units(src, rec, stroke, y_V_max, p_sensor_range, p_max_factor):
     for name in ("p_S", "p_P", "p_A", "p_B"):
         x = rec[name]
         med = float(np.median(np.abs(x)))
@@ -205,10 +206,17 @@ def _check_units(src, rec, stroke, y_V_max, p_sensor_range):
                 f"{src}: {name} looks like bar, not Pa (median {med:.4g}, max "
                 f"{np.max(x):.4g}): pressures must be in Pa; multiply by 1e5"
             )
-        if np.max(x) > 1.5 * p_sensor_range:
+        # a reading the FaultManager would diagnose as implausible (a sensor fault) in operation
+        # cannot be fault-free data; on a real axis it means the sensor's range is too small for
+        # the pressures the axis reaches (the rod side intensifies p_S by A_A / A_B)
+        if np.max(x) > p_max_factor * p_sensor_range:
+            i = int(np.argmax(x))
             raise RecordingError(
-                f"{src}: {name} reaches {np.max(x) / 1e5:.1f} bar, beyond 1.5 x the sensor range "
-                f"p_sensor_range = {p_sensor_range / 1e5:g} bar: check the units or the geometry file"
+                f"{src}: {name} reaches {x[i] / 1e5:.1f} bar at t = {rec.time[i]:.6g} s, above the "
+                f"highest reading the FaultManager takes as plausible ({p_max_factor:g} x the sensor "
+                f"range p_sensor_range = {p_sensor_range / 1e5:g} bar), which it would diagnose as a "
+                "sensor fault: check the units and p_sensor_range in the geometry file; if the axis "
+                "does reach that pressure, fit sensors of a larger range"
             )
     T = rec["T_P"]
     if float(np.median(T)) < 150.0:

@@ -71,6 +71,20 @@ def geometry_of(variant):
     return g
 
 
+#: [Pa] the usual rated ranges of industrial pressure transducers
+STANDARD_RANGES = (100e5, 160e5, 250e5, 400e5, 600e5)
+
+
+def sensor_range(p_S, d_piston, d_rod):
+    """The rated range [Pa] a designer picks for an axis's pressure sensors: the smallest standard
+    range at or above the highest working pressure, which is the rod side's: a pulling load held with
+    the piston side at supply raises p_B to p_S A_A / A_B (the differential cylinder's
+    intensification). A 160-bar sensor on a 118-bar axis with a 1.6 area ratio read 190 bar in its own
+    recordings, beyond what the FaultManager takes as plausible (p_max_factor x the range)."""
+    peak = p_S * d_piston**2 / (d_piston**2 - d_rod**2)
+    return next((r for r in STANDARD_RANGES if r >= peak), STANDARD_RANGES[-1])
+
+
 def max_force(variant):
     """p_S A_A of the variant [N] (its supply pressure set point and bore)."""
     d = float(variant.get("d_piston", 0.050))
