@@ -7,7 +7,7 @@ raw ``y`` (no FaultManager). The excitation is a trajectory kind of
 :mod:`servoaxis.sim.trajectories`, or by default the *commissioning program*
 (:func:`commissioning_program`, docs/commissioning.md): a multisine through
 the stroke, constant-speed moves at several speeds both ways, motion and
-standstill under load steps, and fast moves; 90 s per start temperature.
+standstill under load steps, and fast moves; 91-99 s per start temperature.
 The recording holds ``time``, the seven sensors, ``u`` and ``F_load``.
 """
 
@@ -19,10 +19,18 @@ from . import recording
 
 #: the program's share of the stroke and its load as a fraction of p_S A_A (docs/commissioning.md)
 LOAD_FRACTION = 0.4
+#: the slow constant-speed moves: (speed [m/s], longest one-way move [s]). Each regime of the spool
+#: opening needs held-out long windows of steady one-way travel at its smallest openings, where the
+#: valve model's relative error is largest (an overlap fitted a few um off is a larger share of a
+#: small opening). With 3 and 12 mm/s alone, a variant's spool sat just below the first regime's edge
+#: (10 % of y_V_max), and a steady 20 mm/s retraction, just above it, false-alarmed at a recorded
+#: temperature (docs/results/commissioning.md). 24 mm/s doubles the ladder; its move is shorter to
+#: keep a recording under 100 s (3 temperatures in 5 minutes).
+SLOW_MOVES = ((0.003, 5.0), (0.012, 5.0), (0.024, 3.5))
 
 
 def commissioning_program(stroke=0.3, seed=0, load=0.0):
-    """(trajectory, load, duration) of the standard recording for one start temperature (90 s).
+    """(trajectory, load, duration) of the standard recording for one start temperature (91-99 s).
 
     ``load``: the largest load force [N] to apply (0: none; the axis's own loads are better:
     record what it meets in operation). Segments, each exciting what the model must cover:
@@ -32,8 +40,8 @@ def commissioning_program(stroke=0.3, seed=0, load=0.0):
     the unloaded ones), and fast moves into saturation."""
     mid = 0.5 * stroke
     speeds = []
-    for v in (0.003, 0.012):
-        amp = min(0.1 * stroke, 2.5 * v)
+    for v, move_max in SLOW_MOVES:
+        amp = min(0.1 * stroke, 0.5 * v * move_max)
         move = 2.0 * amp / v
         speeds.append(
             {
