@@ -110,3 +110,29 @@ def test_round_trip(tmp_path, suffix):
     assert np.allclose(back.time, r.time) and np.allclose(back["p_A"], r["p_A"], rtol=1e-9)
     assert set(back.signals) == set(r.signals)
     assert not list(tmp_path.glob(".*tmp"))
+
+
+def _longest_run(mask):
+    best = run = 0
+    for m in mask:
+        run = run + 1 if m else 0
+        best = max(best, run)
+    return best
+
+
+@pytest.mark.parametrize("stroke", [0.2, 0.3, 0.4, 0.5])
+def test_the_program_fits_three_temperatures_in_five_minutes_and_moves_at_every_slow_speed(stroke):
+    """Issue 10 allows 5 minutes of recording over 3 start temperatures; every slow speed gets a
+    steady stretch of at least two long windows (0.4 s each) in both directions (the first move of a
+    segment is partly blended in: 0.83 s of 1.67 s at 24 mm/s on a 0.2-m stroke)."""
+    from servoaxis.design.record import SLOW_SPEEDS, commissioning_program
+    from servoaxis.sim.trajectories import make
+
+    traj, _, duration = commissioning_program(stroke)
+    assert 3 * duration <= 300.0
+    t = np.arange(0.0, duration, 1e-3)
+    v = np.gradient(make(traj, t), t)
+    for speed in SLOW_SPEEDS:
+        for sign in (1, -1):
+            steady = np.abs(sign * v - speed) < 0.01 * speed
+            assert _longest_run(steady) * 1e-3 >= 0.8, (speed, sign)

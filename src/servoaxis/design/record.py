@@ -19,17 +19,19 @@ from . import recording
 
 #: the program's share of the stroke and its load as a fraction of p_S A_A (docs/commissioning.md)
 LOAD_FRACTION = 0.4
-#: the slow constant-speed moves: (speed [m/s], longest one-way move [s]). Each regime of the spool
-#: opening needs held-out long windows of steady one-way travel at its smallest openings, where the
-#: valve model's relative error is largest (an overlap fitted a few um off is a larger share of a
-#: small opening). With 3 and 12 mm/s alone, a variant's spool sat just below the first regime's edge
-#: (10 % of y_V_max), and a steady 20 mm/s retraction, just above it, false-alarmed at a recorded
-#: temperature (docs/results/commissioning.md). 24 mm/s doubles the ladder; its move is shorter to
-#: keep a recording under 100 s (3 temperatures in 5 minutes).
-SLOW_MOVES = ((0.003, 5.0), (0.012, 5.0), (0.024, 3.5))
+#: [m/s] the speeds of the slow constant-speed moves. Each regime of the spool opening needs held-out
+#: long windows of steady one-way travel at its smallest openings, where the valve model's relative
+#: error is largest (an overlap fitted a few um off is a larger share of a small opening). With 3 and
+#: 12 mm/s alone (the program of the shipped recordings) a variant's spool sat just below the first
+#: regime's edge (10 % of y_V_max), and a steady 20 mm/s retraction, just above it, false-alarmed at a
+#: recorded temperature (docs/results/commissioning.md); 24 mm/s doubles the ladder.
+SLOW_SPEEDS = (0.003, 0.012, 0.024)
+#: [m] each slow move goes out and back over at most 0.1 x the stroke, 2.5 s x its speed (a 5-s move)
+#: and this, which keeps a recording under 100 s (3 temperatures in 5 minutes)
+SLOW_AMPLITUDE_MAX = 0.042
 
 
-def commissioning_program(stroke=0.3, seed=0, load=0.0):
+def commissioning_program(stroke=0.3, seed=0, load=0.0, slow_speeds=SLOW_SPEEDS):
     """(trajectory, load, duration) of the standard recording for one start temperature (91-99 s).
 
     ``load``: the largest load force [N] to apply (0: none; the axis's own loads are better:
@@ -40,8 +42,8 @@ def commissioning_program(stroke=0.3, seed=0, load=0.0):
     the unloaded ones), and fast moves into saturation."""
     mid = 0.5 * stroke
     speeds = []
-    for v, move_max in SLOW_MOVES:
-        amp = min(0.1 * stroke, 0.5 * v * move_max)
+    for v in slow_speeds:
+        amp = min(0.1 * stroke, 2.5 * v, SLOW_AMPLITUDE_MAX)
         move = 2.0 * amp / v
         speeds.append(
             {
@@ -136,6 +138,7 @@ def record(
     seed=0,
     load_fraction=LOAD_FRACTION,
     design_controller=False,
+    slow_speeds=SLOW_SPEEDS,
 ):
     """Run the closed loop and write the recording ``out`` (CSV or Parquet); returns its path."""
     from ..sim.master import Scenario, simulate
@@ -153,7 +156,7 @@ def record(
         d, p = _float(params, starts, "d_piston"), _float(params, starts, "p_S_set")
         if load_fraction and "F_load" in inputs and d and p:
             force = load_fraction * p * 3.141592653589793 / 4.0 * d * d
-        trajectory, load, duration = commissioning_program(stroke, seed, force)
+        trajectory, load, duration = commissioning_program(stroke, seed, force, slow_speeds)
         stop_time = stop_time or duration
     elif isinstance(trajectory, str):
         trajectory = {"kind": trajectory, **({} if trajectory in ("steps", "sequence") else {"offset": 0.5 * stroke})}
@@ -189,6 +192,16 @@ def _pairs(items, what):
     return out
 
 
+def _speeds(text):
+    try:
+        speeds = tuple(1e-3 * float(x) for x in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: give speeds in mm/s, e.g. 3,12,24") from None
+    if not speeds or min(speeds) <= 0.0:
+        raise argparse.ArgumentTypeError(f"{text!r}: every speed must be positive")
+    return speeds
+
+
 def add_arguments(ap):
     """The options of ``servoaxis record``."""
     ap.add_argument(
@@ -218,6 +231,15 @@ def add_arguments(ap):
     )
     ap.add_argument("--seed", type=int, default=0, help="seed of the program's multisines and of the noise")
     ap.add_argument(
+        "--slow-speeds",
+        type=_speeds,
+        default=SLOW_SPEEDS,
+        metavar="MM_S,...",
+        help="speeds of the program's slow constant-speed moves in mm/s (default "
+        + ",".join(f"{1e3 * v:g}" for v in SLOW_SPEEDS)
+        + "): from just beyond the spool's overlap through its first openings",
+    )
+    ap.add_argument(
         "--load-fraction",
         type=float,
         default=LOAD_FRACTION,
@@ -237,6 +259,7 @@ def run(a):
         a.seed,
         a.load_fraction,
         a.design_controller,
+        a.slow_speeds,
     )
     rec = recording.read(path)
     print(f"{path}: {rec.duration:.1f} s, T_P {rec['T_P'].min() - 273.15:.1f} .. {rec['T_P'].max() - 273.15:.1f} degC")
