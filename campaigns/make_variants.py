@@ -8,6 +8,8 @@ offset on y, and 1 %-of-full-scale offsets on p_A, p_B, p_P, p_S and y, both sig
     python campaigns/make_variants.py      # rewrites campaigns/variants.toml (seeded: the same file)
     python campaigns/make_variants.py --seed 2027 --name variants_b
                                            # 8 other variants (a hold-out set: nothing was tuned on them)
+    python campaigns/make_variants.py --seed 2028 --name variants_c
+                                           # drawn after set B had been looked at (a fresh hold-out)
 """
 
 import argparse
