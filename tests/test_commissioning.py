@@ -94,3 +94,16 @@ def test_a_variants_cached_commissioning_is_keyed_by_its_code_too():
     assert variants.key_of(v) != variants.key_of({"Q_V_nom": 5.1e-4})
     assert variants.key_of(v, code="a") != variants.key_of(v, code="b")
     assert variants.key_of(v) == variants.key_of(v, code=variants._code_hash())
+
+
+def test_the_smallest_detectable_offset_is_the_first_of_an_unbroken_run_at_the_rate():
+    """detectability.smallest_at: the smallest tested size detected at >= 95 % and at every larger
+    one; a larger size that drops below the rate (a chunk lost to the threshold's slope) voids the
+    smaller ones, and none at the rate gives None (the report's 'none up to 3 %')."""
+    from servoaxis.design.detectability import smallest_at
+
+    fs = (0.005, 0.01, 0.02, 0.03)
+    assert smallest_at([0.5, 0.96, 1.0, 1.0], fs) == 0.01
+    assert smallest_at([0.96, 0.5, 1.0, 1.0], fs) == 0.02
+    assert smallest_at([0.5, 0.77, 0.77, 0.9], fs) is None
+    assert smallest_at([1.0, 1.0, 1.0, 1.0], fs) == 0.005

@@ -2,13 +2,17 @@
 
 A sensor offset changes nothing of the motion in closed loop when the
 controller does not read that sensor (the pressures), so adding it to a
-recording of fault-free operation is exact. For each held-out chunk (5 s of
+recording of fault-free operation is exact. For each held-out chunk (3 s of
 operation) an offset counts as detected if some residual of the short or the
 long window crosses its adaptive threshold within the chunk; the smallest
 detectable offset of a sensor and sign is the smallest tested fraction of full
 scale detected in at least :data:`RATE` of the chunks (and every larger one).
 An offset of y is a step at the chunk's start (it shows in all five residuals
-for one window).
+for one window), judged on every chunk. A pressure offset is judged on the
+chunks *with motion* only (the model travelled at least :data:`D_MOVING` over a
+long window): a pressure enters the residuals through the flow it drives, so at
+rest no offset of it shows, and counting the chunks at rest made every
+pressure "undetectable" at any tested size in every commissioning.
 """
 
 import numpy as np
@@ -20,6 +24,8 @@ from . import parity_fit
 
 RATE = 0.95
 PRESSURES = ("p_S", "p_P", "p_A", "p_B")
+#: [m] a chunk moves if the model travelled this far over some long window in it (5 mm/s)
+D_MOVING = 2e-3
 
 
 def _chunks(mask, min_len):
@@ -73,37 +79,54 @@ def smallest_offsets(recs, val, sets_T, sets_theta, params, law, fractions):
         "L0": val["thresholds"]["long_thresholds"],
         "L1": val["thresholds"]["long_threshold_slopes"],
     }
-    chunks = []
+    chunks, moving = [], []
     for rec, (_r, _D, _rL, _DL, vs, _vl) in zip(recs, val["cache"]):
         mask = np.zeros(len(rec.time), dtype=bool)
         mask[:] = vs
         for a, b in _chunks(mask, 2 * params.W_long + params.W):
             c = {k: rec[k][max(0, a - params.W) : b] for k in ("p_S", "p_P", "p_A", "p_B", "y_V", "y", "T_P")}
-            chunks.append((c, _theta(sets_T, sets_theta, float(np.mean(c["T_P"])))))
+            chunk = (c, _theta(sets_T, sets_theta, float(np.mean(c["T_P"]))))
+            chunks.append(chunk)
+            if _moves(c, params, law, chunk[1]):
+                moving.append(chunk)
     out = {}
     for sensor in (*PRESSURES, "y"):
         fs = params.p_sensor_range if sensor in PRESSURES else params.stroke
-        out[sensor] = {"chunks": len(chunks)}
+        judged = moving if sensor in PRESSURES else chunks
+        out[sensor] = {"chunks": len(judged), "rates": {}}
         for sign, key in ((1.0, "pos"), (-1.0, "neg")):
-            out[sensor][key] = _smallest(chunks, params, law, thr, sensor, sign * fs, fractions)
+            rates = _rates(judged, params, law, thr, sensor, sign * fs, fractions)
+            out[sensor][key] = smallest_at(rates, fractions)
+            for f, rate in zip(fractions, rates):
+                out[sensor]["rates"].setdefault(f"{f:g}", {})[key] = rate
     return out
 
 
-def _smallest(chunks, params, law, thr, sensor, scale, fractions):
-    """Bisection over the sorted fractions for the first detected in >= RATE of the chunks
-    (detection grows with the offset, so the first passing one is the smallest)."""
+def smallest_at(rates, fractions, rate=RATE):
+    """The smallest fraction detected at ``rate`` or more, and at every larger one (None if none)."""
+    best = None
+    for f, r in zip(reversed(fractions), reversed(rates)):
+        if r < rate:
+            break
+        best = f
+    return best
 
-    def passes(f):
-        hits = sum(_detected(c, params, law, th, thr, sensor, f * scale) for c, th in chunks)
-        return hits >= RATE * len(chunks)
 
-    lo, hi = 0, len(fractions) - 1
-    if not chunks or not passes(fractions[hi]):
-        return None
-    while lo < hi:
-        mid = (lo + hi) // 2
-        if passes(fractions[mid]):
-            hi = mid
-        else:
-            lo = mid + 1
-    return fractions[lo]
+def _moves(chunk, params, law, theta):
+    """Whether the model travelled at least D_MOVING over some long window of the chunk."""
+    _r, D = _windowed(chunk, params, law, theta, params.W_long)
+    return bool(np.max(D[params.W_long + 1 :], initial=0.0) >= D_MOVING)
+
+
+def _rates(chunks, params, law, thr, sensor, scale, fractions):
+    """The share of ``chunks`` in which each fraction (of ``scale``) is detected. An offset a chunk
+    shows is shown by every larger one of the same sign (the residual's deflection grows with it), so
+    a chunk detected at a fraction is not re-tested at the larger ones."""
+    hits = [0] * len(fractions)
+    for c, th in chunks:
+        for j, f in enumerate(fractions):
+            if _detected(c, params, law, th, thr, sensor, f * scale):
+                for jj in range(j, len(fractions)):
+                    hits[jj] += 1
+                break
+    return [h / len(chunks) if chunks else 0.0 for h in hits]

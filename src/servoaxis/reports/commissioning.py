@@ -25,8 +25,18 @@ def _um(v):
     return f"{v * 1e6:.1f}"
 
 
+#: the offsets (fractions of full scale, as keyed in the file) whose detection rates the report shows
+RATE_FS = ("0.005", "0.01", "0.02", "0.03")
+
+
+def _rate(r):
+    return "-" if not r else f"{r.get('pos', 0) * 100:.0f} / {r.get('neg', 0) * 100:.0f} %"
+
+
 def _pct(v):
-    return "not detected" if v is None else f"{v * 100:g} %"
+    from ..design.commission import DETECT_FS
+
+    return f"none up to {max(DETECT_FS) * 100:g} %" if v is None else f"{v * 100:g} %"
 
 
 def write_report(data, path):
@@ -83,6 +93,7 @@ def write_report(data, path):
         + "</p>"
     )
     det = data.get("detectable_fs", {})
+    shown = [f for f in RATE_FS if any(f in v.get("rates", {}) for v in det.values())]
     rows = [
         [
             s,
@@ -91,12 +102,19 @@ def write_report(data, path):
             f"{(v.get('pos') or 0) * geo[SENSOR_FS[s]]:.4g}" if v.get("pos") else "-",
             v.get("chunks"),
         ]
+        + [_rate(v.get("rates", {}).get(f)) for f in shown]
         for s, v in det.items()
     ]
     body.append(
-        "<h2>Smallest detectable offsets</h2><p>Detected within a held-out chunk of 5 s in at least "
-        "95 % of the chunks (an offset added to the recorded sensor; for y a step).</p>"
-        + table(rows, ["sensor", "+ [% FS]", "- [% FS]", "+ [SI]", "chunks"])
+        "<h2>Smallest detectable offsets</h2><p>Detected within a held-out chunk of 3 s in at least "
+        "95 % of the chunks (an offset added to the recorded sensor; for y a step). A pressure offset "
+        "is judged on the chunks with motion only (the model travelled 2 mm or more over some 0.4 s): "
+        "at rest no pressure offset shows in the flow balances.</p>"
+        + table(
+            rows,
+            ["sensor", "+ [% FS]", "- [% FS]", "+ [SI]", "chunks"]
+            + [f"detected at {float(f) * 100:g} % FS (+ / -)" for f in shown],
+        )
     )
     sp = data.get("spool")
     if sp:
