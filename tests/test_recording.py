@@ -125,14 +125,27 @@ def test_the_program_fits_three_temperatures_in_five_minutes_and_moves_at_every_
     """Issue 10 allows 5 minutes of recording over 3 start temperatures; every slow speed gets a
     steady stretch of at least two long windows (0.4 s each) in both directions (the first move of a
     segment is partly blended in: 0.83 s of 1.67 s at 24 mm/s on a 0.2-m stroke)."""
-    from servoaxis.design.record import SLOW_SPEEDS, commissioning_program
+    from servoaxis.design.record import EDGE_SPEEDS, SLOW_SPEEDS, commissioning_program
     from servoaxis.sim.trajectories import make
 
     traj, _, duration = commissioning_program(stroke)
     assert 3 * duration <= 300.0
     t = np.arange(0.0, duration, 1e-3)
     v = np.gradient(make(traj, t), t)
-    for speed in SLOW_SPEEDS:
+    for speed in SLOW_SPEEDS + EDGE_SPEEDS:
         for sign in (1, -1):
             steady = np.abs(sign * v - speed) < 0.01 * speed
             assert _longest_run(steady) * 1e-3 >= 0.8, (speed, sign)
+
+
+def test_the_edge_moves_leave_the_program_before_them_as_it_was():
+    """Appended, the edge moves keep every earlier sample of the program (and so its 3-s fit and
+    held-out chunks) as the shipped recordings' program had it."""
+    from servoaxis.design.record import commissioning_program
+    from servoaxis.sim.trajectories import make
+
+    old, _, d_old = commissioning_program(0.3, seed=7, edge_speeds=())
+    new, _, d_new = commissioning_program(0.3, seed=7)
+    assert d_new > d_old
+    t = np.arange(0.0, d_old - 1e-3, 1e-3)
+    assert np.array_equal(make(old, t), make(new, t))

@@ -22,9 +22,9 @@ pytestmark = pytest.mark.slow
 
 #: (start temperature [K], seed of servoaxis record's program) of the shipped recordings (docs/commissioning.md)
 RECORDINGS = ((293.15, 20), (313.15, 40), (333.15, 60))
-#: [m/s] the slow moves of the program they were recorded with (`--slow-speeds 3,12`; today's default
-#: adds 24 mm/s)
-SLOW_SPEEDS = (0.003, 0.012)
+#: the program they were recorded with had no moves at its end (`--edge-speeds none`; today's default
+#: appends a 24 mm/s move)
+EDGE_SPEEDS = ()
 #: fields that name the run rather than the result
 VOLATILE = ("created", "recordings", "report", "seconds")
 
@@ -59,7 +59,7 @@ def remade(fmu_paths, tmp_path_factory):
     d = tmp_path_factory.mktemp("shipped")
     recs = [
         record(
-            fmu_paths["HydraulicServoAxis"], d / f"nominal_{seed}C.csv", T_start=T, seed=seed, slow_speeds=SLOW_SPEEDS
+            fmu_paths["HydraulicServoAxis"], d / f"nominal_{seed}C.csv", T_start=T, seed=seed, edge_speeds=EDGE_SPEEDS
         )
         for T, seed in RECORDINGS
     ]

@@ -19,19 +19,39 @@ from . import recording
 
 #: the program's share of the stroke and its load as a fraction of p_S A_A (docs/commissioning.md)
 LOAD_FRACTION = 0.4
-#: [m/s] the speeds of the slow constant-speed moves. Each regime of the spool opening needs held-out
-#: long windows of steady one-way travel at its smallest openings, where the valve model's relative
-#: error is largest (an overlap fitted a few um off is a larger share of a small opening). With 3 and
-#: 12 mm/s alone (the program of the shipped recordings) a variant's spool sat just below the first
-#: regime's edge (10 % of y_V_max), and a steady 20 mm/s retraction, just above it, false-alarmed at a
-#: recorded temperature (docs/results/commissioning.md); 24 mm/s doubles the ladder.
-SLOW_SPEEDS = (0.003, 0.012, 0.024)
+#: [m/s] the slow constant-speed moves early in the program (the spool just beyond its overlap)
+SLOW_SPEEDS = (0.003, 0.012)
+#: [m/s] constant-speed moves appended at the program's end, through the first regime's edge (10 % of
+#: y_V_max). Each regime of the spool opening needs held-out long windows of steady one-way travel at
+#: its smallest openings, where the valve model's relative error is largest (an overlap fitted a few
+#: um off is a larger share of a small opening). With 3 and 12 mm/s alone (the program of the shipped
+#: recordings) a variant's spool sat just below that edge, and a steady 20 mm/s retraction, just above
+#: it, false-alarmed at a recorded temperature (docs/results/commissioning.md). Appended, not put
+#: beside the others: inserted there the move shifted every later segment against the 3-s fit and
+#: held-out chunks, and thresholds that rest on the largest held-out residuals moved with it (a fresh
+#: set of variants then had a false alarm the old program did not give).
+EDGE_SPEEDS = (0.024,)
 #: [m] each slow move goes out and back over at most 0.1 x the stroke, 2.5 s x its speed (a 5-s move)
 #: and this, which keeps a recording under 100 s (3 temperatures in 5 minutes)
 SLOW_AMPLITUDE_MAX = 0.042
 
 
-def commissioning_program(stroke=0.3, seed=0, load=0.0, slow_speeds=SLOW_SPEEDS):
+def _slow_move(v, stroke):
+    """Out and back at the constant speed ``v`` about mid-stroke, with half-second dwells."""
+    amp = min(0.1 * stroke, 2.5 * v, SLOW_AMPLITUDE_MAX)
+    move = 2.0 * amp / v
+    return {
+        "kind": "trapezoid",
+        "offset": 0.5 * stroke,
+        "amplitude": amp,
+        "speed": v,
+        "dwell": 0.5,
+        "start": 0.0,
+        "duration": 2.0 * (move + 0.5),
+    }
+
+
+def commissioning_program(stroke=0.3, seed=0, load=0.0, slow_speeds=SLOW_SPEEDS, edge_speeds=EDGE_SPEEDS):
     """(trajectory, load, duration) of the standard recording for one start temperature (91-99 s).
 
     ``load``: the largest load force [N] to apply (0: none; the axis's own loads are better:
@@ -39,23 +59,10 @@ def commissioning_program(stroke=0.3, seed=0, load=0.0, slow_speeds=SLOW_SPEEDS)
     a multisine over most of the stroke (the valve curve, both directions, every speed), slow
     constant-speed moves (the spool just beyond its overlap), point-to-point steps (the valve
     thrown open from rest), motion and standstill under load steps (chamber pressures far from
-    the unloaded ones), and fast moves into saturation."""
+    the unloaded ones), fast moves into saturation, and constant-speed moves through the first
+    opening regime's edge (``edge_speeds``)."""
     mid = 0.5 * stroke
-    speeds = []
-    for v in slow_speeds:
-        amp = min(0.1 * stroke, 2.5 * v, SLOW_AMPLITUDE_MAX)
-        move = 2.0 * amp / v
-        speeds.append(
-            {
-                "kind": "trapezoid",
-                "offset": mid,
-                "amplitude": amp,
-                "speed": v,
-                "dwell": 0.5,
-                "start": 0.0,
-                "duration": 2.0 * (move + 0.5),
-            }
-        )
+    speeds = [_slow_move(v, stroke) for v in slow_speeds]
     traj = [
         {
             "kind": "multisine",
@@ -91,6 +98,7 @@ def commissioning_program(stroke=0.3, seed=0, load=0.0, slow_speeds=SLOW_SPEEDS)
         },
         {"kind": "sine", "offset": mid, "amplitude": 0.2 * stroke, "frequency": 1.0, "duration": 6.0},
         {"kind": "sine", "offset": mid, "amplitude": 0.05 * stroke, "frequency": 3.0, "duration": 6.0},
+        *(_slow_move(v, stroke) for v in edge_speeds),
     ]
     t_before = 18.0 + sum(s["duration"] for s in speeds) + 7.2
     loads = [
@@ -139,6 +147,7 @@ def record(
     load_fraction=LOAD_FRACTION,
     design_controller=False,
     slow_speeds=SLOW_SPEEDS,
+    edge_speeds=EDGE_SPEEDS,
 ):
     """Run the closed loop and write the recording ``out`` (CSV or Parquet); returns its path."""
     from ..sim.master import Scenario, simulate
@@ -156,7 +165,7 @@ def record(
         d, p = _float(params, starts, "d_piston"), _float(params, starts, "p_S_set")
         if load_fraction and "F_load" in inputs and d and p:
             force = load_fraction * p * 3.141592653589793 / 4.0 * d * d
-        trajectory, load, duration = commissioning_program(stroke, seed, force, slow_speeds)
+        trajectory, load, duration = commissioning_program(stroke, seed, force, slow_speeds, edge_speeds)
         stop_time = stop_time or duration
     elif isinstance(trajectory, str):
         trajectory = {"kind": trajectory, **({} if trajectory in ("steps", "sequence") else {"offset": 0.5 * stroke})}
@@ -193,6 +202,8 @@ def _pairs(items, what):
 
 
 def _speeds(text):
+    if text.strip().lower() == "none":
+        return ()
     try:
         speeds = tuple(1e-3 * float(x) for x in text.split(","))
     except ValueError:
@@ -237,7 +248,16 @@ def add_arguments(ap):
         metavar="MM_S,...",
         help="speeds of the program's slow constant-speed moves in mm/s (default "
         + ",".join(f"{1e3 * v:g}" for v in SLOW_SPEEDS)
-        + "): from just beyond the spool's overlap through its first openings",
+        + "): the spool just beyond its overlap",
+    )
+    ap.add_argument(
+        "--edge-speeds",
+        type=_speeds,
+        default=EDGE_SPEEDS,
+        metavar="MM_S,...",
+        help="constant-speed moves at the program's end in mm/s (default "
+        + ",".join(f"{1e3 * v:g}" for v in EDGE_SPEEDS)
+        + "; 'none' for none): the spool through about a tenth of its travel",
     )
     ap.add_argument(
         "--load-fraction",
@@ -260,6 +280,7 @@ def run(a):
         a.load_fraction,
         a.design_controller,
         a.slow_speeds,
+        a.edge_speeds,
     )
     rec = recording.read(path)
     print(f"{path}: {rec.duration:.1f} s, T_P {rec['T_P'].min() - 273.15:.1f} .. {rec['T_P'].max() - 273.15:.1f} degC")

@@ -8,7 +8,7 @@ recordings alone:
 1. the PositionController's gains designed for the variant (``servoaxis
    controller-design`` on the variant's parameters: its flow gain and mass differ);
 2. ``servoaxis record``'s commissioning program at three start temperatures
-   (20, 40, 60 degC; 91 s each, so 4.6 minutes of recording);
+   (20, 40, 60 degC; 92-99 s each by the stroke, so at most 5 minutes of recording);
 3. ``servoaxis commission`` on those recordings with the variant's geometry
    (bore, rod, stroke, dead volumes, sensor range) as from its data sheet.
 
