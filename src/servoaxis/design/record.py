@@ -213,6 +213,17 @@ def _speeds(text):
     return speeds
 
 
+def _speeds_option(ap, flag, default, what, why):
+    """A ``--...-speeds`` option of the program's constant-speed moves (mm/s on the command line)."""
+    ap.add_argument(
+        flag,
+        type=_speeds,
+        default=default,
+        metavar="MM_S,...",
+        help=f"{what} in mm/s (default {','.join(f'{1e3 * v:g}' for v in default)}): {why}",
+    )
+
+
 def add_arguments(ap):
     """The options of ``servoaxis record``."""
     ap.add_argument(
@@ -241,23 +252,19 @@ def add_arguments(ap):
         "interface with Model Exchange)",
     )
     ap.add_argument("--seed", type=int, default=0, help="seed of the program's multisines and of the noise")
-    ap.add_argument(
+    _speeds_option(
+        ap,
         "--slow-speeds",
-        type=_speeds,
-        default=SLOW_SPEEDS,
-        metavar="MM_S,...",
-        help="speeds of the program's slow constant-speed moves in mm/s (default "
-        + ",".join(f"{1e3 * v:g}" for v in SLOW_SPEEDS)
-        + "): the spool just beyond its overlap",
+        SLOW_SPEEDS,
+        "speeds of the program's slow constant-speed moves",
+        "the spool just beyond its overlap",
     )
-    ap.add_argument(
+    _speeds_option(
+        ap,
         "--edge-speeds",
-        type=_speeds,
-        default=EDGE_SPEEDS,
-        metavar="MM_S,...",
-        help="constant-speed moves at the program's end in mm/s (default "
-        + ",".join(f"{1e3 * v:g}" for v in EDGE_SPEEDS)
-        + "; 'none' for none): the spool through about a tenth of its travel",
+        EDGE_SPEEDS,
+        "constant-speed moves at the program's end",
+        "'none' for none; the spool through about a tenth of its travel",
     )
     ap.add_argument(
         "--load-fraction",
