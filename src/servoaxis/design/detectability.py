@@ -98,8 +98,13 @@ def smallest_offsets(recs, val, sets_T, sets_theta, params, law, fractions):
             rates = _rates(judged, params, law, thr, sensor, sign * fs, fractions)
             out[sensor][key] = smallest_at(rates, fractions)
             for f, rate in zip(fractions, rates):
-                out[sensor]["rates"].setdefault(f"{f:g}", {})[key] = rate
+                out[sensor]["rates"].setdefault(rate_key(f), {})[key] = rate
     return out
+
+
+def rate_key(fraction):
+    """The key of a tested fraction of full scale in ``rates`` (a JSON object's key: a string)."""
+    return f"{fraction:g}"
 
 
 def smallest_at(rates, fractions, rate=RATE):

@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from faultmanager.classes import SENSORS
+from faultmanager.params import Params
 
 REQUIRED = ("time", *SENSORS)
 OPTIONAL = ("u", "F_load")
@@ -138,7 +139,7 @@ def write(path, data, names=(*REQUIRED, *OPTIONAL)) -> Path:
 # --------------------------------------------------------------------------- checks
 
 
-def check(rec: Recording, T_0=1e-3, stroke=0.3, y_V_max=1e-3, p_sensor_range=160e5, p_max_factor=1.1):
+def check(rec: Recording, T_0=1e-3, stroke=0.3, y_V_max=1e-3, p_sensor_range=160e5, p_max_factor=Params.p_max_factor):
     """Refuse a recording the commissioning cannot use (RecordingError with what to do).
 
     Checked, in this order: enough samples, time increasing and uniform at ``T_0``, every value

@@ -25,8 +25,8 @@ def _um(v):
     return f"{v * 1e6:.1f}"
 
 
-#: the offsets (fractions of full scale, as keyed in the file) whose detection rates the report shows
-RATE_FS = ("0.005", "0.01", "0.02", "0.03")
+#: the offsets (fractions of full scale) whose detection rates the report shows
+RATE_FS = (0.005, 0.01, 0.02, 0.03)
 
 
 def _rate(r):
@@ -93,7 +93,9 @@ def write_report(data, path):
         + "</p>"
     )
     det = data.get("detectable_fs", {})
-    shown = [f for f in RATE_FS if any(f in v.get("rates", {}) for v in det.values())]
+    from ..design.detectability import rate_key
+
+    shown = [rate_key(f) for f in RATE_FS if any(rate_key(f) in v.get("rates", {}) for v in det.values())]
     rows = [
         [
             s,
