@@ -96,3 +96,88 @@ def test_after_a_stuck_or_lost_y_the_models_do_not_read_it(fmu_paths, kind):
     r = simulate(sc, fmu_dir=fmu_paths["HydraulicServoAxis"].parent)
     k = int(np.flatnonzero(r["soft_sensor_active"] > 0.5)[0])
     assert np.max(np.abs(r["y_C"] - r["y_true"])[k:]) < 0.5e-3
+
+
+def test_a_step_of_y_is_compensated_and_the_reading_drives_the_axis(fmu_paths):
+    """The paper's +2 cm: y_C is the reading less the step (faultmanager.compensation), within the
+    sensor's noise of the truth (the models alone: 0.08 mm over these 6 s, their sigma 0.3 mm)."""
+    r = _run(fmu_paths, stop=16.0)
+    t = r["time"]
+    after = t >= 10.0
+    assert np.all(r["offset_compensated"][after] > 0.5) and not np.any(r["offset_compensated"][~after])
+    assert np.max(np.abs(r["y_offset_hat"][after] - 0.02)) < 0.05e-3
+    assert np.all(r["y_offset_hat"][~after] == 0.0)
+    err = np.abs(r["y_C"] - r["y_true"])[after]
+    assert np.max(err) < 0.05e-3
+    assert np.all(err <= 3 * r["y_hat_sigma"][after])
+
+
+@pytest.mark.parametrize(
+    "second, within",
+    [
+        ({"sensor": "y", "kind": "stuck"}, 0.1),
+        ({"sensor": "y", "kind": "loss"}, 0.002),
+        ({"sensor": "y", "kind": "offset", "magnitude": 5e-3}, 0.002),
+        ({"sensor": "y", "kind": "drift", "magnitude": 1e-3}, 3.0),
+        ({"sensor": "y", "kind": "gain", "magnitude": 1.05}, 1.0),
+        ({"sensor": "y", "kind": "noise", "magnitude": 1e-3}, 0.1),
+    ],
+)
+def test_a_further_change_of_the_compensated_reading_hands_y_C_to_the_models(fmu_paths, second, within):
+    """After the +2 cm step the reading changes again at 20 s: the compensation is given up within
+    ``within`` seconds and y_C comes from the models (max |y_C - y_true| after it 0.33-1.97 mm)."""
+    r = _run(fmu_paths, {**second, "time": 20.0}, stop=26.0)
+    t = r["time"]
+    assert np.all(r["offset_compensated"][(t >= 10.0) & (t < 20.0)] > 0.5)
+    d = _first(t, r["offset_compensated"] < 0.5, 20.0)
+    assert d is not None and d < within
+    assert np.max(np.abs(r["y_C"] - r["y_true"])[t >= 20.0]) < 3e-3
+    assert r["soft_sensor_healthy"][-1] > 0.5
+
+
+def test_a_second_pressure_fault_leaves_the_compensated_reading(fmu_paths):
+    """No pressure enters y_R: a p_A offset after the step is diagnosed, and y_C stays the reading."""
+    r = _run(fmu_paths, {"sensor": "p_A", "kind": "offset", "magnitude": -3.2e5, "time": 20.0})
+    after = r["time"] >= 10.0
+    assert np.all(r["offset_compensated"][after] > 0.5)
+    assert r["second_fault_class"][-1] == CODE["p_A_offset_neg"]
+    assert np.max(np.abs(r["y_C"] - r["y_true"])[after]) < 0.05e-3
+
+
+def test_a_stuck_y_is_not_compensated(fmu_paths):
+    from servoaxis.sim.master import Scenario, simulate
+
+    plant = {"fault_sensor": 7, "fault_kind": 4, "fault_magnitude": 0.0, "fault_time": 10.0, "noise_seed": 7}
+    sc = Scenario(stop_time=12.0, trajectory={"kind": "sine", "amplitude": 0.06}, plant=plant, use_fault_manager="core")
+    r = simulate(sc, fmu_dir=fmu_paths["HydraulicServoAxis"].parent)
+    assert r["soft_sensor_active"][-1] > 0.5
+    assert not np.any(r["offset_compensated"] > 0.5)
+
+
+def test_a_compensated_manager_pickles_bit_identically(fmu_paths):
+    """The FMU's get/set state is a pickle of the Manager: one taken while the reading is
+    re-referenced continues sample for sample as the original."""
+    import pickle
+
+    from faultmanager import Manager, Params
+    from faultmanager.classes import SENSORS
+    from servoaxis.sim.master import Scenario, simulate
+
+    plant = {"fault_sensor": 7, "fault_kind": 1, "fault_magnitude": 0.02, "fault_time": 5.0, "noise_seed": 7}
+    sc = Scenario(stop_time=9.0, trajectory={"kind": "sine", "amplitude": 0.06}, plant=plant, use_fault_manager="none")
+    r = simulate(sc, fmu_dir=fmu_paths["HydraulicServoAxis"].parent, record=list(SENSORS))
+    rows = [tuple(float(r[s][k]) for s in SENSORS) for k in range(len(r))]
+    m = Manager(Params())
+    for row in rows[:7000]:
+        m.step(*row)
+    assert m.offset_compensated
+    m2 = pickle.loads(pickle.dumps(m))
+    for row in rows[7000:]:
+        m.step(*row)
+        m2.step(*row)
+        assert (m.y_C, m.y_hat_sigma, m.offset_compensated, m.y_offset_hat) == (
+            m2.y_C,
+            m2.y_hat_sigma,
+            m2.offset_compensated,
+            m2.y_offset_hat,
+        )

@@ -107,11 +107,11 @@
       <Real unit="m" displayUnit="mm" start="0.0"/>
     </ScalarVariable>
     <!-- 8 -->
-    <ScalarVariable name="y_C" valueReference="7" description="consolidated piston position: y while the position sensor is healthy, the soft sensor once a position-sensor fault is diagnosed" causality="output" variability="discrete">
+    <ScalarVariable name="y_C" valueReference="7" description="consolidated piston position: y while the position sensor is healthy, the soft sensor once a position-sensor fault is diagnosed (after a step of y the reading less the step while offset_compensated)" causality="output" variability="discrete">
       <Real unit="m" displayUnit="mm"/>
     </ScalarVariable>
     <!-- 9 -->
-    <ScalarVariable name="y_hat" valueReference="8" description="soft sensor's estimate of the piston position (computed all the time)" causality="output" variability="discrete">
+    <ScalarVariable name="y_hat" valueReference="8" description="soft sensor's estimate of the piston position (computed all the time; after a switch on a step of y, while offset_compensated, the reading less the step)" causality="output" variability="discrete">
       <Real unit="m" displayUnit="mm"/>
     </ScalarVariable>
     <!-- 10 -->
@@ -518,6 +518,14 @@
     <ScalarVariable name="y_hat_sigma" valueReference="89" description="1-sigma uncertainty of y_hat: before the switch that of eq. (13)'s start value, after it an envelope of the drift since the switch or the last end-stop contact (calibrated on training runs by servoaxis drift-envelope; docs/results/degraded.md gives how often 3 sigma covered the error) and the spread of the healthy models" causality="output" variability="discrete">
       <Real unit="m" displayUnit="mm"/>
     </ScalarVariable>
+    <!-- 111 -->
+    <ScalarVariable name="offset_compensated" valueReference="6" description="after the switch: true while y_C is the reading of y less its diagnosed offset y_offset_hat (a switch on a step of y; given up for good when the reading is lost, stuck, steps again or departs from the models), false while y_C comes from the models or before the switch" causality="output" variability="discrete">
+      <Boolean/>
+    </ScalarVariable>
+    <!-- 112 -->
+    <ScalarVariable name="y_offset_hat" valueReference="90" description="the offset of y estimated at the switch (the step, against the soft sensor's start value); 0 without a compensated offset" causality="output" variability="discrete">
+      <Real unit="m" displayUnit="mm"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -579,6 +587,8 @@
       <Unknown index="108" dependencies=""/>
       <Unknown index="109" dependencies=""/>
       <Unknown index="110" dependencies=""/>
+      <Unknown index="111" dependencies=""/>
+      <Unknown index="112" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="8" dependencies="7 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
@@ -639,6 +649,8 @@
       <Unknown index="108" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
       <Unknown index="109" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
       <Unknown index="110" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="111" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
+      <Unknown index="112" dependencies="57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 98 99 100 101 102"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

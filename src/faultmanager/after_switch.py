@@ -167,6 +167,7 @@ class AfterSwitch:
         self.k_switch = -1
         self.active = False
         self.y_hat = 0.0
+        self.d_F = 0.0  # y_hat's increment of the last sample (fused, pinned at a stop)
         self.faulty: str | None = None  # the sensor of the second fault
         self.bank2: ParityBank | None = None  # the models with y_V from the spool drive
         self.n_unknown = 0
@@ -388,6 +389,7 @@ class AfterSwitch:
             sig.reset(SIGMA_CONTACT)
             for i in range(N_MODELS):
                 pos[i] = 0.0
+        self.d_F = yh - self.y_hat if y_stop is None else 0.0
         self.y_hat = yh
         # (ALL iterates 0 ... 4 in order: pos itself is the same list)
         sigma = self.sigma_model = sig.step(d_F, self.p.T_0, spread(pos if models is ALL else [pos[i] for i in models]))

@@ -36,6 +36,8 @@ OUTPUTS.update(
         "second_fault_class": "m.second_fault_class",
         "soft_sensor_healthy": "m.soft_sensor_healthy",
         "y_hat_sigma": "m.y_hat_sigma",
+        "offset_compensated": "m.offset_compensated",
+        "y_offset_hat": "m.y_offset_hat",
     }
 )
 

@@ -27,9 +27,12 @@ The whole state is plain Python objects: ``pickle`` round trips restore it
 bit-identically (the FMU's get/set FMU state relies on this).
 """
 
+from math import nan
+
 from . import commissioning, position, tables
 from .after_switch import AfterSwitch
 from .classes import CLASSES, INDEX, POSITION_SENSOR_CLASSES, SUSPECT_CLASS
+from .compensation import OffsetCompensation, compensable
 from .envelope import END_ZONE, Envelope, Validity, at_end
 from .estimator import ValveEstimator
 from .fuzzy import Diagnoser
@@ -61,6 +64,7 @@ class Manager:
 
     # a state pickled before the pulse test existed restores without one (as the other late additions)
     pulse: ReadingPulse | None = None
+    compensation: OffsetCompensation | None = None  # a y offset re-referenced after the switch
 
     def __init__(self, params: Params | None = None) -> None:
         p = params if params is not None else Params()
@@ -101,6 +105,7 @@ class Manager:
             ReadingPulse(PULSE_FACTOR * env.D_max / self.parity.W, p.stroke, END_ZONE) if env is not None else None
         )
         self._y_prev: float | None = None
+        self._y_raw = 0.0  # this sample's reading of y as handed over (before plausibility)
         self._y_frozen = 0  # samples the reading of y has repeated exactly (a stuck sensor)
         self._y_dead = False  # this sample: y frozen while the models travel (position.dead_reading)
         self._k = 0
@@ -154,6 +159,8 @@ class Manager:
         self.second_fault_class = 0  # after the switch: the second fault (after_switch.py)
         self.soft_sensor_healthy = True
         self.y_hat_sigma = 0.0
+        self.offset_compensated = False  # y_C = y - y_offset_hat (compensation.py)
+        self.y_offset_hat = 0.0
         self.switch_refused = False  # a position-sensor class whose evidence is ambiguous
 
     @property
@@ -200,7 +207,8 @@ class Manager:
     ) -> None:
         """Process one sample of the seven sensors (SI units) and, with ``Params.u_available``, the
         valve command ``u`` of the previous sample (spool residual). Updates the output attributes."""
-        # 1. plausibility
+        # 1. plausibility (the raw reading of y kept for a compensated offset: compensation.py)
+        self._y_raw = y
         (p_S, p_P, p_A, p_B, T_P, y_V, y), invalid_class = self.plausibility.check(p_S, p_P, p_A, p_B, T_P, y_V, y)
         # a reading of y that repeats exactly (a stuck sensor; a live one shows its noise)
         self._y_frozen = self._y_frozen + 1 if y == self._y_prev else 0
@@ -210,7 +218,7 @@ class Manager:
         pb = self.parity
         # after the switch y has failed: the models' chamber volumes V_0 + A y (and their output-error
         # window) take the soft sensor's position of the last sample, not the faulty reading
-        y_m = self.y_hat if self.soft_sensor_active else y
+        y_m = self.after.y_hat if self.soft_sensor_active else y
         r = pb.step(p_S, p_P, p_A, p_B, T_P, y_V, y_m)
         direct = self._direct_class(invalid_class, y_V, u, k)
         # start-up: the plant starts out of equilibrium (pressures not balanced); the
@@ -379,14 +387,24 @@ class Manager:
         if not soft.active and fault_class in _POSITION_SENSOR_CODES:
             if self._may_switch(fault_class, valid):
                 soft.switch()
+                self._compensate(fault_class)
             else:
                 refused = True
         self.switch_refused = refused
         active = soft.active
         y_hat = a.step(self, y_V, y, detected, active, soft.y_hat)
+        sigma = a.y_hat_sigma
+        comp = self.compensation
+        compensated = False
+        delta = 0.0
+        if comp is not None and comp.on and self._compensated(comp, valid):
+            compensated, delta = True, comp.delta
+            y_hat, sigma = comp.y_R, comp.sigma
+        self.offset_compensated = compensated
+        self.y_offset_hat = delta
         self.second_fault_class = a.second_fault_class
         self.soft_sensor_healthy = a.soft_sensor_healthy
-        self.y_hat_sigma = a.y_hat_sigma
+        self.y_hat_sigma = sigma
         self.soft_sensor_active = active
         self.y_hat = y_hat
         self.y_C = y_hat if active else y
@@ -396,6 +414,33 @@ class Manager:
         if refused and fault_class in _SUSPECT:
             return _SUSPECT[fault_class][0]
         return fault_class
+
+    def _compensate(self, fault_class: int) -> None:
+        """At the switch: re-reference the reading if the evidence is a step of y and the class an
+        offset (:mod:`.compensation`)."""
+        ev = self.evidence
+        if compensable(position.kind(ev.sign, ev.rho_max, ev.step), _NAME_OF_CODE[fault_class], self._y_frozen):
+            bound = self.pulse.bound if self.pulse is not None else 0.0
+            # (the soft sensor after the switch starts from eq. 13's start value, whose sigma is this one)
+            p = self.params
+            self.compensation = OffsetCompensation(bound, p.stroke, self.after.y_hat_sigma, p.y_margin)
+
+    def _compensated(self, comp: OffsetCompensation, valid: bool) -> bool:
+        """This sample's tests of the re-referenced reading; whether y_C is still y_R."""
+        a = self.after
+        sl = a.second
+        if sl.detected or sl.latched:
+            comp.S = 0.0  # the models' disagreement is the second fault's, not the reading's
+        vouched = valid and a.soft_sensor_healthy and a.faulty is None and not (sl.detected or sl.latched)
+        pb = self.parity
+        # (the repeats are counted on the plausible reading, which repeats its last valid value while
+        # the raw one is implausible: an offset sensor beyond the stroke at a stop is not dead)
+        dead = not self.invalid[6] and position.dead_reading(self._y_frozen, pb.W, pb.sums, True)
+        try:
+            y_raw = float(self._y_raw)
+        except (TypeError, ValueError):
+            y_raw = nan  # what a host hands over that is no number is no reading (as for plausibility)
+        return comp.step(y_raw, dead, a.y_hat, a.d_F, a.sigma_model, vouched)
 
     def _refresh(self) -> None:
         est = self.estimator
