@@ -6,6 +6,7 @@ import random
 import pytest
 
 from faultmanager.compensation import (
+    D_FROZEN,
     N_FROZEN,
     N_REF,
     S_TRIP,
@@ -44,9 +45,9 @@ def test_cusum_accumulates_the_excess_over_the_gate_and_never_goes_below_zero():
 
 
 def test_frozen_needs_the_repeats_and_the_models_travel():
-    assert not frozen(N_FROZEN - 1, 1.0, 1e-4)
-    assert not frozen(N_FROZEN, Z_GATE * 1e-4 * 0.99, 1e-4)
-    assert frozen(N_FROZEN, -Z_GATE * 1e-4 * 1.01, 1e-4)
+    assert not frozen(N_FROZEN - 1, 1.0)
+    assert not frozen(N_FROZEN, 0.99 * D_FROZEN)
+    assert frozen(N_FROZEN, -1.01 * D_FROZEN)
 
 
 def test_stepped_compares_the_reading_with_the_models_increment():
@@ -78,7 +79,7 @@ def _stream(n, delta=0.02, noise=3e-6, model_drift=0.0, seed=1, y_change=None):
 def _run(stream, sigma_model=lambda k: 1e-4 + 2e-5 * k * T_0, vouched=lambda k: True):
     c = OffsetCompensation(BOUND, STROKE, SIGMA_0, MARGIN)
     for k, (y, _yt, y_model, d_model) in enumerate(stream):
-        if not c.step(y, False, y_model, d_model, sigma_model(k), vouched(k)):
+        if not c.step(y, False, True, y_model, d_model, sigma_model(k), vouched(k)):
             return c, k
     return c, None
 
@@ -127,44 +128,51 @@ def test_the_reading_is_judged_plausible_once_re_referenced():
     assert k == 200 and c.reason == "lost"
 
 
-def test_a_stuck_reading_gives_it_up_once_the_models_moved():
-    held = {}
-
-    def stuck(k, y):
-        if k >= 2000:
-            return held.setdefault("y", y)
-        return y
-
-    # (a wide sigma of the models: the frozen test before the disagreement's)
-    stream = _stream(4000, y_change=stuck)
-    c, k = _run(stream, sigma_model=lambda k: 2e-3)
+def test_a_stuck_reading_gives_it_up_once_the_models_moved_however_long_after_the_switch():
+    """A reading that sticks while the axis creeps at 2 mm/s, minutes after the switch (the models'
+    sigma 12 mm, their disagreement test not running): given up once the models travelled D_FROZEN."""
+    rate = 2e-3
+    stream = []
+    for k in range(3000):
+        y_true = 0.1 + rate * k * T_0
+        y = (y_true if k < 2000 else 0.1 + rate * 1999 * T_0) + 0.02
+        stream.append((y, y_true, y_true, rate * T_0 if k else 0.0))
+    c, k = _run(stream, sigma_model=lambda k: 12e-3, vouched=lambda k: False)
     assert c.reason == "frozen"
-    travel = stream[k][2] - stream[2000][2]
-    assert abs(travel) > Z_GATE * math.hypot(c.sigma_R, 2e-3)
-    assert 2000 + N_FROZEN <= k < 2100
+    # the first sample with N_FROZEN repeats and more than D_FROZEN of travel since the reading stuck
+    n = max(N_FROZEN, math.floor(D_FROZEN / (rate * T_0)) + 1)
+    assert k == 2000 + n - 1 or k == 2000 + n
+    # with the spool sensor in doubt the frozen test does not judge
+    c = OffsetCompensation(BOUND, STROKE, SIGMA_0, MARGIN)
+    assert all(c.step(y, False, False, ym, d, 12e-3, False) for y, _yt, ym, d in stream)
 
 
 def test_a_drift_of_the_reading_trips_where_the_cusum_says():
-    """The sample of the trip against the CUSUM computed here in closed form from the same stream."""
-    rate = 2e-3  # m/s after 2 s
-    stream = _stream(20000, noise=0.0, y_change=lambda k, y: y + (rate * (k - 2000) * T_0 if k > 2000 else 0.0))
+    """A noise-free drift of the reading after the reference, the models exact: z grows by a = rate
+    T_0 / sigma per sample, and the CUSUM is the arithmetic series of z - Z_GATE from the sample where
+    z passed Z_GATE; the trip against that closed form, and the error at it below Z_HARD sigma."""
+    rate = 2e-3  # m/s from sample 2000
+    k0 = 2000
+    stream = _stream(20000, noise=0.0, y_change=lambda k, y: y + (rate * (k - k0) * T_0 if k > k0 else 0.0))
     sigma_model = 3e-4
     c, k = _run(stream, sigma_model=lambda k: sigma_model)
     assert c.reason == "disagrees with the models"
-    # batch: the same statistics over the stream (delta from the noise-free reference)
-    delta = sum(y - ym for y, _yt, ym, _d in stream[:N_REF]) / N_REF
-    sigma = math.sqrt(c.sigma_R**2 + sigma_model**2)
-    S, expected = 0.0, None
-    for j, (y, _yt, ym, _d) in enumerate(stream):
-        z = abs(y - ym - delta) / sigma
-        S = max(0.0, S + z - Z_GATE)
-        if z > Z_HARD or S > S_TRIP:
-            expected = j
-            break
-    assert k == expected
+    sigma = math.hypot(c.sigma_R, sigma_model)
+    a = rate * T_0 / sigma
+    n3 = math.floor(Z_GATE / a)  # z(n) = a n <= Z_GATE up to n3
+
+    def S(n):  # sum_{j = n3 + 1}^{n} (a j - Z_GATE)
+        return a * (n * (n + 1) - n3 * (n3 + 1)) / 2 - Z_GATE * (n - n3)
+
+    n_cusum = next(n for n in range(n3 + 1, 10**6) if S(n) > S_TRIP)
+    n_hard = math.floor(Z_HARD / a) + 1
+    assert k - k0 == min(n_cusum, n_hard)
+    assert rate * (k - k0) * T_0 < Z_HARD * sigma
 
 
 def test_without_the_models_vouching_only_the_readings_own_tests_run():
+    """(A known limit, docs/core.md: a slow change of the reading while the models cannot vouch, e.g.
+    after a latched second fault, is not caught; what the user sees is y_hat_sigma growing with it.)"""
     stream = _stream(8000, noise=0.0, y_change=lambda k, y: y + (5e-3 * (k - 2000) * T_0 if k > 2000 else 0.0))
     c, k = _run(stream, vouched=lambda k: False)
     assert k is None and c.on and c.S == 0.0

@@ -168,9 +168,18 @@ def test_a_compensated_manager_pickles_bit_identically(fmu_paths):
     r = simulate(sc, fmu_dir=fmu_paths["HydraulicServoAxis"].parent, record=list(SENSORS))
     rows = [tuple(float(r[s][k]) for s in SENSORS) for k in range(len(r))]
     m = Manager(Params())
-    for row in rows[:7000]:
+    for row in rows[:4000]:
         m.step(*row)
-    assert m.offset_compensated
+    # a state pickled before the re-referenced reading existed (without its attributes) still switches
+    old = pickle.loads(pickle.dumps(m))
+    for name in ("_y_raw", "offset_compensated", "y_offset_hat"):
+        del old.__dict__[name]
+    del old.after.__dict__["d_F"]
+    old = pickle.loads(pickle.dumps(old))
+    for row in rows[4000:7000]:
+        m.step(*row)
+        old.step(*row)
+    assert m.offset_compensated and old.offset_compensated and old.y_C == m.y_C
     m2 = pickle.loads(pickle.dumps(m))
     for row in rows[7000:]:
         m.step(*row)

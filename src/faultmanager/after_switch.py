@@ -139,6 +139,9 @@ class History:
 class AfterSwitch:
     """Learns before the switch, estimates the position after it (see the module docstring)."""
 
+    # a state pickled before the re-referenced reading existed restores without it
+    d_F = 0.0
+
     def __init__(self, params: "Params") -> None:
         p = params
         self.p = p
@@ -167,7 +170,7 @@ class AfterSwitch:
         self.k_switch = -1
         self.active = False
         self.y_hat = 0.0
-        self.d_F = 0.0  # y_hat's increment of the last sample (fused, pinned at a stop)
+        self.d_F = 0.0  # y_hat's increment in this sample (fused, pinned at a stop; 0 at a re-reference)
         self.faulty: str | None = None  # the sensor of the second fault
         self.bank2: ParityBank | None = None  # the models with y_V from the spool drive
         self.n_unknown = 0

@@ -20,10 +20,13 @@ given up for good, y_C falling back to y_model, on any of
 
 * the reading lost: non-finite, or impossible once re-referenced (y_R beyond the stroke by more
   than the plausibility's margin; the raw reading of an offset sensor at an end stop lies beyond
-  it by the offset, which the first level's plausibility calls invalid), or dead: repeated exactly over the
-  first level's window while the models travelled (:func:`.position.dead_reading`), or over
-  :data:`N_FROZEN` samples while y_model moved by more than Z_GATE sigmas (:func:`frozen`; a live
-  sensor shows its noise, a stuck one followed by the loop ran 13 mm off before the window's test);
+  it by the offset, which the first level's plausibility calls invalid), or dead: repeated exactly
+  over the first level's window while the models travelled (:func:`.position.dead_reading`), or
+  over at least :data:`N_FROZEN` samples while the models travelled more than :data:`D_FROZEN`
+  (:func:`frozen`; a live sensor shows its noise, a stuck one followed by the loop ran 13 mm off
+  before the window's test). Both need the spool sensor vouched for (a y_V fault moves the models
+  while the piston rests, where a quantized reading repeats); neither depends on how long ago the
+  switch was;
 * a further step: the reading's one-sample increment against the models' beyond ``bound`` (the
   first level's pulse bound, :data:`.symptoms.PULSE_FACTOR` times the envelope's fastest travel
   per sample: no motion of the axis is that fast);
@@ -73,6 +76,11 @@ Z_HARD = 6.0
 #: samples of an exactly repeated reading over which the models' travel is judged (a live sensor's
 #: noise of a few um changes the reading nearly every sample)
 N_FROZEN = 10
+#: [m] the models' travel meanwhile that a repeated reading contradicts: 30 times the sensor's noise
+#: (drift_bound.SIGMA_Y), 10 times what the models' error of ~1 % of the travel reaches over it; a
+#: fixed local bound, not the models' sigma since the switch, which grows with time (3 sigma: 3.7 mm
+#: a minute after the switch)
+D_FROZEN = 1e-4
 
 
 def compensable(evidence: str | None, class_name: str, n_frozen: int) -> bool:
@@ -90,10 +98,10 @@ def cusum(S: float, z: float, z_gate: float = Z_GATE) -> float:
     return S if S > 0.0 else 0.0
 
 
-def frozen(n_frozen: int, travel: float, sigma: float) -> bool:
+def frozen(n_frozen: int, travel: float) -> bool:
     """Whether a reading repeated exactly for ``n_frozen`` >= N_FROZEN samples while y_model moved by
-    ``travel`` (over those samples) beyond Z_GATE ``sigma``."""
-    return n_frozen >= N_FROZEN and (travel if travel >= 0.0 else -travel) > Z_GATE * sigma
+    ``travel`` (over those samples) beyond D_FROZEN."""
+    return n_frozen >= N_FROZEN and (travel if travel >= 0.0 else -travel) > D_FROZEN
 
 
 def stepped(dy: float, d_model: float, bound: float) -> bool:
@@ -127,6 +135,7 @@ class OffsetCompensation:
         self,
         y: float,
         y_dead: bool,
+        spool_vouched: bool,
         y_model: float,
         d_model: float,
         sigma_model: float,
@@ -135,7 +144,8 @@ class OffsetCompensation:
         """One sample after the switch; returns whether y_R (:attr:`y_R`) still holds.
 
         ``y``: the raw reading (not the plausibility's replacement); ``y_dead``: it is dead this
-        sample (:func:`.position.dead_reading`); ``d_model``: y_model's
+        sample (:func:`.position.dead_reading`); ``spool_vouched``: no doubt on y_V (the frozen
+        test); ``d_model``: y_model's
         fused increment of this sample; ``vouched``: the models may judge the reading (module
         docstring)."""
         if not self.on:
@@ -151,6 +161,8 @@ class OffsetCompensation:
             if y == y_prev:
                 self._n_frozen += 1
                 self._travel_frozen += d_model
+                if spool_vouched and frozen(self._n_frozen, self._travel_frozen):
+                    return self._give_up("frozen")
             else:
                 self._n_frozen, self._travel_frozen = 0, 0.0
         e = y - y_model
@@ -169,8 +181,6 @@ class OffsetCompensation:
         self.sigma = sqrt(s_R * s_R + (e / Z_GATE) ** 2)
         if vouched:
             sigma = sqrt(s_R * s_R + sigma_model * sigma_model)
-            if frozen(self._n_frozen, self._travel_frozen, sigma):
-                return self._give_up("frozen")
             z = (e if e >= 0.0 else -e) / sigma
             self.S = cusum(self.S, z)
             if z > Z_HARD or self.S > S_TRIP:

@@ -417,13 +417,15 @@ class Manager:
 
     def _compensate(self, fault_class: int) -> None:
         """At the switch: re-reference the reading if the evidence is a step of y and the class an
-        offset (:mod:`.compensation`)."""
+        offset (:mod:`.compensation`); not without a commissioned envelope, whose pulse bound is the
+        test of a further step."""
         ev = self.evidence
+        if self.pulse is None:
+            return
         if compensable(position.kind(ev.sign, ev.rho_max, ev.step), _NAME_OF_CODE[fault_class], self._y_frozen):
-            bound = self.pulse.bound if self.pulse is not None else 0.0
-            # (the soft sensor after the switch starts from eq. 13's start value, whose sigma is this one)
             p = self.params
-            self.compensation = OffsetCompensation(bound, p.stroke, self.after.y_hat_sigma, p.y_margin)
+            # (the soft sensor after the switch starts from eq. 13's start value, whose sigma is this one)
+            self.compensation = OffsetCompensation(self.pulse.bound, p.stroke, self.after.y_hat_sigma, p.y_margin)
 
     def _compensated(self, comp: OffsetCompensation, valid: bool) -> bool:
         """This sample's tests of the re-referenced reading; whether y_C is still y_R."""
@@ -432,15 +434,17 @@ class Manager:
         if sl.detected or sl.latched:
             comp.S = 0.0  # the models' disagreement is the second fault's, not the reading's
         vouched = valid and a.soft_sensor_healthy and a.faulty is None and not (sl.detected or sl.latched)
+        # a y_V in doubt moves the models while the piston rests (position.dead_reading)
+        spool_ok = a.faulty != "y_V" and not (self.spool is not None and self.symptom_V)
         pb = self.parity
         # (the repeats are counted on the plausible reading, which repeats its last valid value while
         # the raw one is implausible: an offset sensor beyond the stroke at a stop is not dead)
-        dead = not self.invalid[6] and position.dead_reading(self._y_frozen, pb.W, pb.sums, True)
+        dead = not self.invalid[6] and position.dead_reading(self._y_frozen, pb.W, pb.sums, spool_ok)
         try:
             y_raw = float(self._y_raw)
         except (TypeError, ValueError):
             y_raw = nan  # what a host hands over that is no number is no reading (as for plausibility)
-        return comp.step(y_raw, dead, a.y_hat, a.d_F, a.sigma_model, vouched)
+        return comp.step(y_raw, dead, spool_ok, a.y_hat, a.d_F, a.sigma_model, vouched)
 
     def _refresh(self) -> None:
         est = self.estimator
