@@ -523,7 +523,7 @@
       <Boolean/>
     </ScalarVariable>
     <!-- 112 -->
-    <ScalarVariable name="y_offset_hat" valueReference="90" description="the offset of y estimated at the switch (the step, against the soft sensor's start value); 0 without a compensated offset" causality="output" variability="discrete">
+    <ScalarVariable name="y_offset_hat" valueReference="90" description="the offset of y re-referenced after the switch: the mean of y less the soft sensor's models over the 20 samples after it (the step, against eq. (13)'s start value); 0 while offset_compensated is false" causality="output" variability="discrete">
       <Real unit="m" displayUnit="mm"/>
     </ScalarVariable>
   </ModelVariables>

@@ -51,6 +51,11 @@ The uncertainty reported with y_R grows with that disagreement,
 so that its Z_GATE sigma always reaches the model's estimate: a slow change of the reading that
 the tests have not yet caught widens it as the reading departs from the models.
 
+Known limits (docs/core.md): sigma_model grows with the time since the switch, so the disagreement
+test catches a slow change of the reading later the longer it has run, and after a latched second
+fault it does not run at all; a windowed test of the reading's travel against the models' is the
+next step.
+
 The harm it can do is bounded by what it re-references: a switch on a healthy reading (a
 misdiagnosis) gives y_C = y minus the models' error at the switch, a constant, where the
 integrating soft sensor would drift on.
