@@ -150,9 +150,8 @@ class OffsetCompensation:
 
         ``y``: the raw reading (not the plausibility's replacement); ``y_dead``: it is dead this
         sample (:func:`.position.dead_reading`); ``spool_vouched``: no doubt on y_V (the frozen
-        test); ``d_model``: y_model's
-        fused increment of this sample; ``vouched``: the models may judge the reading (module
-        docstring)."""
+        test); ``d_model``: y_model's fused increment of this sample; ``vouched``: the models may
+        judge the reading (module docstring)."""
         if not self.on:
             return False
         if not isfinite(y):
