@@ -10,6 +10,7 @@ from faultmanager.drift_bound import (
     Pin,
     Uncertainty,
     accept,
+    advance,
     contact,
     pinned,
     spread,
@@ -190,3 +191,16 @@ def test_second_level_armed_clear_of_the_stops(since_switch, ready, since_contac
     assert models_armed(since_switch, ready, since_contact, since_end, 200) is armed
     # a dead or frozen reading is diagnosed at a stop too, as soon as the windows are filled
     assert second_armed(since_switch) is (since_switch > N_ARM)
+
+
+def test_a_model_follows_the_fusion_where_it_is_not_healthy():
+    # r_5 reads p_A only while retracting: after a p_A fault it counts while extending and must not
+    # bring the retractions' (faulty) travel with it
+    pos = [0.0] * 5
+    advance(pos, [1.0, 2.0, 3.0, 4.0, 5.0], 3.5, frozenset({2, 3}))  # retracting: models 2, 3
+    assert pos == [3.5, 3.5, 3.0, 4.0, 3.5]
+    advance(pos, [0.0, 0.0, 1.0, 1.0, 1.0], 1.0, frozenset({2, 3, 4}))  # extending: 2, 3, 4
+    assert pos == [4.5, 4.5, 4.0, 5.0, 4.5]
+    # all healthy: each its own increment (the fused one unused)
+    advance(pos, [1.0] * 5, 99.0, ALL)
+    assert pos == [5.5, 5.5, 5.0, 6.0, 5.5]

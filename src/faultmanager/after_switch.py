@@ -41,6 +41,7 @@ from .drift_bound import (
     Pin,
     Uncertainty,
     accept,
+    advance,
     pinned,
     spread,
     start_sigma,
@@ -139,8 +140,10 @@ class History:
 class AfterSwitch:
     """Learns before the switch, estimates the position after it (see the module docstring)."""
 
-    # a state pickled before the re-referenced reading existed restores without it
+    # a state pickled before the re-referenced reading existed restores without it, one pickled
+    # before the spread was kept without that
     d_F = 0.0
+    spread = 0.0
 
     def __init__(self, params: "Params") -> None:
         p = params
@@ -164,7 +167,8 @@ class AfterSwitch:
         self._d = [0.0] * N_MODELS
         self._dc = [0.0] * N_MODELS
         self._leak = [0.0] * N_MODELS
-        self._pos = [0.0] * N_MODELS  # the healthy models' positions since the reference
+        self._pos = [0.0] * N_MODELS  # the models' positions since the reference (drift_bound.advance)
+        self.spread = 0.0  # their spread over the healthy models this sample (drift_bound.spread)
         self.band_run = 0  # consecutive samples with the spool inside the overlap
         self.k = 0
         self.k_switch = -1
@@ -364,6 +368,7 @@ class AfterSwitch:
         s = self.stroke
         pin = self.pin
         held = False
+        advance(self._pos, dc, d_F, models)  # (this sample's fused increment, before the pin)
         if pin.stop and not at_stop:
             step = pin.hold(d_F, self._pressed(pin.stop))
             if step is None:  # still pressed against the stop: the models' travel is no motion
@@ -373,8 +378,6 @@ class AfterSwitch:
         yh = self.y_hat + d_F
         yh = 0.0 if yh < 0.0 else (s if yh > s else yh)
         pos = self._pos
-        for i in range(N_MODELS):
-            pos[i] += dc[i]
         sig = self.sigma
         # the contact is judged by the models' own sigma: the stroke-wide one of an unhealthy soft
         # sensor would accept any contact and move y_hat to a stop nothing vouches for
@@ -395,7 +398,8 @@ class AfterSwitch:
         self.d_F = yh - self.y_hat if y_stop is None else 0.0
         self.y_hat = yh
         # (ALL iterates 0 ... 4 in order: pos itself is the same list)
-        sigma = self.sigma_model = sig.step(d_F, self.p.T_0, spread(pos if models is ALL else [pos[i] for i in models]))
+        sp = self.spread = spread(pos if models is ALL else [pos[i] for i in models])
+        sigma = self.sigma_model = sig.step(d_F, self.p.T_0, sp)
         if not self.soft_sensor_healthy:  # nothing bounds y_hat but the stroke (drift_bound docstring)
             sigma = max(sigma, unknown_sigma(s))
         self.y_hat_sigma = sigma

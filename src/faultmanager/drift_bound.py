@@ -43,15 +43,17 @@ error since the last reference (the switch, an end-stop contact):
 
 D the fused model's travel since the reference, t the time since it, Y its net displacement
 since it (signed sum of the increments), s the spread (standard deviation) of the healthy
-models' integrated positions since it: the models disagree as they drift apart, a live sign of
-model error that the calibrated terms cannot see (a second fault before it is isolated).
+models' integrated positions since it (:func:`advance`: a model not healthy in this sample's
+direction follows the fusion): the models disagree as they drift apart, a live sign of model error
+that the calibrated terms cannot see (a second fault before it is isolated).
 c_Y is the models' gain error: a velocity (1 + eps) v integrates to an error eps Y, which a
 return stroke takes back, so it is bounded by eps times the stroke where the travel term would
 grow without bound. c_D, c_t and c_Y: the set with the least mean sigma among those for which
 3 sigma covers 99.5 % of the error of every training run (``servoaxis drift-envelope``, written
-into data/second_level.json: c_D = 0, c_t = 2e-5 m/s, c_Y = 0 from 15 runs of 610 s, a full-stroke
-cycle into both stops among them); :data:`C_D`, :data:`C_T` and :data:`C_Y` are the defaults
-without that file. Measured coverage on other runs: docs/results/degraded.md. Before the switch sigma is that of eq.
+into data/second_level.json: c_D = 1.45e-5 /m, c_t = 2e-5 m/s, c_Y = 0.01 /m from 21 runs of 610 s,
+two loaded cycles and a full-stroke cycle into both stops among them); :data:`C_D`, :data:`C_T` and
+:data:`C_Y` are the defaults without that file. Measured coverage on other runs:
+docs/results/degraded.md. Before the switch sigma is that of eq.
 (13)'s start value: the sensor's noise and the velocity estimates' error over the last d
 samples, sqrt(sigma_y^2 + (k_v T_0 sum |v_hat|)^2).
 
@@ -62,7 +64,7 @@ host that gates on y_hat_sigma needs; a sigma of the drift envelope claimed 0.1-
 y_hat ran up to 300 mm off, docs/results/degraded.md).
 """
 
-from collections.abc import Sequence
+from collections.abc import Sequence, Set
 from math import sqrt
 
 #: a contact is accepted where the soft sensor is within 3 sigma + GATE of the stop [m]
@@ -203,6 +205,20 @@ def start_sigma(v_abs_sum: float, T_0: float) -> float:
 def unknown_sigma(stroke: float) -> float:
     """sigma of a position known only to lie in [0, stroke]: 3 sigma spans the stroke."""
     return stroke / 3.0
+
+
+def advance(pos: list[float], dc: Sequence[float], d_F: float, models: Set[int]) -> None:
+    """Each model's position since the reference, one sample on (in place): its own increment
+    ``dc[i]`` where it is one of the healthy ``models``, the fused increment ``d_F`` where it is not.
+
+    A model that reads the faulty sensor in one direction only (after a p_A fault r_5: chamber B
+    while extending, chamber A while retracting) would otherwise carry the faulty direction's travel
+    into :func:`spread` whenever the healthy direction counts it: after p_A +3 % FS on a trapezoid the
+    spread read 15-30 mm in every extension and ~1 mm in every retraction, with y_hat 4-9 mm off
+    throughout. Following the fusion where it is not used, a model departs from it only by its own
+    error where it is."""
+    for i in range(len(pos)):
+        pos[i] += dc[i] if i in models else d_F
 
 
 def spread(x: Sequence[float]) -> float:

@@ -77,11 +77,8 @@ def samples(job):
         # unknown_sigma), not this envelope's: those samples calibrate nothing
         if a.active and k % 10 == 0 and a.soft_sensor_healthy:
             sg = a.sigma
-            models = a._models(-1)
-            pos = [a._pos[i] for i in models]
-            mean = sum(pos) / len(pos)
-            s = (sum((p - mean) ** 2 for p in pos) / len(pos)) ** 0.5
-            out.append((abs(a.y_hat - y_true[k]), sg.sigma_0, sg.D, sg.t, s, sg.Y))
+            # the spread the core used this sample (read from the core, not restated here)
+            out.append((abs(a.y_hat - y_true[k]), sg.sigma_0, sg.D, sg.t, a.spread, sg.Y))
 
     replay(res, hook)
     return {"trajectory": traj, "T_C": T_C, "seed": seed, "samples": out}
