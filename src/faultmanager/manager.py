@@ -167,6 +167,12 @@ class Manager:
     def fault_name(self) -> str:
         return _NAME_OF_CODE.get(self.fault_class, "unknown")
 
+    @property
+    def spool_in_doubt(self) -> bool:
+        """The spool residual (only with the valve command u) flags y_V this sample: the models that
+        read y_V then move while the piston may rest."""
+        return self.spool is not None and bool(self.symptom_V)
+
     def _velocity(self, p_S: float, p_A: float, p_B: float, y_V: float, y: float, dp_A: float) -> float:
         """Eq. (4) with the current estimates (fallback: the commissioned r_2 model)."""
         p = self.params
@@ -342,7 +348,7 @@ class Manager:
         """The never-harm decision of faultmanager.position for a diagnosed position-sensor class."""
         ev = self.evidence
         inv = self.invalid
-        inputs_ok = not any(inv[i] for i in _SOFT_INPUTS) and not (self.spool is not None and self.symptom_V)
+        inputs_ok = not any(inv[i] for i in _SOFT_INPUTS) and not self.spool_in_doubt
         return position.may_switch(
             position.kind(ev.sign, ev.rho_max, ev.step),
             # a reading found dead after a position class was latched (its offset-like start)
@@ -435,7 +441,7 @@ class Manager:
             comp.S = 0.0  # the models' disagreement is the second fault's, not the reading's
         vouched = valid and a.soft_sensor_healthy and a.faulty is None and not (sl.detected or sl.latched)
         # a y_V in doubt moves the models while the piston rests (position.dead_reading)
-        spool_ok = a.faulty != "y_V" and not (self.spool is not None and self.symptom_V)
+        spool_ok = a.faulty != "y_V" and not self.spool_in_doubt
         pb = self.parity
         # (the repeats are counted on the plausible reading, which repeats its last valid value while
         # the raw one is implausible: an offset sensor beyond the stroke at a stop is not dead)
