@@ -77,3 +77,16 @@ def test_no_residual_before_both_directions_are_learned():
     for _ in range(1000):
         r = fb.step((F(-0.02) + 30e5 * AB) / AA, 30e5, -0.02 * T0, False, True)
     assert fb.both_ways and abs(r) < 100.0
+
+
+def test_a_detection_that_clears_undiagnosed_resumes_learning():
+    fb = ForceBalance(AA, AB, T0)
+    _run(fb, 8000)
+    fb.freeze()
+    count = fb.ls.count
+    _run(fb, 500)
+    assert fb.ls.count == count  # frozen: no window enters
+    fb.resume()
+    assert not fb.frozen
+    _run(fb, 500)
+    assert fb.ls.count == count + 500 // fb.W - 1  # (the first window after the resume is pending)

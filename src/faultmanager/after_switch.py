@@ -442,6 +442,11 @@ class AfterSwitch:
             self.force.relearn()
         elif sl.detected:
             self.force.freeze()
+        elif self.force.frozen:
+            # cleared undiagnosed: it was no fault (its memory is forgotten, second_level), and a
+            # balance frozen for good by the first such detection held a stale load for the rest of
+            # the run (campaigns/second_fault_loads.toml: class 99 in every stroke under load steps)
+            self.force.resume()
         self.n_unknown = self.n_unknown + 1 if code == second_level.UNKNOWN else 0
         self.second_fault_class = code
         if sl.latched and not was_latched:

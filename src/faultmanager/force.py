@@ -194,6 +194,12 @@ class ForceBalance:
         self.frozen = True
         self.pending = None
 
+    def resume(self) -> None:
+        """Learn again after a detection that cleared without a diagnosis (AfterSwitch): the windows
+        of the detection stay out, the pending one with them."""
+        self.frozen = False
+        self.pending = None
+
     def relearn(self) -> None:
         """A detection was a load change (:mod:`.load_change`): the constant term takes this
         window's residual (the new load, without the data's other terms), and learning resumes."""
