@@ -184,3 +184,43 @@ def test_no_comparison_where_the_correction_has_no_data():
         values = [v + 1.0 for v in values]
         sl.step(dc, 1e-5, 1e-4, 0.0, 0.1, True, [False] * 7, values, 0, True, (0.0, 0.0), True)
     assert sl.detected and sl.z[1] < -1.0  # a full window where the correction has data
+
+
+def test_offset_estimate_is_the_ratio_of_the_sums_and_waits_for_its_travel():
+    """delta_hat = sum q_AB / sum g_A (p_A), -sum q_AB / sum g_B (p_B): closed form."""
+    from faultmanager.load_change import TRAVEL_OFFSET, OffsetEstimate
+
+    g = [-(1.0 + 0.5 * math.sin(0.1 * k)) * 1e-9 for k in range(300)]  # g_A < 0 both ways
+    noise = [2e-7 * math.sin(1.3 * k) for k in range(300)]
+    delta = 4.8e5
+    oa, ob = OffsetEstimate("p_A"), OffsetEstimate("p_B")
+    step = TRAVEL_OFFSET / 199.5
+    for k in range(300):
+        assert oa.ready == (k >= 200)  # the travel of the samples so far
+        oa.update(g[k] * delta + noise[k], g[k], step)
+        ob.update(g[k] * delta + noise[k], g[k], step)
+    assert oa.delta == pytest.approx((sum(g) * delta + sum(noise)) / sum(g), rel=1e-12)
+    assert oa.delta == pytest.approx(delta, rel=0.01)
+    assert ob.delta == pytest.approx(-oa.delta, rel=1e-12)
+    assert oa.value(60e5) == 60e5 - oa.delta
+    assert OffsetEstimate("p_A").delta == 0.0
+    with pytest.raises(ValueError):
+        OffsetEstimate("p_S")
+
+
+def test_the_faulty_chamber_reads_the_corrected_sensor_only_when_valid_and_ready():
+    from faultmanager.after_switch import AfterSwitch
+    from faultmanager.load_change import TRAVEL_OFFSET, OffsetEstimate
+    from faultmanager.params import Params
+
+    a = AfterSwitch(Params())
+    balance = a.force.p_A_substitute(30e5)  # (an unfitted balance: p_B A_B / A_A)
+    a._invalid = [False] * 7
+    assert a._chamber("p_A", 55e5, 30e5) == balance  # no offset diagnosed
+    a.offset = OffsetEstimate("p_A")
+    a.offset.update(-4.8e5 * 1e-9, -1e-9, 0.5 * TRAVEL_OFFSET)
+    assert a._chamber("p_A", 55e5, 30e5) == balance  # not yet its travel
+    a.offset.update(-4.8e5 * 1e-9, -1e-9, 0.5 * TRAVEL_OFFSET)
+    assert a._chamber("p_A", 55e5, 30e5) == pytest.approx(55e5 - 4.8e5)
+    a._invalid = [False, False, True, False, False, False, False]  # p_A implausible
+    assert a._chamber("p_A", 55e5, 30e5) == balance

@@ -49,7 +49,7 @@ from .drift_bound import (
 )
 from .envelope import at_end
 from .force import ForceBalance
-from .load_change import sensitivities
+from .load_change import OffsetEstimate, sensitivities
 from .parity import ParityBank
 from .rest import N_REST, RestModel, chambers_of, rest_increments
 from .sums import plain_sum
@@ -176,6 +176,8 @@ class AfterSwitch:
         self.y_hat = 0.0
         self.d_F = 0.0  # y_hat's increment in this sample (fused, pinned at a stop; 0 at a re-reference)
         self.faulty: str | None = None  # the sensor of the second fault
+        self.offset: OffsetEstimate | None = None  # a chamber pressure diagnosed offset (_chamber)
+        self._invalid: Sequence[bool] = ()  # the Manager's plausibility flags of this sample
         self.bank2: ParityBank | None = None  # the models with y_V from the spool drive
         self.n_unknown = 0
         self.second_fault_class = 0
@@ -197,6 +199,7 @@ class AfterSwitch:
             self._build(m.parity)
         self.k += 1
         values = m.plausibility.last
+        self._invalid = m.plausibility.invalid
         yv = self._spool(m, y_V)
         bank = self._bank(m, values, yv)
         d = self._increments(bank, values, yv, y, detected)
@@ -317,12 +320,12 @@ class AfterSwitch:
         chambers = chambers_of(y_V)
         if not rest.frozen:
             rest.learn(y, True, y_V, p_sup, p_A, p_B, T_P, d[chambers.index("A")], d[chambers.index("B")], detected)
-        # a faulty chamber pressure: the closed valve's leakage terms read the force balance's value
-        # (as _substitute does for the parity models' leakage column outside the band)
+        # a faulty chamber pressure: the closed valve's leakage terms read its substitute (as
+        # _substitute does for the parity models' leakage column outside the band)
         if self.faulty == "p_A":
-            p_A = self.force.p_A_substitute(p_B)
+            p_A = self._chamber("p_A", p_A, p_B)
         elif self.faulty == "p_B":
-            p_B = self.force.p_B_substitute(p_A)
+            p_B = self._chamber("p_B", p_B, p_A)
         v_A, v_B = rest.velocities(y_V, p_sup, p_A, p_B, T_P)
         T0 = p.T_0
         for i in range(N_MODELS):
@@ -332,15 +335,24 @@ class AfterSwitch:
     def _p_sup(self, values: Sequence[float]) -> float:
         return values[_P_S] if self.faulty == "p_P" else values[_P_P]
 
+    def _chamber(self, sensor: str, reading: float, other: float) -> float:
+        """The faulty chamber's pressure (``sensor`` p_A or p_B; ``other``: the healthy chamber's):
+        its offset reading corrected by the flows (:class:`.load_change.OffsetEstimate`) while the
+        reading is valid and the estimate has its travel, else the force balance's value."""
+        o = self.offset
+        if o is not None and o.ready and not self._invalid[_P_A if sensor == "p_A" else _P_B]:
+            return o.value(reading)
+        return self.force.p_A_substitute(other) if sensor == "p_A" else self.force.p_B_substitute(other)
+
     def _substitute(self, bank: ParityBank, y_V: float, values: Sequence[float], dc: list[float]) -> None:
-        """The faulty chamber pressure (``faulty``: p_A or p_B) replaced in the leakage terms by the
-        force balance's value."""
+        """The faulty chamber pressure (``faulty``: p_A or p_B) replaced in the leakage terms by its
+        substitute (:meth:`_chamber`)."""
         f = self.faulty
         p_A, p_B = values[_P_A], values[_P_B]
         if f == "p_A":
-            dA, dB = p_A - self.force.p_A_substitute(p_B), 0.0
+            dA, dB = p_A - self._chamber("p_A", p_A, p_B), 0.0
         else:
-            dA, dB = 0.0, p_B - self.force.p_B_substitute(p_A)
+            dA, dB = 0.0, p_B - self._chamber("p_B", p_B, p_A)
         add = leak_substitution(bank.theta, y_V, self.p.T_0, dA, dB, self._leak)
         for i in range(N_MODELS):
             dc[i] += add[i]
@@ -447,6 +459,8 @@ class AfterSwitch:
             # balance frozen for good by the first such detection held a stale load for the rest of
             # the run (campaigns/second_fault_loads.toml: class 99 in every stroke under load steps)
             self.force.resume()
+        if self.offset is not None and learned:
+            self._offset_sample(dc, d_F, y_V, values)
         self.n_unknown = self.n_unknown + 1 if code == second_level.UNKNOWN else 0
         self.second_fault_class = code
         if sl.latched and not was_latched:
@@ -463,6 +477,16 @@ class AfterSwitch:
         g_A, g_B = sensitivities(dc, direction(y_V), self._p_sup(values), values[_P_A], values[_P_B], p.p_T)
         return g_A * r_F / p.A_A, g_B * r_F / p.A_B
 
+    def _offset_sample(self, dc: Sequence[float], d_F: float, y_V: float, values: Sequence[float]) -> None:
+        """This sample into the offset estimate of the diagnosed chamber sensor, where the second
+        level compared the models on their edges (moving, the spool off null; not at rest)."""
+        d = direction(y_V)
+        if self.at_rest or d < 0:
+            return
+        o = self.offset
+        g_A, g_B = sensitivities(dc, d, self._p_sup(values), values[_P_A], values[_P_B], self.p.p_T)
+        o.update(self.second.q_AB, g_A if o.sensor == "p_A" else g_B, d_F if d_F >= 0.0 else -d_F)  # type: ignore[union-attr]
+
     def _isolated(self, m: "Manager", code: int) -> None:
         """A second fault diagnosed: the healthy models take over, from before its onset."""
         self.faulty = second_level.faulty_sensor(code)
@@ -472,6 +496,8 @@ class AfterSwitch:
             return
         if self.faulty in (None, "T_P"):
             return
+        if self.faulty in ("p_A", "p_B") and second_level.is_offset(code):
+            self.offset = OffsetEstimate(self.faulty)
         back = self.second.n_detected + self.second.W + 10
         y = self.history.replay(back, self._models, 0.0, self.stroke)
         if y is not None:

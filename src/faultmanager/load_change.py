@@ -103,3 +103,65 @@ class OffsetTest:
         """(p_A hypothesis, p_B hypothesis), each CONTRADICTED, UNDECIDED or CONFIRMED."""
         base = self.c0 + TRAVEL_TOL * self.travel
         return verdict(self.seen, self.pred_A, base), verdict(self.seen, self.pred_B, base)
+
+
+#: [m] fused travel since the isolation before :class:`OffsetEstimate` stands in for the force
+#: balance's substitute: the sums of r_AB then hold more of the offset than of the models' own
+#: disagreement (TRAVEL_TOL of the travel against ~2 % of it per 1 % FS of p_A)
+TRAVEL_OFFSET = 0.02
+
+
+class OffsetEstimate:
+    """The offset of a chamber-pressure sensor diagnosed offset, from the flows (beyond the paper).
+
+    After the isolation the soft sensor drops the faulty chamber's models, and the leakage terms
+    of the others (and the closed-valve models at rest) need that chamber's pressure. The force
+    balance's substitute (:meth:`.force.ForceBalance.p_A_substitute`) holds the load it learned
+    and follows none that comes after (it cannot learn: it reads the faulty sensor): under a load
+    sine the models integrated its error (y stuck, then p_A +3 % FS on the loaded trapezoid: 12.7 mm
+    in 60 s, 5.3 mm with the true pressure in its place). An offset sensor still carries every
+    change of its pressure, and the flows measure its offset without any load: the faulty
+    chamber's models still run, and with the linearised edge law (module docstring) r_AB's
+    increments are q_AB(k) = g_A(k) delta (p_A) or -g_B(k) delta (p_B) plus the models' own
+    disagreement, so
+
+        delta_hat = sum q_AB / sum g_A   (p_A),   -sum q_AB / sum g_B   (p_B),
+
+    the sums over the samples since the isolation where the second level compared the models
+    (g keeps its sign in both directions of motion: the ratio does not cancel), and
+
+        p_hat = p - delta_hat
+
+    once the fused travel reaches TRAVEL_OFFSET. Measured on replays of campaigns/
+    second_fault_loads.toml (3 % FS = 4.8 bar): 4.48-5.03 bar from 2.3-7.2 m of travel, whatever
+    the load, where the balance's residual gave 4.8-10.7 bar. Only for an offset: a stuck or lost
+    reading has no dynamics to keep (its class is ``<sensor>_invalid``)."""
+
+    def __init__(self, sensor: str) -> None:
+        if sensor not in ("p_A", "p_B"):
+            raise ValueError(f"OffsetEstimate: a chamber pressure, not {sensor!r}")
+        self.sensor = sensor
+        self.sign = 1.0 if sensor == "p_A" else -1.0
+        self.S_q = 0.0  # sum of r_AB's increments
+        self.S_g = 0.0  # sum of their sensitivity to this chamber's offset
+        self.travel = 0.0  # fused travel over the same samples
+
+    def update(self, q_AB: float, g: float, travel: float) -> None:
+        """One compared sample: r_AB's increment, the sensitivity (g_A or g_B of
+        :func:`sensitivities`) of this sensor, |fused increment|."""
+        self.S_q += q_AB
+        self.S_g += g
+        self.travel += travel
+
+    @property
+    def ready(self) -> bool:
+        return self.travel >= TRAVEL_OFFSET and self.S_g != 0.0
+
+    @property
+    def delta(self) -> float:
+        """delta_hat [Pa] (0 before the first sample)."""
+        return self.sign * self.S_q / self.S_g if self.S_g != 0.0 else 0.0
+
+    def value(self, p: float) -> float:
+        """The chamber pressure from its offset reading ``p``."""
+        return p - self.delta

@@ -116,6 +116,11 @@ def faulty_sensor(code: int) -> str | None:
 _NAME = {c: n for n, c in CODE.items()}
 
 
+def is_offset(code: int) -> bool:
+    """Whether a second-level class is an offset of its sensor (``<sensor>_offset_pos/neg``)."""
+    return "_offset_" in _NAME.get(code, "")
+
+
 def direct_class(invalid: Sequence[bool], frozen: Sequence[bool], symptom_V: int) -> int | None:
     """The class decided without the table: an invalid or frozen reading of p_S, p_P, p_A, p_B,
     T_P or y_V (in that order; ``<sensor>_invalid``), else the spool residual's symptom
