@@ -460,7 +460,7 @@ class AfterSwitch:
             # the run (campaigns/second_fault_loads.toml: class 99 in every stroke under load steps)
             self.force.resume()
         if self.offset is not None and learned:
-            self._offset_sample(dc, d_F, y_V, values)
+            self._offset_sample(self.offset, dc, d_F, y_V, values)
         self.n_unknown = self.n_unknown + 1 if code == second_level.UNKNOWN else 0
         self.second_fault_class = code
         if sl.latched and not was_latched:
@@ -474,18 +474,24 @@ class AfterSwitch:
         if self.at_rest or r_F == 0.0:
             return 0.0, 0.0
         p = self.p
-        g_A, g_B = sensitivities(dc, direction(y_V), self._p_sup(values), values[_P_A], values[_P_B], p.p_T)
+        g_A, g_B = self._sensitivities(dc, direction(y_V), values)
         return g_A * r_F / p.A_A, g_B * r_F / p.A_B
 
-    def _offset_sample(self, dc: Sequence[float], d_F: float, y_V: float, values: Sequence[float]) -> None:
-        """This sample into the offset estimate of the diagnosed chamber sensor, where the second
-        level compared the models on their edges (moving, the spool off null; not at rest)."""
+    def _sensitivities(self, dc: Sequence[float], d: int, values: Sequence[float]) -> tuple[float, float]:
+        """(g_A, g_B) of this sample (:func:`.load_change.sensitivities`) with the pressures the
+        models read."""
+        return sensitivities(dc, d, self._p_sup(values), values[_P_A], values[_P_B], self.p.p_T)
+
+    def _offset_sample(
+        self, o: OffsetEstimate, dc: Sequence[float], d_F: float, y_V: float, values: Sequence[float]
+    ) -> None:
+        """This sample into the offset estimate ``o`` of the diagnosed chamber sensor, where the
+        second level compared the models on their edges (moving, the spool off null; not at rest)."""
         d = direction(y_V)
         if self.at_rest or d < 0:
             return
-        o = self.offset
-        g_A, g_B = sensitivities(dc, d, self._p_sup(values), values[_P_A], values[_P_B], self.p.p_T)
-        o.update(self.second.q_AB, g_A if o.sensor == "p_A" else g_B, d_F if d_F >= 0.0 else -d_F)  # type: ignore[union-attr]
+        g_A, g_B = self._sensitivities(dc, d, values)
+        o.update(self.second.q_AB, g_A if o.sensor == "p_A" else g_B, d_F if d_F >= 0.0 else -d_F)
 
     def _isolated(self, m: "Manager", code: int) -> None:
         """A second fault diagnosed: the healthy models take over, from before its onset."""

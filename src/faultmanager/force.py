@@ -208,8 +208,7 @@ class ForceBalance:
             self.ls.shift(0, dF)  # a load: the same on both levels
             self.ls.shift(1, dF)
             self._solved = False
-        self.frozen = False
-        self.pending = None
+        self.resume()
         self.persist = Persistence(self.persist.n)
 
     @property
