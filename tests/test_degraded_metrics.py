@@ -53,6 +53,21 @@ def test_degraded_metrics_drift_coverage_and_second_fault():
     assert m["second_detection_delay"] == np.float64(0.0) and abs(m["second_isolation_delay"] - 0.1) < 1e-9
     assert m["second_diagnosed"] == "p_A_offset_pos" and m["second_expected"] == "p_A_offset_pos"
     assert not m["second_false_alarm"] and m["unhealthy_delay"] is None
+    assert m["y_C_error_max_healthy_after_second"] == m["y_C_error_max_after_second"]
+
+
+def test_the_error_vouched_for_is_taken_where_the_status_was_healthy():
+    r = _result()
+    r["y_C"][16000:] += 0.05  # a runaway of 5 cm from 16 s
+    sf = {"sensor": "p_B", "kind": "offset", "magnitude": 1e5, "time": 15.0}
+    r["soft_sensor_healthy"][16000:] = 0.0  # reported at once: nothing vouched for beyond the drift
+    m = degraded_metrics(r, 5.0, sf)
+    assert m["y_C_error_max_after_second"] > 0.05
+    assert m["y_C_error_max_healthy_after_second"] == np.abs(r["y_C"] - r["y_true"])[15000:16000].max() < 2e-3
+    r["soft_sensor_healthy"][17000:] = 1.0  # healthy again while 5 cm off: vouched for
+    assert degraded_metrics(r, 5.0, sf)["y_C_error_max_healthy_after_second"] > 0.05
+    r["soft_sensor_healthy"][:] = 0.0
+    assert degraded_metrics(r, 5.0, sf)["y_C_error_max_healthy_after_second"] == 0.0
 
 
 def test_spec_second_fault_axis_and_unchanged_ids():
@@ -113,3 +128,11 @@ def test_summary_criteria():
     crit = {c[0]: c[3] for c in ds.criteria(ds.drift(rows), ds.second_faults(rows), rows)}
     assert all(v in (True, None) for v in crit.values())
     assert len(df) == 2
+    vouched = "y_C never more than 5 mm off while soft_sensor_healthy is true after a second fault"
+    assert crit[vouched] is None  # rows of before the column: not judged
+    rows[1]["y_C_error_max_healthy_after_second"] = 1e-3
+    crit = {c[0]: c[3] for c in ds.criteria(ds.drift(rows), ds.second_faults(rows), rows)}
+    assert crit[vouched] is True
+    rows[1]["y_C_error_max_healthy_after_second"] = 0.3
+    crit = {c[0]: c[3] for c in ds.criteria(ds.drift(rows), ds.second_faults(rows), rows)}
+    assert crit[vouched] is False

@@ -104,6 +104,7 @@ def second_faults(rows):
                 "unhealthy": _num(r.get("unhealthy_delay")),
                 "err60": _num(r.get("y_C_error_max_after_second_60s")),
                 "err": _num(r.get("y_C_error_max_after_second")),
+                "err_healthy": _num(r.get("y_C_error_max_healthy_after_second")),
                 "coverage": _num(r.get("sigma_coverage")),
             }
         )
@@ -165,6 +166,17 @@ def criteria(d, s, rows):
             "all",
             (n_kept == len(kept)) if kept else None,
             "",
+        )
+    )
+    vouched = [x["err_healthy"] for x in s if x["err_healthy"] is not None]
+    n_bad = sum(e > AFTER_SECOND_LIMIT for e in vouched)
+    crit.append(
+        (
+            "y_C never more than 5 mm off while soft_sensor_healthy is true after a second fault",
+            f"{n_bad}/{len(vouched)} runs off; worst {_mm(max(vouched, default=None))} mm",
+            "none",
+            (n_bad == 0) if vouched else None,
+            "a runaway the status vouched for (false: the machine can stop)",
         )
     )
     none_left = [x for x in s if not x["u"] and x["sensor"] == "y_V"]

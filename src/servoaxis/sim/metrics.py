@@ -202,6 +202,10 @@ def _second_fault_metrics(result, t_sw, second_fault, class_names):
     win = (t >= t2) & (t <= t2 + 60.0)
     m["y_C_error_max_after_second_60s"] = float(err[win].max()) if t[-1] >= t2 + 60.0 - 1e-9 else None
     m["y_C_error_max_after_second"] = float(err[t >= t2].max())
+    # the error the FaultManager vouched for: a runaway while soft_sensor_healthy is true is what a
+    # machine cannot guard against (an unhealthy status lets it stop)
+    vouched = (t >= t2) & healthy
+    m["y_C_error_max_healthy_after_second"] = float(err[vouched].max()) if vouched.any() else 0.0
     return m
 
 
