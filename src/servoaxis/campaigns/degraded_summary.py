@@ -258,13 +258,15 @@ def markdown(path):
         "",
         "## Second fault",
         "",
-        "| run | cycle | u | expected | diagnosed | detection ms | isolation ms | unhealthy ms | max |e| 60 s mm |",
-        "| --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+        "| run | cycle | u | expected | diagnosed | detection ms | isolation ms | unhealthy ms | max |e| 60 s mm "
+        "| max |e| while healthy mm |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for x in sorted(s, key=lambda x: (x["sensor"], x["kind"], x["label"])):
         md.append(
             f"| {x['label']} | {x['trajectory']} | {'yes' if x['u'] else 'no'} | {x['expected']} | "
-            f"{x['diagnosed']} | {_ms(x['det'])} | {_ms(x['iso'])} | {_ms(x['unhealthy'])} | {_mm(x['err60'])} |"
+            f"{x['diagnosed']} | {_ms(x['det'])} | {_ms(x['iso'])} | {_ms(x['unhealthy'])} | {_mm(x['err60'])} "
+            f"| {_mm(x['err_healthy'])} |"
         )
     return "\n".join(md) + "\n"
 
