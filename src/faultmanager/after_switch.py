@@ -137,6 +137,47 @@ class History:
         return y
 
 
+#: the sensors whose second fault the rewind takes out of y_hat by dropping their models
+#: (AfterSwitch._isolated: a spool fault gets its own bank, T_P no other models)
+REWOUND = ("p_S", "p_P", "p_A", "p_B")
+
+
+class Rewind:
+    """Since a second-level detection began: the travel the models not reading each sensor would
+    have given, and the travel y_hat took (beyond the paper).
+
+    :class:`History` replays the last N_HISTORY samples exactly; a fault isolated later than that
+    kept the faulty models' travel of before the ring in y_hat (campaigns/second_fault_loads.toml:
+    p_B +3 % FS under a load sine, isolated 8.7 and 8.9 s after its onset, 55 and 58 mm off while
+    soft_sensor_healthy read true again after the isolation; 3.4 mm with these sums). The sums are
+    additive, so for any length
+
+        y_hat + sum fuse(dc, healthy(s, d)) - sum d_F
+
+    is the position the models not reading ``s`` would have given (unclipped). A contact that
+    re-references y_hat starts the sums again (:meth:`reset`)."""
+
+    def __init__(self) -> None:
+        self.reset()
+
+    def reset(self) -> None:
+        self.used = 0.0  # sum of the increments y_hat took
+        self.alt = [0.0] * len(REWOUND)  # per sensor of REWOUND: the sum of its healthy models' increments
+        self.n = 0
+
+    def add(self, dc: Sequence[float], d: int, d_used: float) -> None:
+        """One sample: its corrected increments, the spool's direction, the increment y_hat took."""
+        self.used += d_used
+        alt = self.alt
+        for i, s in enumerate(REWOUND):
+            alt[i] += fuse(dc, healthy(s, d))
+        self.n += 1
+
+    def correction(self, sensor: str) -> float:
+        """How far y_hat moves when the models reading ``sensor`` are taken out since the start."""
+        return self.alt[REWOUND.index(sensor)] - self.used
+
+
 class AfterSwitch:
     """Learns before the switch, estimates the position after it (see the module docstring)."""
 
@@ -144,6 +185,7 @@ class AfterSwitch:
     # before the spread was kept without that
     d_F = 0.0
     spread = 0.0
+    rewind: Rewind | None = None
 
     def __init__(self, params: "Params") -> None:
         p = params
@@ -157,6 +199,7 @@ class AfterSwitch:
         self.second = second_level.SecondLevel(data["thresholds"], data["table"], W=W_SECOND)
         self.sigma = Uncertainty(**data["sigma"]) if data.get("sigma") else Uncertainty()
         self.history = History()
+        self.rewind = Rewind()
         self.pin = Pin()
         self.since_end = 0  # samples since y_hat was last within END_ZONE of a stop
         self._vabs = [0.0] * max(1, int(p.d))  # |v_hat| of the last d samples (eq. 13's start value)
@@ -231,7 +274,15 @@ class AfterSwitch:
         if self.faulty != faulty or self.bank2 is not bank2:  # a second fault isolated this sample
             models = self._models(dd)
             d_F = fuse(dc, models)
-        return self._integrate(dc, d_F, models, at_stop)
+        y_hat = self._integrate(dc, d_F, models, at_stop)
+        rw = self.rewind
+        if rw is None:
+            rw = self.rewind = Rewind()
+        if self.second.detected and not self.second.latched:
+            rw.add(dc, dd, self.d_F)
+        elif rw.n:
+            rw.reset()
+        return y_hat
 
     def _build(self, bank: ParityBank) -> None:
         p = self.p
@@ -403,6 +454,8 @@ class AfterSwitch:
         if y_stop is not None:  # re-referenced at an end stop
             yh = y_stop
             pin.start(at_stop)
+            if self.rewind is not None:
+                self.rewind.reset()  # the travel before the contact is no longer in y_hat
         if y_stop is not None or held:
             sig.reset(SIGMA_CONTACT)
             for i in range(N_MODELS):
@@ -505,7 +558,11 @@ class AfterSwitch:
         if self.faulty in ("p_A", "p_B") and second_level.is_offset(code):
             self.offset = OffsetEstimate(self.faulty)
         back = self.second.n_detected + self.second.W + 10
-        y = self.history.replay(back, self._models, 0.0, self.stroke)
+        if back <= self.history.n or self.rewind is None:
+            y = self.history.replay(back, self._models, 0.0, self.stroke)
+        else:  # longer than the ring: the sums since the detection began (Rewind)
+            y = self.y_hat + self.rewind.correction(self.faulty)
+            y = 0.0 if y < 0.0 else (self.stroke if y > self.stroke else y)
         if y is not None:
             self.sigma.add(abs(y - self.y_hat))
             self.y_hat = y
