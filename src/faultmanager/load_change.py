@@ -28,6 +28,16 @@ predicts 1.5-2.5 mm within 0.2 s where r_AB saw nothing; a 1 % FS offset of p_A 
 difference has shown, ~30 mm of stroke. At standstill or at a closed valve nothing is
 decided (the flows are zero whatever the readings).
 
+The two hypotheses' predictions are proportional, whatever the load: with matched edges (the
+valve's four edges alike) the flows in and out are A_A v and A_B v through the same law, so the
+drops of the fed and the draining edge stand in the ratio alpha^2 = (A_B / A_A)^2 in both
+directions, g_B / g_A = -1 / alpha^2, and e_B / e_A = -1 / alpha^3 (-4.9 on the project's
+cylinder; median -4.68, 5-95 % -5.87 ... -3.97 over 140 latches of campaigns/
+second_fault_loads.toml at seeds 1911 and 2207). r_AB's course therefore never tells p_A from
+p_B: only r_F's sign does, through the sizes delta_A and delta_B. A force level learned at another
+load than the present one (a load step while the other direction moved) flips that sign, and the
+chamber is swapped (Stop 30 in docs/results/degraded.md); nothing in the flows can catch it.
+
 The linear law is an approximation (the laminar edge near dp = 0 and the compressibility and
 leakage terms are left out; a large delta is not small against dp): the tolerance grows with
 the prediction (:data:`REL_TOL`) and with the travel (:data:`TRAVEL_TOL`); drops below
