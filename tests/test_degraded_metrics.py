@@ -54,6 +54,10 @@ def test_degraded_metrics_drift_coverage_and_second_fault():
     assert m["second_diagnosed"] == "p_A_offset_pos" and m["second_expected"] == "p_A_offset_pos"
     assert not m["second_false_alarm"] and m["unhealthy_delay"] is None
     assert m["y_C_error_max_healthy_after_second"] == m["y_C_error_max_after_second"]
+    assert m["unhealthy_time_before_second"] == 0.0
+    r["soft_sensor_healthy"][8000:9500] = 0.0  # 1.5 s told to stop before the fault
+    m = degraded_metrics(r, 5.0, {"sensor": "p_A", "kind": "offset", "magnitude": 1e5, "time": 15.0})
+    assert abs(m["unhealthy_time_before_second"] - 1.5) < 1e-9 and m["unhealthy_before_second"]
 
 
 def test_the_error_vouched_for_is_taken_where_the_status_was_healthy():

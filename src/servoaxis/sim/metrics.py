@@ -187,6 +187,8 @@ def _second_fault_metrics(result, t_sw, second_fault, class_names):
         "second_false_alarm_time": float(np.count_nonzero(cls[before] != 0) * _dt(t)),
         "second_armed_time": float(np.count_nonzero(before) * _dt(t)),
         "unhealthy_before_second": bool(np.any(~healthy[before])),
+        # how long a fault-free axis was told to stop (the availability the status costs)
+        "unhealthy_time_before_second": float(np.count_nonzero(~healthy[before]) * _dt(t)),
     }
     if not second_fault:
         return m
