@@ -140,6 +140,9 @@ class History:
 #: the sensors whose second fault the rewind takes out of y_hat by dropping their models
 #: (AfterSwitch._isolated: a spool fault gets its own bank, T_P no other models)
 REWOUND = ("p_S", "p_P", "p_A", "p_B")
+#: per spool direction (-1 null, 0 extending, 1 retracting): the healthy models of each of REWOUND,
+#: formed once (healthy() builds a new set per call, four per detected sample in Rewind.add)
+_REWOUND_MODELS = {d: tuple(healthy(s, d) for s in REWOUND) for d in (-1, 0, 1)}
 
 
 class Rewind:
@@ -169,8 +172,8 @@ class Rewind:
         """One sample: its corrected increments, the spool's direction, the increment y_hat took."""
         self.used += d_used
         alt = self.alt
-        for i, s in enumerate(REWOUND):
-            alt[i] += fuse(dc, healthy(s, d))
+        for i, models in enumerate(_REWOUND_MODELS[d]):
+            alt[i] += fuse(dc, models)
         self.n += 1
 
     def correction(self, sensor: str) -> float:
