@@ -385,6 +385,93 @@ def test_timeout_counts_from_the_workers_start_not_from_the_send(tmp_path):
     assert [(r["status"], r["error"]) for r in rows(out)] == [("ok", "")] * 2
 
 
+def test_workers_fork_only_from_a_process_of_one_thread(monkeypatch):
+    import threading
+
+    from servoaxis.campaigns import pools
+
+    stop = threading.Event()
+    t = threading.Thread(target=stop.wait)
+    t.start()
+    try:
+        assert pools.start_method() == "spawn"  # another thread: fork could copy a held lock
+    finally:
+        stop.set()
+        t.join()
+    monkeypatch.setattr(threading, "active_count", lambda: 1)
+    assert pools.start_method() == "fork"
+
+
+def _parent_end_closed_everywhere(pool, i):
+    """Close worker ``i``'s pipe in the parent without telling it to stop: it must read EOF."""
+    w = pool.workers[i]
+    w["conn"].close()
+    w["proc"].join(10.0)
+    return not w["proc"].is_alive()
+
+
+def test_a_forked_worker_sees_its_campaign_go():
+    """A forked worker holds no copy of the parent's pipe ends (its own, the workers' before it):
+    once the parent's end is closed (the campaign killed), it reads EOF and exits, instead of
+    waiting forever on a pipe whose other end it or a sibling keeps open."""
+    from servoaxis.campaigns import pools
+
+    pool = pools.LocalPool(2, context="fork")
+    try:
+        assert _parent_end_closed_everywhere(pool, 0)
+        assert _parent_end_closed_everywhere(pool, 1)
+    finally:
+        pool.close(kill=True)
+
+
+def test_forked_workers_do_not_keep_the_results_lock(tmp_path):
+    """The results file's lock is the campaign's: a forked worker closes its copy, so the lock
+    goes with the campaign even while a worker lives on."""
+    import fcntl
+
+    from servoaxis.campaigns import pools
+    from servoaxis.campaigns.results import ResultsFile
+
+    results = ResultsFile(tmp_path / "r.csv")
+    pool = pools.LocalPool(1, context="fork", close_in_workers=results.descriptors())
+    try:
+        results.close()
+        deadline = time.monotonic() + 10.0  # the worker closes its copies as it starts
+        with open(tmp_path / "r.csv.lock", "w") as f:
+            while True:
+                try:
+                    fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+                    break
+                except BlockingIOError:  # held by the worker's copy
+                    assert time.monotonic() < deadline, "a forked worker keeps the results lock"
+                    time.sleep(0.05)
+        assert pool.workers[0]["proc"].is_alive()
+    finally:
+        pool.close(kill=True)
+
+
+def _idle_instances_in_child(conn):
+    from servoaxis.sim import master
+
+    conn.send(len(master.INSTANCES._idle))
+
+
+def test_a_forked_child_does_not_reuse_the_parents_instances():
+    import multiprocessing
+
+    from servoaxis.sim import master
+
+    master.INSTANCES._idle[("parent's", 0, "x")] = [object()]
+    try:
+        parent, child = multiprocessing.get_context("fork").Pipe()
+        proc = multiprocessing.get_context("fork").Process(target=_idle_instances_in_child, args=(child,))
+        proc.start()
+        assert parent.recv() == 0
+        proc.join()
+    finally:
+        master.INSTANCES._idle.pop(("parent's", 0, "x"))
+
+
 def test_a_worker_that_never_starts_is_overdue_after_the_allowance():
     from servoaxis.campaigns import pools
 
@@ -684,7 +771,9 @@ def test_sigterm_stops_the_workers(tmp_path):
         assert proc.wait(timeout=10) != 0
         for _ in range(40):  # no orphaned worker
             left = subprocess.run(
-                ["pgrep", "-s", str(proc.pid), "-f", "spawn_main"], capture_output=True, text=True
+                ["pgrep", "-s", str(proc.pid)],
+                capture_output=True,
+                text=True,  # the campaign has exited
             ).stdout.split()
             if not left:
                 break

@@ -87,3 +87,28 @@ def test_processes_racing_for_one_entry_all_get_the_complete_copy(tmp_path, n):
         members = {i.filename: i.file_size for i in z.infolist()}
     assert extraction.complete(root / os.path.basename(folders[0]), members)
     assert [p.name for p in root.iterdir()] == [os.path.basename(folders[0])]
+
+
+def test_the_model_description_is_parsed_once_per_content(tmp_path):
+    """extraction.model_description: the pickle beside the extraction gives the parsed description
+    (every variable, its reference and causality); a damaged pickle is parsed again."""
+    from fmpy import read_model_description
+
+    from servoaxis import paths
+
+    fmu = paths.ROOT / "build" / "fmus" / "PositionController.fmu"
+    if not fmu.exists():
+        pytest.skip("build/fmus not built")
+    folder = extraction.unzipped(fmu, tmp_path / "cache")
+    parsed = read_model_description(str(fmu))
+
+    def key(md):
+        return md.guid, [(v.name, v.valueReference, v.causality, v.variability, v.start) for v in md.modelVariables]
+
+    first = extraction.model_description(fmu, folder)
+    (cached,) = folder.glob(".modelDescription-fmpy*.pickle")
+    assert key(first) == key(parsed)
+    assert key(extraction.model_description(fmu, folder)) == key(parsed)
+    cached.write_bytes(b"not a pickle")
+    assert key(extraction.model_description(fmu, folder)) == key(parsed)
+    assert cached.read_bytes() != b"not a pickle"  # rewritten

@@ -1,7 +1,9 @@
 """Where the runs execute: local worker processes (a dead worker costs only its run) or dask.distributed."""
 
 import multiprocessing
+import os
 import signal
+import threading
 import time
 from pathlib import Path
 
@@ -16,8 +18,17 @@ _STARTED = "started"
 START_ALLOWANCE_S = 120.0
 
 
-def _worker_loop(conn):
-    """A local worker process: receive (function, run_id, scenario, fmu_dir), send back the row."""
+def _worker_loop(conn, inherited=()):
+    """A local worker process: receive (function, run_id, scenario, fmu_dir), send back the row.
+
+    ``inherited``: the descriptors a forked worker got of the parent's ends of the pipes (its
+    own and the other workers'). Closed at once: while any copy of the parent's end is open, a
+    worker whose campaign was killed would wait on its pipe forever instead of reading EOF."""
+    for fd in inherited:
+        try:
+            os.close(fd)
+        except OSError:
+            pass
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's business
     while True:
         try:
@@ -37,21 +48,52 @@ def _worker_loop(conn):
             return
 
 
+def start_method():
+    """How a worker starts: "fork" while this process runs one thread only, else "spawn".
+
+    A forked worker inherits the parent's imports (numpy, fmpy, the campaign code: ~0.2 s of a
+    spawned worker's ~0.4 s start, which 1-s runs cannot amortize; docs/performance.md). fork is
+    unsafe only in a process with other threads (a lock held by one of them stays held in the
+    child): a Jupyter kernel, a dask client, a progress bar's monitor. Those get spawn, as every
+    start did before. FMU instances the parent holds are not the child's to use
+    (``servoaxis.sim.master`` drops them in a forked child)."""
+    if threading.active_count() == 1 and "fork" in multiprocessing.get_all_start_methods():
+        return "fork"
+    return "spawn"
+
+
 class LocalPool:
     """N worker processes, one run each at a time, so a dead worker is pinned on its run.
 
     (concurrent.futures.ProcessPoolExecutor marks the whole pool broken when
     one worker dies and fails every pending future with it.)
+
+    ``context``: the multiprocessing start method of every worker; None (default): chosen at each
+    start by :func:`start_method` (a replacement for a dead worker started while the campaign's
+    progress bar runs its thread is spawned). ``close_in_workers``: descriptors of the parent's
+    that a forked worker closes at once (the results file's).
     """
 
-    def __init__(self, n, context="spawn"):
-        self.ctx = multiprocessing.get_context(context)
+    def __init__(self, n, context=None, close_in_workers=()):
+        self.context = context
+        self.close_in_workers = tuple(close_in_workers)
         self.n = n
-        self.workers = [self._start() for _ in range(n)]
+        self.workers = []
+        for _ in range(n):  # one by one: a forked worker closes the pipes of those before it
+            self.workers.append(self._start())
 
     def _start(self):
-        parent, child = self.ctx.Pipe()
-        proc = self.ctx.Process(target=_worker_loop, args=(child,), daemon=True)
+        method = self.context or start_method()
+        ctx = multiprocessing.get_context(method)
+        parent, child = ctx.Pipe()
+        inherited = ()
+        if method == "fork":
+            inherited = (
+                parent.fileno(),
+                *(w["conn"].fileno() for w in self.workers if not w["conn"].closed),
+                *self.close_in_workers,
+            )
+        proc = ctx.Process(target=_worker_loop, args=(child, inherited), daemon=True)
         proc.start()
         child.close()
         return {"proc": proc, "conn": parent, "task": None, "sent": None, "started": None}

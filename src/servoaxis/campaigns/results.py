@@ -78,6 +78,11 @@ class ResultsFile:
         self._file = open(self.path, "a", newline="")
         self._writer = csv.writer(self._file)
 
+    def descriptors(self):
+        """The open files' descriptors (the lock's, the CSV's): for a forked worker to close, so
+        that its copy neither holds the lock past the campaign nor can write the file."""
+        return (self._lock.fileno(), self._file.fileno())
+
     def _repair(self):
         with open(self.path, "rb+") as f:
             data = f.read()

@@ -7,7 +7,7 @@ import time
 from pathlib import Path
 
 from ..paths import FMU_DIR, OUT
-from .pools import LocalPool, _run_dask, _terminate_as_exit
+from .pools import LocalPool, _run_dask, _terminate_as_exit, start_method
 from .results import ResultsFile
 from .runs import run_scenario
 from .spec import expand, load_spec
@@ -58,16 +58,23 @@ def run_campaign(
     todo = [r for r in runs if r.run_id not in skip]
     if limit is not None:
         todo = todo[:limit]
-    rec = _Recorder(
-        results,
-        {r.run_id: r for r in todo},
-        retries,
-        _progress_bar(name, len(runs), len(runs) - len(todo)) if progress else None,
-    )
+    # the local workers start before the progress bar: its monitor thread would make them spawn
+    pool = _local_pool(len(todo), workers, results.descriptors()) if todo and scheduler is None else None
+    try:
+        rec = _Recorder(
+            results,
+            {r.run_id: r for r in todo},
+            retries,
+            _progress_bar(name, len(runs), len(runs) - len(todo)) if progress else None,
+        )
+    except BaseException:
+        if pool is not None:
+            pool.close(kill=True)
+        raise
     t0 = time.perf_counter()
     try:
-        if todo and scheduler is None:
-            _run_local(todo, rec, run_function, fmu_dir, workers, timeout)
+        if pool is not None:
+            _run_local(pool, todo, rec, run_function, fmu_dir, timeout)
         elif todo:
             items = {r.run_id: (r.run_id, r.scenario) for r in todo}
             _run_dask(scheduler, items, rec, ship_fmus if ship_fmus is not None else True, fmu_dir, run_function)
@@ -132,9 +139,25 @@ class _Recorder:
         return False
 
 
-def _run_local(todo, record, run_function, fmu_dir, workers, timeout):
-    n = max(1, min(int(workers or os.cpu_count() or 1), len(todo)))
-    pool = LocalPool(n)
+#: What every run of a worker imports: imported once in the campaign's process before its workers
+#: fork, so that none of them pays it (fmpy, the master, numpy.random of the trajectories: ~70 ms of
+#: a worker's start). A spawned worker imports them itself, as before.
+WORKER_IMPORTS = ("numpy.random", "servoaxis.sim.master", "servoaxis.sim.metrics")
+
+
+def _local_pool(n_todo, workers, close_in_workers=()):
+    """The local workers of ``n_todo`` runs: forked with :data:`WORKER_IMPORTS` where that is safe
+    (``close_in_workers``: the parent's descriptors they close, :class:`LocalPool`)."""
+    n = max(1, min(int(workers or os.cpu_count() or 1), n_todo))
+    if start_method() == "fork":
+        import importlib
+
+        for module in WORKER_IMPORTS:
+            importlib.import_module(module)
+    return LocalPool(n, close_in_workers=close_in_workers)
+
+
+def _run_local(pool, todo, record, run_function, fmu_dir, timeout):
     previous = _terminate_as_exit()
     try:
         payload = {r.run_id: (run_function, r.run_id, r.scenario, fmu_dir) for r in todo}

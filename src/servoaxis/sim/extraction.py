@@ -21,6 +21,7 @@ extraction per FMU content, named by its SHA-256, under a folder of this user's
 import atexit
 import hashlib
 import os
+import pickle
 import shutil
 import stat
 import tempfile
@@ -125,3 +126,33 @@ def unzipped(path, root=None):
         shutil.rmtree(staging, ignore_errors=True)
     _prune(root, name, time.time())
     return folder
+
+
+def model_description(path, folder):
+    """fmpy's ModelDescription of FMU ``path`` (unzipped in ``folder`` by :func:`unzipped`), parsed
+    once per content and fmpy version for all processes: a pickle beside the extraction.
+
+    The XML parse costs ~17 ms for FaultManager.fmu (its 48 kB modelDescription), a sixth of a
+    campaign worker's start; unpickling ~0.5 ms. The pickle is trusted as the extraction's binaries
+    are: the folder is this user's own (:func:`_private`). Written whole or not at all."""
+    import fmpy
+    from fmpy import read_model_description
+
+    cached = Path(folder) / f".modelDescription-fmpy{fmpy.__version__}.pickle"
+    try:
+        with open(cached, "rb") as f:
+            return pickle.load(f)
+    except (OSError, pickle.UnpicklingError, EOFError, AttributeError, ImportError):
+        pass
+    md = read_model_description(str(path))
+    tmp = cached.with_name(f"{cached.name}.{os.getpid()}")
+    try:
+        with open(tmp, "wb") as f:
+            pickle.dump(md, f, protocol=pickle.HIGHEST_PROTOCOL)
+        os.replace(tmp, cached)
+    except OSError:  # a read-only cache: parse next time again
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+    return md

@@ -27,11 +27,11 @@ import atexit
 import ctypes
 import functools
 import math
+import os
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from fmpy import read_model_description
 from fmpy.fmi2 import FMU2Slave
 
 from faultmanager.classes import SENSORS
@@ -49,7 +49,8 @@ def _unzip(path):
     key = (str(path), path.stat().st_mtime_ns)
     if key not in _extracted:
         # one extraction per FMU content for all workers and campaigns (extraction.py)
-        _extracted[key] = (str(extraction.unzipped(path)), read_model_description(str(path)))
+        folder = extraction.unzipped(path)
+        _extracted[key] = (str(folder), extraction.model_description(path, folder))
     return _extracted[key]
 
 
@@ -219,8 +220,15 @@ class _Instances:
             for slave in slaves:
                 slave.fmu.freeInstance()
 
+    def forget(self):
+        """In a forked child: the parent's idle instances are copies of the parent's, not this
+        process's to reset or free (a campaign worker forked from a process that ran simulations).
+        Dropped, not freed: a Slave frees its instance only when told to."""
+        self._idle = {}
+
 
 INSTANCES = _Instances()
+os.register_at_fork(after_in_child=INSTANCES.forget)
 
 
 def _raw_call(slave, function, names):
