@@ -573,6 +573,8 @@ def core_modes(record, figures, stop_time, fmu_dir):
 def campaign_figures(record, figures, fmu_dir, quick):
     """Campaigns of 1-s runs (issue 15's spec: 8 runs) on 1 and on every worker, and what a worker
     costs to start and a run costs beyond its simulation."""
+    from ..campaigns.pools import start_method
+
     all_workers = os.cpu_count() or 1
     n = 8
     for workers in sorted({1, all_workers}):
@@ -581,7 +583,7 @@ def campaign_figures(record, figures, fmu_dir, quick):
             f"campaign_1s_{workers}_workers_runs_per_min",
             statistics.median(runs),
             "runs/min",
-            f"run_campaign, {workers} worker(s), {n} fault-free runs of 1 s (fmu)",
+            f"run_campaign, {workers} worker(s), {n} fault-free runs of 1 s (fmu; workers {start_method()}ed)",
             runs,
         )
     record(
