@@ -63,6 +63,26 @@ def slow_run(scenario, fmu_dir):
     return fake_run(scenario, fmu_dir)
 
 
+#: set by a test in the campaign's process: a forked worker inherits it, a spawned one imports
+#: this module afresh
+PARENT_MARK = None
+
+
+def where_run(scenario, fmu_dir):
+    """fake_run's metrics, and how the worker started (PARENT_MARK) and whether it holds the
+    campaign's files open."""
+    m = fake_run(scenario, fmu_dir)
+    held = []
+    for fd in os.listdir("/proc/self/fd"):
+        try:
+            held.append(os.readlink(f"/proc/self/fd/{fd}"))
+        except OSError:
+            pass
+    m["spawned"] = PARENT_MARK is None
+    m["holds_results"] = any(h.endswith((".csv", ".csv.lock")) for h in held)
+    return m
+
+
 def crash_once_run(scenario, fmu_dir):
     """Dies (os._exit, as a segfaulting FMU would) on the first attempt of every run with seed 2;
     seed 3 always dies; seed 4 raises. ``fmu_dir`` is the marker folder."""
@@ -433,7 +453,7 @@ def test_forked_workers_do_not_keep_the_results_lock(tmp_path):
     from servoaxis.campaigns.results import ResultsFile
 
     results = ResultsFile(tmp_path / "r.csv")
-    pool = pools.LocalPool(1, context="fork", close_in_workers=results.descriptors())
+    pool = pools.LocalPool(1, context="fork", close_in_workers=results.descriptors)
     try:
         results.close()
         deadline = time.monotonic() + 10.0  # the worker closes its copies as it starts
@@ -450,6 +470,22 @@ def test_forked_workers_do_not_keep_the_results_lock(tmp_path):
         pool.close(kill=True)
 
 
+def test_a_campaign_forks_its_workers_and_they_hold_none_of_its_files(tmp_path, monkeypatch):
+    """run_campaign as the CLI calls it (with its progress bar): the workers are forked (where the
+    process has one thread) and hold neither the results file nor its lock."""
+    import threading
+
+    monkeypatch.setattr(threading, "active_count", lambda: 1)  # (a dask fixture may have left threads)
+    monkeypatch.setattr(sys.modules[__name__], "PARENT_MARK", "the campaign's")
+    spec = {"name": "where", "group": [{"name": "g", "fault_free": True, "noise_seeds": [1, 2, 3]}]}
+    out = tmp_path / "r.csv"
+    c.run_campaign(spec, out=out, run_function=where_run, workers=2, progress=True, summary=False)
+    done = rows(out)
+    assert len(done) == 3 and all(r["status"] == "ok" for r in done)
+    assert [r["spawned"] for r in done] == ["0"] * 3
+    assert [r["holds_results"] for r in done] == ["0"] * 3
+
+
 def _idle_instances_in_child(conn):
     from servoaxis.sim import master
 
@@ -461,13 +497,15 @@ def test_a_forked_child_does_not_reuse_the_parents_instances():
 
     from servoaxis.sim import master
 
+    ctx = multiprocessing.get_context("fork")
     master.INSTANCES._idle[("parent's", 0, "x")] = [object()]
     try:
-        parent, child = multiprocessing.get_context("fork").Pipe()
-        proc = multiprocessing.get_context("fork").Process(target=_idle_instances_in_child, args=(child,))
+        parent, child = ctx.Pipe()
+        proc = ctx.Process(target=_idle_instances_in_child, args=(child,))
         proc.start()
-        assert parent.recv() == 0
-        proc.join()
+        child.close()  # a child that dies makes recv raise EOFError instead of waiting
+        assert parent.poll(30.0) and parent.recv() == 0
+        proc.join(10.0)
     finally:
         master.INSTANCES._idle.pop(("parent's", 0, "x"))
 

@@ -89,10 +89,11 @@ def test_processes_racing_for_one_entry_all_get_the_complete_copy(tmp_path, n):
     assert [p.name for p in root.iterdir()] == [os.path.basename(folders[0])]
 
 
-def test_the_model_description_is_parsed_once_per_content(tmp_path):
+def test_the_model_description_is_parsed_once_per_content(tmp_path, monkeypatch):
     """extraction.model_description: the pickle beside the extraction gives the parsed description
-    (every variable, its reference and causality); a damaged pickle is parsed again."""
-    from fmpy import read_model_description
+    (every variable, its reference and causality) without parsing again; a damaged pickle is
+    parsed again and rewritten."""
+    import fmpy
 
     from servoaxis import paths
 
@@ -100,15 +101,40 @@ def test_the_model_description_is_parsed_once_per_content(tmp_path):
     if not fmu.exists():
         pytest.skip("build/fmus not built")
     folder = extraction.unzipped(fmu, tmp_path / "cache")
-    parsed = read_model_description(str(fmu))
+    parsed = fmpy.read_model_description(str(fmu))
 
     def key(md):
         return md.guid, [(v.name, v.valueReference, v.causality, v.variability, v.start) for v in md.modelVariables]
 
-    first = extraction.model_description(fmu, folder)
-    (cached,) = folder.glob(".modelDescription-fmpy*.pickle")
-    assert key(first) == key(parsed)
     assert key(extraction.model_description(fmu, folder)) == key(parsed)
+    (cached,) = folder.glob(".modelDescription-fmpy*.pickle")
+
+    def no_parse(*args, **kwargs):
+        raise AssertionError("parsed again")
+
+    with monkeypatch.context() as mp:
+        mp.setattr(fmpy, "read_model_description", no_parse)
+        assert key(extraction.model_description(fmu, folder)) == key(parsed)  # from the pickle
     cached.write_bytes(b"not a pickle")
     assert key(extraction.model_description(fmu, folder)) == key(parsed)
     assert cached.read_bytes() != b"not a pickle"  # rewritten
+    assert not [p for p in folder.iterdir() if p.name.startswith(".modelDescription") and p != cached]
+
+
+def test_private_extractions_are_removed_by_their_own_process(tmp_path):
+    """The fallback folders (a cache others may write): removed by remove_private in the process
+    that made them, kept by a forked child's call (the parent's)."""
+    import multiprocessing
+
+    fmu = _fmu(tmp_path / "M.fmu")
+    root = tmp_path / "shared"
+    root.mkdir()
+    os.chmod(root, 0o777)
+    folder = extraction.unzipped(fmu, root)
+    ctx = multiprocessing.get_context("fork")
+    proc = ctx.Process(target=extraction.remove_private)
+    proc.start()
+    proc.join(30.0)
+    assert folder.exists()  # the child's call left the parent's folder
+    extraction.remove_private()
+    assert not folder.exists()

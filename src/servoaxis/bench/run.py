@@ -155,8 +155,24 @@ def _fm_xmlslave_classes():
     ]
 
 
-def campaign_runs_per_min(fmu_dir, workers, n_runs, stop_time, mode="fmu"):
-    """Throughput of run_campaign with ``workers`` local workers on a small fault-free spec."""
+def campaign_runs_per_min(fmu_dir, workers, n_runs, stop_time, mode="fmu", fresh=True):
+    """Throughput of run_campaign with ``workers`` local workers on a small fault-free spec.
+
+    ``fresh``: measured in a new interpreter (its start not timed), as ``servoaxis campaign``
+    runs: forked workers would otherwise inherit what the bench's own closed loops left in its
+    process (extracted FMUs, parsed descriptions, the FaultManager's imported package, the
+    trajectories' caches) and start faster than any user's."""
+    if fresh:
+        import subprocess
+        import sys
+
+        code = (
+            "import sys; from servoaxis.bench.run import campaign_runs_per_min as f; "
+            "print(repr(f(sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), float(sys.argv[4]), sys.argv[5], False)))"
+        )
+        args = [str(fmu_dir), str(workers), str(n_runs), repr(float(stop_time)), mode]
+        out = subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True, check=True)
+        return float(out.stdout.strip().splitlines()[-1])
     import tempfile
 
     from ..campaigns import run_campaign

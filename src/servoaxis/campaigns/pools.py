@@ -3,11 +3,12 @@
 import multiprocessing
 import os
 import signal
+import sys
 import threading
 import time
 from pathlib import Path
 
-from .runs import execute
+from .runs import execute, worker_exit
 
 #: What a worker sends when it holds its task, unpickled: the run's timeout counts from here, so a
 #: worker's start-up and the imports its task's unpickling triggers (the run function's module) are
@@ -18,18 +19,33 @@ _STARTED = "started"
 START_ALLOWANCE_S = 120.0
 
 
-def _worker_loop(conn, inherited=()):
+def _worker_loop(conn, inherited=(), forked=False):
     """A local worker process: receive (function, run_id, scenario, fmu_dir), send back the row.
 
-    ``inherited``: the descriptors a forked worker got of the parent's ends of the pipes (its
-    own and the other workers'). Closed at once: while any copy of the parent's end is open, a
-    worker whose campaign was killed would wait on its pipe forever instead of reading EOF."""
+    ``inherited``: descriptors a forked worker got of the parent's that are not its own: the
+    parent's ends of the pipes (its own and the other workers') and the results file with its
+    lock. Closed at once: while any copy of the parent's end is open, a worker whose campaign was
+    killed would wait on its pipe forever instead of reading EOF, and a copy of the lock would keep
+    the results file locked. A forked worker also runs no exit handlers (it ends in os._exit): what
+    they would do is done here when the loop ends (:func:`.runs.worker_exit`)."""
+    own = conn.fileno()
     for fd in inherited:
+        if fd == own:
+            continue
         try:
             os.close(fd)
         except OSError:
             pass
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's business
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)  # (a fork would keep the campaign's handler)
+    try:
+        _serve(conn)
+    finally:
+        if forked:
+            worker_exit()
+
+
+def _serve(conn):
     while True:
         try:
             task = conn.recv()
@@ -49,15 +65,22 @@ def _worker_loop(conn, inherited=()):
 
 
 def start_method():
-    """How a worker starts: "fork" while this process runs one thread only, else "spawn".
+    """How a worker starts: "fork" on Linux while this process runs one Python thread, else "spawn".
 
     A forked worker inherits the parent's imports (numpy, fmpy, the campaign code: ~0.2 s of a
-    spawned worker's ~0.4 s start, which 1-s runs cannot amortize; docs/performance.md). fork is
-    unsafe only in a process with other threads (a lock held by one of them stays held in the
-    child): a Jupyter kernel, a dask client, a progress bar's monitor. Those get spawn, as every
-    start did before. FMU instances the parent holds are not the child's to use
-    (``servoaxis.sim.master`` drops them in a forked child)."""
-    if threading.active_count() == 1 and "fork" in multiprocessing.get_all_start_methods():
+    spawned worker's ~0.3 s start, which 1-s runs cannot amortize; docs/performance.md). fork is
+    unsafe in a process with other threads (a lock one of them holds stays held in the child): a
+    Jupyter kernel or a dask client get spawn, as every start did before (the campaign's own
+    progress bar runs no thread, :func:`.runner._progress_bar`). Threads of native libraries are
+    not counted: numpy's OpenBLAS pool is one, and OpenBLAS re-creates it in a forked child. macOS
+    lists fork but its system libraries are not fork-safe (Python spawns there by default):
+    spawn. FMU instances the parent holds are not the child's to use (``servoaxis.sim.master``
+    drops them in a forked child)."""
+    if (
+        sys.platform.startswith("linux")
+        and threading.active_count() == 1
+        and "fork" in multiprocessing.get_all_start_methods()
+    ):
         return "fork"
     return "spawn"
 
@@ -69,18 +92,22 @@ class LocalPool:
     one worker dies and fails every pending future with it.)
 
     ``context``: the multiprocessing start method of every worker; None (default): chosen at each
-    start by :func:`start_method` (a replacement for a dead worker started while the campaign's
-    progress bar runs its thread is spawned). ``close_in_workers``: descriptors of the parent's
-    that a forked worker closes at once (the results file's).
+    start by :func:`start_method`. ``close_in_workers``: a function giving the descriptors of the
+    parent's that a forked worker closes at once (the results file's), asked at each start (the
+    file is reopened when a row widens its header).
     """
 
-    def __init__(self, n, context=None, close_in_workers=()):
+    def __init__(self, n, context=None, close_in_workers=None):
         self.context = context
-        self.close_in_workers = tuple(close_in_workers)
+        self.close_in_workers = close_in_workers or (lambda: ())
         self.n = n
         self.workers = []
-        for _ in range(n):  # one by one: a forked worker closes the pipes of those before it
-            self.workers.append(self._start())
+        try:
+            for _ in range(n):  # one by one: a forked worker closes the pipes of those before it
+                self.workers.append(self._start())
+        except BaseException:
+            self.close(kill=True)
+            raise
 
     def _start(self):
         method = self.context or start_method()
@@ -91,9 +118,9 @@ class LocalPool:
             inherited = (
                 parent.fileno(),
                 *(w["conn"].fileno() for w in self.workers if not w["conn"].closed),
-                *self.close_in_workers,
+                *self.close_in_workers(),
             )
-        proc = ctx.Process(target=_worker_loop, args=(child, inherited), daemon=True)
+        proc = ctx.Process(target=_worker_loop, args=(child, inherited, method == "fork"), daemon=True)
         proc.start()
         child.close()
         return {"proc": proc, "conn": parent, "task": None, "sent": None, "started": None}

@@ -58,9 +58,10 @@ def run_campaign(
     todo = [r for r in runs if r.run_id not in skip]
     if limit is not None:
         todo = todo[:limit]
-    # the local workers start before the progress bar: its monitor thread would make them spawn
-    pool = _local_pool(len(todo), workers, results.descriptors()) if todo and scheduler is None else None
+    pool = None
     try:
+        if todo and scheduler is None:
+            pool = _local_pool(len(todo), workers, results.descriptors)
         rec = _Recorder(
             results,
             {r.run_id: r for r in todo},
@@ -70,6 +71,7 @@ def run_campaign(
     except BaseException:
         if pool is not None:
             pool.close(kill=True)
+        results.close()
         raise
     t0 = time.perf_counter()
     try:
@@ -97,9 +99,15 @@ def run_campaign(
 
 
 def _progress_bar(name, total, initial):
+    """The campaign's bar, without tqdm's monitor thread (a thread in the campaign's process would
+    make the workers that replace dead ones spawn, :func:`.pools.start_method`; the bar is updated
+    at each finished run, which is all the monitor would catch up on)."""
     from tqdm import tqdm
 
-    return tqdm(total=total, initial=initial, desc=name, unit="run", dynamic_ncols=True, smoothing=0.05)
+    class Bar(tqdm):
+        monitor_interval = 0
+
+    return Bar(total=total, initial=initial, desc=name, unit="run", dynamic_ncols=True, smoothing=0.05)
 
 
 class _Recorder:
@@ -145,7 +153,7 @@ class _Recorder:
 WORKER_IMPORTS = ("numpy.random", "servoaxis.sim.master", "servoaxis.sim.metrics")
 
 
-def _local_pool(n_todo, workers, close_in_workers=()):
+def _local_pool(n_todo, workers, close_in_workers=None):
     """The local workers of ``n_todo`` runs: forked with :data:`WORKER_IMPORTS` where that is safe
     (``close_in_workers``: the parent's descriptors they close, :class:`LocalPool`)."""
     n = max(1, min(int(workers or os.cpu_count() or 1), n_todo))

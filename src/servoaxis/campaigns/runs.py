@@ -84,6 +84,15 @@ def _materialise(fmu_dir):
     return _FMU_CACHE[digest]
 
 
+def worker_exit():
+    """What a campaign worker's exit handlers do, for a forked one (it ends in os._exit and runs
+    none): free its FMU instances, remove its private extractions."""
+    from ..sim import extraction, master
+
+    master.INSTANCES.clear()
+    extraction.remove_private()
+
+
 def execute(run_function, run_id, scenario, fmu_dir):
     """Run one scenario in a worker; always returns a row dict (exceptions become status 'failed')."""
     start = time.perf_counter()

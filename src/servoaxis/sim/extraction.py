@@ -33,6 +33,23 @@ from pathlib import Path
 MAX_AGE_S = 7 * 24 * 3600.0
 
 
+#: (process id, folder) of the private extractions made (the fallback of :func:`unzipped`)
+_PRIVATE = []
+
+
+def remove_private():
+    """Remove the private extractions this process made; a forked child keeps its parent's (at
+    exit, and by a forked campaign worker, which runs no exit handlers: campaigns.runs.worker_exit)."""
+    pid = os.getpid()
+    for owner, folder in list(_PRIVATE):
+        if owner == pid:
+            shutil.rmtree(folder, ignore_errors=True)
+            _PRIVATE.remove((owner, folder))
+
+
+atexit.register(remove_private)
+
+
 def cache_root():
     """The folder of the shared extractions (not created here)."""
     env = os.environ.get("SERVOAXIS_FMU_CACHE")
@@ -101,7 +118,7 @@ def unzipped(path, root=None):
     root = _private(Path(root) if root else cache_root())
     if root is None:
         folder = Path(tempfile.mkdtemp(prefix=path.stem + "_"))
-        atexit.register(shutil.rmtree, folder, ignore_errors=True)
+        _PRIVATE.append((os.getpid(), folder))
         _extract(path, folder)
         return folder
     name = f"{path.stem}-{digest(path)[:24]}"
@@ -129,28 +146,37 @@ def unzipped(path, root=None):
 
 
 def model_description(path, folder):
-    """fmpy's ModelDescription of FMU ``path`` (unzipped in ``folder`` by :func:`unzipped`), parsed
+    """fmpy's ModelDescription of FMU ``path`` unzipped in ``folder`` (by :func:`unzipped`), parsed
     once per content and fmpy version for all processes: a pickle beside the extraction.
 
     The XML parse costs ~17 ms for FaultManager.fmu (its 48 kB modelDescription), a sixth of a
-    campaign worker's start; unpickling ~0.5 ms. The pickle is trusted as the extraction's binaries
-    are: the folder is this user's own (:func:`_private`). Written whole or not at all."""
+    forked campaign worker's start; unpickling ~0.5 ms. The XML parsed is the extracted one, the
+    content the folder's name hashes (the FMU file may have been rebuilt since). The pickle is
+    trusted as the extraction's binaries are: the folder is this user's own (:func:`_private`).
+    Written whole or not at all; a cache that cannot be read or written is parsed around."""
     import fmpy
     from fmpy import read_model_description
+    from fmpy.model_description import ModelDescription
 
-    cached = Path(folder) / f".modelDescription-fmpy{fmpy.__version__}.pickle"
+    folder = Path(folder)
+    cached = folder / f".modelDescription-fmpy{fmpy.__version__}.pickle"
     try:
         with open(cached, "rb") as f:
-            return pickle.load(f)
-    except (OSError, pickle.UnpicklingError, EOFError, AttributeError, ImportError):
+            md = pickle.load(f)
+        if isinstance(md, ModelDescription):
+            return md
+    except Exception:  # noqa: BLE001 - absent, damaged or of another fmpy: parsed again below
         pass
-    md = read_model_description(str(path))
-    tmp = cached.with_name(f"{cached.name}.{os.getpid()}")
+    md = read_model_description(str(folder / "modelDescription.xml"))
     try:
-        with open(tmp, "wb") as f:
+        fd, tmp = tempfile.mkstemp(prefix=f".{cached.name}.", dir=folder)
+    except OSError:  # a read-only cache: parse next time again
+        return md
+    try:
+        with os.fdopen(fd, "wb") as f:
             pickle.dump(md, f, protocol=pickle.HIGHEST_PROTOCOL)
         os.replace(tmp, cached)
-    except OSError:  # a read-only cache: parse next time again
+    except Exception:  # noqa: BLE001 - only an optimisation: never a simulation's failure
         try:
             os.unlink(tmp)
         except OSError:

@@ -228,7 +228,8 @@ class _Instances:
 
 
 INSTANCES = _Instances()
-os.register_at_fork(after_in_child=INSTANCES.forget)
+if hasattr(os, "register_at_fork"):  # (POSIX)
+    os.register_at_fork(after_in_child=INSTANCES.forget)
 
 
 def _raw_call(slave, function, names):
