@@ -72,7 +72,8 @@ def start_method():
     unsafe in a process with other threads (a lock one of them holds stays held in the child): a
     Jupyter kernel or a dask client get spawn, as every start did before (the campaign's own
     progress bar runs no thread, :func:`.runner._progress_bar`). Threads of native libraries are
-    not counted: numpy's OpenBLAS pool is one, and OpenBLAS re-creates it in a forked child. macOS
+    not counted: numpy's OpenBLAS pool is one, and OpenBLAS re-creates it in a forked child (Python
+    3.12 counts them and warns at each fork; the project's interpreter is 3.11, pyproject). macOS
     lists fork but its system libraries are not fork-safe (Python spawns there by default):
     spawn. FMU instances the parent holds are not the child's to use (``servoaxis.sim.master``
     drops them in a forked child)."""
