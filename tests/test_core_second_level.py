@@ -5,6 +5,7 @@ import random
 import pytest
 
 from faultmanager.classes import CODE, SENSORS
+from faultmanager.load_change import CONFIRMED, CONTRADICTED, UNDECIDED
 from faultmanager.second_level import (
     PHYSICS_TABLE,
     SENSORS2,
@@ -18,6 +19,7 @@ from faultmanager.second_level import (
     faulty_sensor,
     held,
     pair_increments,
+    reported,
 )
 from faultmanager.symptoms import memberships5
 
@@ -179,3 +181,51 @@ def test_outside_the_envelope_the_models_raise_no_symptom_but_a_dead_sensor_does
     values = [v + 1.0 for v in values]
     invalid = [False, False, True, False, False, False, False]  # p_A lost
     assert sl.step(dc, 1e-5, 1e-4, 300.0, 0.1, True, invalid, values, 0, False) == CODE["p_A_invalid"]
+
+
+def test_a_force_change_alone_is_reported_as_no_fault_until_the_flows_confirm_it():
+    """reported(): where loads are known to change, unknown only once r_PS or r_AB deflected or an
+    offset hypothesis is confirmed; where not, at once."""
+    assert reported(UNKNOWN, False, (UNDECIDED, UNDECIDED), True) == 0
+    assert reported(UNKNOWN, False, (UNDECIDED, CONTRADICTED), True) == 0
+    assert reported(UNKNOWN, False, (CONFIRMED, CONTRADICTED), True) == UNKNOWN
+    assert reported(UNKNOWN, True, (UNDECIDED, UNDECIDED), True) == UNKNOWN
+    assert reported(UNKNOWN, False, (UNDECIDED, UNDECIDED), False) == UNKNOWN
+    code = CODE["p_A_offset_pos"]
+    assert reported(code, False, (CONFIRMED, CONTRADICTED), True) == code
+    assert reported(0, False, (UNDECIDED, UNDECIDED), True) == 0
+
+
+def test_a_withdrawn_load_change_makes_the_next_force_change_a_test():
+    """The first force change on an axis is reported (unknown) until withdrawn as a load change;
+    the next one, with the flows as quiet, is under test and reported 0."""
+    sl = SecondLevel(THR, PHYSICS_TABLE, W=10, dwell=5)
+    values = [float(i) for i in range(7)]
+    codes = []
+    for k in range(400):
+        values = [v + 1.0 for v in values]
+        step = 300.0 if 20 <= k < 150 or k >= 250 else 0.0  # two load steps; the flows see nothing
+        hyp = (-3e-6, 1.5e-5) if step else (0.0, 0.0)  # what each offset would have made r_AB see
+        codes.append(sl.step([1e-5] * 5, 1e-5, 1e-4, step, 0.1, True, [False] * 7, values, 0, hyp=hyp))
+    assert UNKNOWN in codes[20:150] and sl.loads_change  # the first: unknown, then withdrawn
+    assert UNKNOWN not in codes[250:] and sl.detected  # the second: a test, reported 0
+
+
+def test_second_level_under_test_then_confirmed():
+    """r_F deflected, r_AB following the p_A hypothesis but within its threshold: detected (the
+    balance is frozen) and reported 0 while the load-change test cannot decide; unknown once the
+    test confirms the offset (the table still wants r_AB's symptom for the class)."""
+    sl = SecondLevel(THR, PHYSICS_TABLE, W=10, dwell=5)
+    sl.loads_change = True  # a load change withdrawn before
+    values = [float(i) for i in range(7)]
+    codes, detected = [], []
+    for k in range(100):
+        values = [v + 1.0 for v in values]
+        on = k >= 20
+        dc = [1e-5 - (3e-6 if on else 0.0)] * 2 + [1e-5] * 3  # r_AB -3e-6 per sample: z = -0.3
+        r_F = 300.0 if on else 0.0
+        codes.append(sl.step(dc, 1e-5, 1e-4, r_F, 0.1, True, [False] * 7, values, 0, hyp=(-3e-6, 1e-7)))
+        detected.append(sl.detected)
+    first = codes.index(UNKNOWN)
+    assert codes[:first] == [0] * first and all(detected[20:first]) and first > 40  # under test
+    assert sl.verdicts[0] == CONFIRMED and codes[-1] == UNKNOWN and not sl.flows_deflected

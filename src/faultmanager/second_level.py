@@ -31,7 +31,9 @@ by ``margin``, for ``dwell`` samples; then it is latched (one second fault). r_F
 a load change from an offset of p_A or p_B: a p_A or p_B class counts only once the flow
 balances confirm the offset r_F implies (:func:`confirmed`, :mod:`.load_change`), and a
 detection they contradict for both chambers while r_PS and r_AB stay normal is withdrawn
-as a load change (the force balance then relearns).
+as a load change (the force balance then relearns). Once one has been (the axis's load is
+known to change), a force change that only r_F shows is reported as no fault while the flows
+test it (:func:`reported`).
 """
 
 import json
@@ -175,6 +177,22 @@ def confirmed(code: int, verdicts: tuple[int, int]) -> bool:
     return True
 
 
+def reported(code: int, flows_deflected: bool, verdicts: tuple[int, int], loads_change: bool) -> int:
+    """The class to report for the decision ``code``. On an axis whose load is known to change
+    (``loads_change``: a detection was withdrawn as a load change since the switch), a detection
+    whose only symptom so far is the force balance's (``flows_deflected`` false: r_PS and r_AB
+    within their thresholds) and that the flow balances have not confirmed as an offset of p_A or
+    p_B is a change of p_A A_A - p_B A_B under test, the pattern of a load change and of no sensor:
+    0, not ``unknown``; the test runs on (the balance frozen, the sums kept). Under a load sine of
+    1500 N such detections stood at ``unknown`` 5-6 s of every 10 (campaigns/second_fault_loads.toml)
+    and the status told the machine to stop. On an axis whose load has not been seen to change, a
+    force change is reported at once: a 1 % FS offset of p_A waits 0.2-1.3 s for the flows' word
+    (the trapezoid's dwells: nothing flows), a load step there is rarer than an offset."""
+    if loads_change and code == UNKNOWN and not flows_deflected and CONFIRMED not in verdicts:
+        return 0
+    return code
+
+
 def held(detected: bool, since: int, n_hold: int) -> bool:
     """A detection holds while a symptom was present within the last ``n_hold`` samples
     (``since``: samples since the last one); a latched class holds for good (elsewhere)."""
@@ -251,6 +269,9 @@ class FrozenTest:
 class SecondLevel:
     """Residuals, symptoms, memory and decision of the second level (module docstring)."""
 
+    flows_deflected = False  # (class defaults: states pickled before they existed)
+    loads_change = False
+
     def __init__(
         self,
         thresholds: "Mapping[str, Sequence[float]]",
@@ -279,6 +300,8 @@ class SecondLevel:
         self.test = OffsetTest(self.c0[1])  # p_A or p_B offset, or a load change (load_change)
         self.verdicts = (0, 0)
         self.load_change = False  # this sample withdrew a detection as a load change
+        self.flows_deflected = False  # r_PS or r_AB deflected since the detection began (reported)
+        self.loads_change = False  # a detection was withdrawn as a load change since the switch
         self.detected = False
         self.since = 10**9  # samples since the last symptom
         self.n_detected = 0  # samples since the detection began
@@ -344,8 +367,11 @@ class SecondLevel:
             z[0] = z[1] = 0.0
         frozen = self.frozen.update(values)
         direct = direct_class(invalid, frozen, symptom_V) if armed else None
-        any_sym = armed and valid and (abs(z[0]) > 1.0 or abs(z[1]) > 1.0 or abs(z[2]) > 1.0)
+        flows = abs(z[0]) > 1.0 or abs(z[1]) > 1.0
+        any_sym = armed and valid and (flows or abs(z[2]) > 1.0)
         self._detection(any_sym or direct is not None)
+        if any_sym and flows:
+            self.flows_deflected = True
         self.run = spool_run(self.run, y_V, 0.0)  # the spool's direction, no dead band
         best, best_deg, second_deg = -1, 0.0, 0.0
         self.load_change = False
@@ -371,7 +397,7 @@ class SecondLevel:
             self.dwell,
         )
         if code is not None:
-            self.fault_class = code
+            self.fault_class = reported(code, self.flows_deflected, self.verdicts, self.loads_change)
         return self.fault_class
 
     def _detection(self, now: bool) -> None:
@@ -385,6 +411,7 @@ class SecondLevel:
             self._forget()
 
     def _forget(self) -> None:
+        self.flows_deflected = False
         self.mem = [None, None]
         self.mus = [None, None]
         self.test.reset()
@@ -414,6 +441,7 @@ class SecondLevel:
         self.cand, self.cand_n = -1, 0
         self.fault_class = 0
         self.load_change = True
+        self.loads_change = True
 
     def _memorise(self, z: Sequence[float]) -> None:
         d = direction_of(self.run, self.W)
