@@ -367,11 +367,7 @@ class SecondLevel:
             z[0] = z[1] = 0.0
         frozen = self.frozen.update(values)
         direct = direct_class(invalid, frozen, symptom_V) if armed else None
-        flows = abs(z[0]) > 1.0 or abs(z[1]) > 1.0
-        any_sym = armed and valid and (flows or abs(z[2]) > 1.0)
-        self._detection(any_sym or direct is not None)
-        if any_sym and flows:
-            self.flows_deflected = True
+        self._symptoms(z, armed and valid, direct is not None)
         self.run = spool_run(self.run, y_V, 0.0)  # the spool's direction, no dead band
         best, best_deg, second_deg = -1, 0.0, 0.0
         self.load_change = False
@@ -399,6 +395,15 @@ class SecondLevel:
         if code is not None:
             self.fault_class = reported(code, self.flows_deflected, self.verdicts, self.loads_change)
         return self.fault_class
+
+    def _symptoms(self, z: Sequence[float], models: bool, direct: bool) -> None:
+        """This sample's symptoms into the detection (``models``: the models may raise one,
+        ``direct``: a direct class); whether r_PS or r_AB was among them (:func:`reported`)."""
+        flows = abs(z[0]) > 1.0 or abs(z[1]) > 1.0
+        any_sym = models and (flows or abs(z[2]) > 1.0)
+        self._detection(any_sym or direct)
+        if any_sym and flows:
+            self.flows_deflected = True
 
     def _detection(self, now: bool) -> None:
         """Detected while a symptom was present within the last W samples (or a class is latched);
