@@ -19,9 +19,10 @@ second sensor fault takes it away). From the switch on this component gives ``y_
    a faulty y_V by the spool drive's model of it (needs the valve command u), and y_hat is
    recomputed from before the fault's onset with the healthy models alone (a rewind over the
    stored increments, as eq. 13 does for the first). No healthy model left (y_V faulty without
-   u), a second fault that stays unknown, or a held end-stop contact that y_hat contradicts by more
-   than its bound (:func:`.drift_bound.accept`: the pressures say the piston is at a stop where
-   the estimate is not): ``soft_sensor_healthy`` = false;
+   u), a second fault that stays unknown (held until it is diagnosed or has long cleared:
+   :func:`undecided`), or a held end-stop contact that y_hat contradicts by more than its bound
+   (:func:`.drift_bound.accept`: the pressures say the piston is at a stop where the estimate is
+   not): ``soft_sensor_healthy`` = false;
 
 3. **drift bound** (:mod:`.drift_bound`): end-stop contacts re-reference y_hat; ``y_hat_sigma``
    says how far it may be off.
@@ -76,6 +77,9 @@ _P_S, _P_P, _P_A, _P_B, _T_P, _Y_V = range(6)
 N_ARM = 500
 #: samples a second fault may stay unknown before the soft sensor is declared unhealthy
 N_UNKNOWN = 500
+#: samples of motion with the models compared and nothing detected before an unhealthy soft sensor
+#: (:data:`N_UNKNOWN`) is healthy again without a diagnosis: both directions of a 0.5-Hz cycle
+N_RELEASE = 2000
 #: increments kept for the rewind after a second diagnosis [samples]
 N_HISTORY = 2048
 #: window of the second level's r_PS and r_AB [samples]: a 1 % FS offset of p_S changes the fed
@@ -91,6 +95,26 @@ def second_armed(since_switch: int) -> bool:
     filled). A dead, frozen or impossible reading and the spool residual need nothing more
     (:func:`.second_level.direct_class`), at a stop as anywhere."""
     return since_switch > N_ARM
+
+
+def undecided(state: int, n_unknown: int, code: int, latched: bool, compared: bool) -> int:
+    """The undecided second fault's hold on the status (0: none; else 1 + the samples it has
+    stayed clear): set after N_UNKNOWN samples of class 99 in a row; released by a diagnosis
+    (``latched``) or after N_RELEASE ``compared`` samples (moving, the models compared) with no
+    detection. Without the hold a detection that clears for one sample made the status healthy
+    again: under a load sine p_B +3 % FS stayed undecided for 8.7 s while class 99 came and went,
+    y_C 55 mm off with soft_sensor_healthy true in between (campaigns/second_fault_loads.toml)."""
+    if latched:
+        return 0
+    if n_unknown >= N_UNKNOWN:
+        return 1
+    if not state:
+        return 0
+    if code != 0:
+        return 1
+    if not compared:
+        return state
+    return 0 if state > N_RELEASE else state + 1
 
 
 def models_armed(since_switch: int, force_ready: bool, since_contact: int, since_end: int, W: int) -> bool:
@@ -188,6 +212,7 @@ class AfterSwitch:
     # before the spread was kept without that
     d_F = 0.0
     spread = 0.0
+    undecided = 0
     rewind: Rewind | None = None
 
     def __init__(self, params: "Params") -> None:
@@ -226,6 +251,7 @@ class AfterSwitch:
         self._invalid: Sequence[bool] = ()  # the Manager's plausibility flags of this sample
         self.bank2: ParityBank | None = None  # the models with y_V from the spool drive
         self.n_unknown = 0
+        self.undecided = 0  # the hold of an undecided second fault on the status (undecided())
         self.second_fault_class = 0
         self.models_valid = False  # this sample the models' residuals could raise a second-level symptom
         self.soft_sensor_healthy = True
@@ -518,10 +544,12 @@ class AfterSwitch:
         if self.offset is not None and learned:
             self._offset_sample(self.offset, dc, d_F, y_V, values)
         self.n_unknown = self.n_unknown + 1 if code == second_level.UNKNOWN else 0
+        compared = self.models_valid and not self.at_rest  # (at rest nothing flows: no evidence)
+        self.undecided = undecided(self.undecided, self.n_unknown, code, sl.latched, compared)
         self.second_fault_class = code
         if sl.latched and not was_latched:
             self._isolated(m, code)
-        self.soft_sensor_healthy = self._healthy_left(m) and self.n_unknown < N_UNKNOWN and not self.contradicted
+        self.soft_sensor_healthy = self._healthy_left(m) and not self.undecided and not self.contradicted
 
     def _hypotheses(self, dc: Sequence[float], y_V: float, r_F: float, values: Sequence[float]) -> tuple[float, float]:
         """The r_AB increments of this sample that an offset of p_A, and one of p_B, as large as the
