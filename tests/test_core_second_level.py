@@ -207,7 +207,7 @@ def test_a_withdrawn_load_change_makes_the_next_force_change_a_test():
         step = 300.0 if 20 <= k < 150 or k >= 250 else 0.0  # two load steps; the flows see nothing
         hyp = (-3e-6, 1.5e-5) if step else (0.0, 0.0)  # what each offset would have made r_AB see
         codes.append(sl.step([1e-5] * 5, 1e-5, 1e-4, step, 0.1, True, [False] * 7, values, 0, hyp=hyp))
-    assert UNKNOWN in codes[20:150] and sl.loads_change  # the first: unknown, then withdrawn
+    assert UNKNOWN in codes[20:150] and sl.load_varies  # the first: unknown, then withdrawn
     assert UNKNOWN not in codes[250:] and sl.detected  # the second: a test, reported 0
 
 
@@ -216,7 +216,7 @@ def test_second_level_under_test_then_confirmed():
     balance is frozen) and reported 0 while the load-change test cannot decide; unknown once the
     test confirms the offset (the table still wants r_AB's symptom for the class)."""
     sl = SecondLevel(THR, PHYSICS_TABLE, W=10, dwell=5)
-    sl.loads_change = True  # a load change withdrawn before
+    sl.load_varies = True  # a load change withdrawn before
     values = [float(i) for i in range(7)]
     codes, detected = [], []
     for k in range(100):

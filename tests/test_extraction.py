@@ -106,7 +106,7 @@ def test_the_model_description_is_parsed_once_per_content(tmp_path, monkeypatch)
     def key(md):
         return md.guid, [(v.name, v.valueReference, v.causality, v.variability, v.start) for v in md.modelVariables]
 
-    assert key(extraction.model_description(fmu, folder)) == key(parsed)
+    assert key(extraction.model_description(folder)) == key(parsed)
     (cached,) = folder.glob(".modelDescription-fmpy*.pickle")
 
     def no_parse(*args, **kwargs):
@@ -114,9 +114,9 @@ def test_the_model_description_is_parsed_once_per_content(tmp_path, monkeypatch)
 
     with monkeypatch.context() as mp:
         mp.setattr(fmpy, "read_model_description", no_parse)
-        assert key(extraction.model_description(fmu, folder)) == key(parsed)  # from the pickle
+        assert key(extraction.model_description(folder)) == key(parsed)  # from the pickle
     cached.write_bytes(b"not a pickle")
-    assert key(extraction.model_description(fmu, folder)) == key(parsed)
+    assert key(extraction.model_description(folder)) == key(parsed)
     assert cached.read_bytes() != b"not a pickle"  # rewritten
     assert not [p for p in folder.iterdir() if p.name.startswith(".modelDescription") and p != cached]
 

@@ -177,9 +177,9 @@ def confirmed(code: int, verdicts: tuple[int, int]) -> bool:
     return True
 
 
-def reported(code: int, flows_deflected: bool, verdicts: tuple[int, int], loads_change: bool) -> int:
+def reported(code: int, flows_deflected: bool, verdicts: tuple[int, int], load_varies: bool) -> int:
     """The class to report for the decision ``code``. On an axis whose load is known to change
-    (``loads_change``: a detection was withdrawn as a load change since the switch), a detection
+    (``load_varies``: a detection was withdrawn as a load change since the switch), a detection
     whose only symptom so far is the force balance's (``flows_deflected`` false: r_PS and r_AB
     within their thresholds) and that the flow balances have not confirmed as an offset of p_A or
     p_B is a change of p_A A_A - p_B A_B under test, the pattern of a load change and of no sensor:
@@ -188,7 +188,7 @@ def reported(code: int, flows_deflected: bool, verdicts: tuple[int, int], loads_
     and the status told the machine to stop. On an axis whose load has not been seen to change, a
     force change is reported at once: a 1 % FS offset of p_A waits 0.2-1.3 s for the flows' word
     (the trapezoid's dwells: nothing flows), a load step there is rarer than an offset."""
-    if loads_change and code == UNKNOWN and not flows_deflected and CONFIRMED not in verdicts:
+    if load_varies and code == UNKNOWN and not flows_deflected and CONFIRMED not in verdicts:
         return 0
     return code
 
@@ -270,7 +270,7 @@ class SecondLevel:
     """Residuals, symptoms, memory and decision of the second level (module docstring)."""
 
     flows_deflected = False  # (class defaults: states pickled before they existed)
-    loads_change = False
+    load_varies = False
 
     def __init__(
         self,
@@ -301,7 +301,7 @@ class SecondLevel:
         self.verdicts = (0, 0)
         self.load_change = False  # this sample withdrew a detection as a load change
         self.flows_deflected = False  # r_PS or r_AB deflected since the detection began (reported)
-        self.loads_change = False  # a detection was withdrawn as a load change since the switch
+        self.load_varies = False  # a detection was withdrawn as a load change since the switch
         self.detected = False
         self.since = 10**9  # samples since the last symptom
         self.n_detected = 0  # samples since the detection began
@@ -393,7 +393,7 @@ class SecondLevel:
             self.dwell,
         )
         if code is not None:
-            self.fault_class = reported(code, self.flows_deflected, self.verdicts, self.loads_change)
+            self.fault_class = reported(code, self.flows_deflected, self.verdicts, self.load_varies)
         return self.fault_class
 
     def _symptoms(self, z: Sequence[float], models: bool, direct: bool) -> None:
@@ -446,7 +446,7 @@ class SecondLevel:
         self.cand, self.cand_n = -1, 0
         self.fault_class = 0
         self.load_change = True
-        self.loads_change = True
+        self.load_varies = True
 
     def _memorise(self, z: Sequence[float]) -> None:
         d = direction_of(self.run, self.W)

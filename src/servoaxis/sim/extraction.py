@@ -145,13 +145,13 @@ def unzipped(path, root=None):
     return folder
 
 
-def model_description(path, folder):
-    """fmpy's ModelDescription of FMU ``path`` unzipped in ``folder`` (by :func:`unzipped`), parsed
-    once per content and fmpy version for all processes: a pickle beside the extraction.
+def model_description(folder):
+    """fmpy's ModelDescription of the FMU unzipped in ``folder`` (by :func:`unzipped`), parsed once
+    per content and fmpy version for all processes: a pickle beside the extraction.
 
     The XML parse costs ~17 ms for FaultManager.fmu (its 48 kB modelDescription), a sixth of a
     forked campaign worker's start; unpickling ~0.5 ms. The XML parsed is the extracted one, the
-    content the folder's name hashes (the FMU file may have been rebuilt since). The pickle is
+    content the folder's name hashes (not the FMU file, which may have been rebuilt since). The pickle is
     trusted as the extraction's binaries are: the folder is this user's own (:func:`_private`).
     Written whole or not at all; a cache that cannot be read or written is parsed around."""
     import fmpy

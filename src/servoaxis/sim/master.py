@@ -50,7 +50,7 @@ def _unzip(path):
     if key not in _extracted:
         # one extraction per FMU content for all workers and campaigns (extraction.py)
         folder = extraction.unzipped(path)
-        _extracted[key] = (str(folder), extraction.model_description(path, folder))
+        _extracted[key] = (str(folder), extraction.model_description(folder))
     return _extracted[key]
 
 
